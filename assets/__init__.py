@@ -1,0 +1,1 @@
+"""Data only: the built-in Allegro hand MJCF and object definitions (installed as dexgrasp_env.assets)."""

@@ -1,0 +1,1 @@
+"""dexgrasp_dataset"""
