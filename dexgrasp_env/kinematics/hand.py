@@ -1,0 +1,85 @@
+"""``HandKinematics``: batched FK, pad Jacobians and IK of the Allegro hand on its 6-DoF wrist."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pytorch_kinematics as pk
+import torch
+
+from dexgrasp_env.errors import AssetError
+from dexgrasp_env.hand import JOINT_NAMES, PAD_SITES
+from dexgrasp_env.kinematics.chain import ROOT_BODY, build_hand_chain
+from dexgrasp_env.kinematics.checks import as_q
+from dexgrasp_env.kinematics.ik import IKResult, solve_ik
+from dexgrasp_env.kinematics.tree import FrameTree
+
+
+class HandKinematics:
+    """Kinematics of the hand model the simulator uses (world frame, z up; SI units).
+
+    Built from the MJCF by pytorch-kinematics (joint axes, frame offsets, limits), then evaluated by
+    :class:`FrameTree`, a batched torch FK over that chain's data (tested against pytorch-kinematics
+    and MuJoCo). ``q`` is (B, 22) or (22,) in :data:`dexgrasp_env.hand.JOINT_NAMES` order; outputs
+    are always batched. Everything is differentiable in ``q`` (autograd).
+
+    Args:
+        dtype: torch dtype of all outputs (float64 recommended for tests and IK).
+        device: torch device.
+        source: hand model, ``"builtin"`` or ``"menagerie"`` (optional; raises
+            :class:`~dexgrasp_env.errors.AssetError` when it cannot be fetched).
+    """
+
+    def __init__(self, *, dtype: torch.dtype = torch.float64, device: str | torch.device = "cpu",
+                 source: str = "builtin") -> None:
+        self.dtype, self.device, self.source = dtype, torch.device(device), source
+        self.chain: pk.Chain
+        self.chain, model = build_hand_chain(source, dtype=dtype, device=self.device)
+        self.joint_names: tuple[str, ...] = tuple(self.chain.get_joint_parameter_names())
+        if self.joint_names != JOINT_NAMES:
+            raise AssetError(f"chain joints {self.joint_names} differ from JOINT_NAMES {JOINT_NAMES}")
+        self.tree = FrameTree.from_chain(self.chain, ROOT_BODY)
+        low, high = self.chain.get_joint_limits()
+        self.lower = torch.tensor(low, dtype=dtype, device=self.device)  # (22,) m or rad
+        self.upper = torch.tensor(high, dtype=dtype, device=self.device)  # (22,)
+        self.body_names: tuple[str, ...] = tuple(
+            model.body(i).name for i in range(model.nbody) if model.body(i).name in self.tree.names)
+        self._bodies = torch.tensor([self.tree.index(b) for b in self.body_names], device=self.device)
+        self._pads = torch.tensor([self.tree.index(s) for s in PAD_SITES], device=self.device)
+
+    def _q(self, q: torch.Tensor | np.ndarray) -> torch.Tensor:
+        return as_q(q, self.dtype, self.device)
+
+    def fingertips(self, q: torch.Tensor | np.ndarray) -> torch.Tensor:
+        """World positions (B, 4, 3) (m) of the pad sites ff_pad, mf_pad, rf_pad, th_pad."""
+        world = self.tree.forward(self._q(q))
+        return world[self._pads, :, :3, 3].transpose(0, 1)
+
+    def fingertip_jacobians(self, q: torch.Tensor | np.ndarray) -> torch.Tensor:
+        """d pad position / d q: (B, 4, 3, 22) (m per m for the slides, m per rad for hinges)."""
+        return self.fingertips_and_jacobians(q)[1]
+
+    def fingertips_and_jacobians(self, q: torch.Tensor | np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
+        """Pad positions (B, 4, 3) and their Jacobians (B, 4, 3, 22) from one FK pass."""
+        world = self.tree.forward(self._q(q))
+        return world[self._pads, :, :3, 3].transpose(0, 1), self.tree.point_jacobian(world, self._pads)
+
+    def link_frames(self, q: torch.Tensor | np.ndarray) -> dict[str, torch.Tensor]:
+        """Body name -> world transform (B, 4, 4) (rotation, translation in m) of every hand body."""
+        world = self.tree.forward(self._q(q))
+        return {name: world[i] for name, i in zip(self.body_names, self._bodies.tolist())}
+
+    def clamp(self, q: torch.Tensor) -> torch.Tensor:
+        """``q`` (..., 22) clamped into the joint limits."""
+        return torch.minimum(torch.maximum(q, self.lower), self.upper)
+
+    def solve_ik(self, targets: torch.Tensor | np.ndarray, fingers: Sequence[str] = ("th", "ff", "mf"),
+                 q0: torch.Tensor | np.ndarray | None = None, *, max_iters: int = 100, tol: float = 1e-3,
+                 damping: float = 1e-3, fixed_wrist: bool = False, rest_weight: float = 1e-4) -> IKResult:
+        """Joint values that put the pads of ``fingers`` at ``targets``; see :func:`solve_ik`."""
+        return solve_ik(self, targets, fingers, q0, max_iters=max_iters, tol=tol, damping=damping,
+                        fixed_wrist=fixed_wrist, rest_weight=rest_weight)
+
+
+__all__ = ["HandKinematics"]

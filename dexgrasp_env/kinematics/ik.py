@@ -1,0 +1,108 @@
+"""Batched inverse kinematics of the pads: projected Levenberg-Marquardt, one problem per sample.
+
+For each sample, minimise ``E(q) = |s (t - p(q))|^2 + rest_weight |q - q0|^2`` over the free joints,
+where ``p`` are the requested pads (m), ``t`` their targets and ``s = 1000`` measures the position
+residual in millimetres (the scaling the design notes found essential). Because the residual term
+is in mm^2 and the rest term in rad^2 (m^2 for the slides), ``rest_weight = 1e-4`` selects, among the
+configurations reaching the targets, one near ``q0`` (a pull in the task's null space) while moving
+the pads by well under a micrometre. Each iteration solves ``(J^T J + (lam + rest_weight) I) dq =
+J^T r + rest_weight (q0 - q)``, projects onto the joint limits (joints at a limit whose step points
+outward are frozen for that step), and keeps the step only if ``E`` decreased; ``lam`` (starting at
+``damping``) shrinks by 3 on success and grows by 4 on failure, per sample.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import torch
+
+from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.hand import FINGER_SLICES, FINGERS, RING_CLEAR
+from dexgrasp_env.kinematics.checks import as_batch, as_q, finger_indices, positive
+from dexgrasp_env.kinematics.lm import LAM_MIN, SCALE, LMProblem, iterate
+from dexgrasp_env.kinematics.seed import default_q0
+
+if TYPE_CHECKING:
+    from dexgrasp_env.kinematics.hand import HandKinematics
+
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """Result of :meth:`HandKinematics.solve_ik`.
+
+    Attributes:
+        q: (B, 22) solutions, within the joint limits.
+        residuals: (B, k) distance (m) of each requested pad from its target, in ``fingers`` order.
+        converged: (B,) bool, all residuals <= tol.
+        iterations: LM iterations run (the batch stops early once every sample converged).
+    """
+
+    q: torch.Tensor
+    residuals: torch.Tensor
+    converged: torch.Tensor
+    iterations: int
+
+
+def _initial(kin: HandKinematics, targets: torch.Tensor, fingers: list[int],
+             q0: torch.Tensor | np.ndarray | None) -> torch.Tensor:
+    """q0 (B, 22) clamped into the limits, ring at RING_CLEAR unless it is a target finger."""
+    batch = targets.shape[0]
+    if q0 is None:
+        q = default_q0(kin, targets, fingers)
+    else:
+        q = as_q(q0, kin.dtype, kin.device).detach()
+        if q.shape[0] not in (1, batch):
+            raise InvalidArgumentError(f"q0 has batch {q.shape[0]}, expected 1 or {batch} (targets)")
+        q = kin.clamp(q.expand(batch, -1)).clone()
+    if FINGERS.index("rf") not in fingers:
+        q[:, FINGER_SLICES["rf"]] = torch.as_tensor(RING_CLEAR, dtype=q.dtype, device=q.device)
+    return q
+
+
+def _free_mask(fingers: list[int], fixed_wrist: bool, device: torch.device) -> torch.Tensor:
+    free = torch.zeros(22, dtype=torch.bool, device=device)
+    free[:6] = not fixed_wrist
+    for f in fingers:
+        free[FINGER_SLICES[FINGERS[f]]] = True
+    return free
+
+
+def solve_ik(kin: HandKinematics, targets: torch.Tensor | np.ndarray, fingers: Sequence[str] = ("th", "ff", "mf"),
+             q0: torch.Tensor | np.ndarray | None = None, *, max_iters: int = 100, tol: float = 1e-3,
+             damping: float = 1e-3, fixed_wrist: bool = False, rest_weight: float = 1e-4) -> IKResult:
+    """Batched pad IK (see the module docstring for the method).
+
+    Args:
+        kin: the hand.
+        targets: (B, k, 3) or (k, 3) world positions (m) for the pads of ``fingers``.
+        fingers: k distinct names among ``ff, mf, rf, th``, in the order of ``targets``.
+        q0: (B, 22), (1, 22) or (22,) initial guesses, clamped into the limits; default
+            :func:`dexgrasp_env.kinematics.seed.default_q0` (mid-range fingers, wrist fitted to the
+            targets). Fingers not in ``fingers`` stay at q0; the ring finger is set to and held at
+            ``RING_CLEAR`` unless ``"rf"`` is requested.
+        max_iters: iteration limit (>= 1). tol: convergence radius (m) per pad.
+        damping: initial LM damping, in the mm^2 units of ``J^T J`` (floored at 1e-6).
+        fixed_wrist: hold the 6 wrist entries at q0, move only the fingers.
+        rest_weight: weight of ``|q - q0|^2`` (rad^2, m^2) against the mm^2 residual.
+    """
+    idx = finger_indices(fingers)
+    t = as_batch(targets, (len(idx), 3), "targets", kin.dtype, kin.device).detach()
+    if int(max_iters) < 1:
+        raise InvalidArgumentError(f"max_iters must be >= 1, got {max_iters!r}")
+    tol = positive(tol, "tol")
+    lam0 = max(positive(damping, "damping", allow_zero=True), LAM_MIN)
+    w = positive(rest_weight, "rest_weight", allow_zero=True)
+    q = _initial(kin, t, idx, q0)
+    prob = LMProblem(kin, t, idx, q.clone(), _free_mask(idx, fixed_wrist, kin.device), w)
+    with torch.no_grad():
+        q, r, it = iterate(prob, q, lam0, int(max_iters), tol)
+    res = r.reshape(t.shape[0], len(idx), 3).norm(dim=-1) / SCALE
+    return IKResult(q=q, residuals=res, converged=(res <= tol).all(1), iterations=it)
+
+
+__all__ = ["IKResult", "solve_ik"]
