@@ -1,0 +1,89 @@
+"""The paper's hardcoded baseline: a fixed top-down tripod placed from point-cloud statistics.
+
+Wrist (palm origin) position: ``x, y = mean(x_i, y_i) + R(yaw) [x_off, y_off]``,
+``z = max z_i + z_off``; yaw aligns the finger direction (palm +z) with the short principal axis
+of the cloud's x-y projection, so the thumb (one side) and index + middle (other side) close
+across it. The finger joints are fixed. Offsets and joints were tuned in simulation on the seen
+objects (an upright sugar box, a soup can, a mustard bottle): the finger joints solve (by IK on
+the simulator's pad Jacobians) a pad placement 4 mm inside the faces of a 5 cm wide block, thumb
+at the centre line, index and middle 2 cm either side; the offsets centre that pinch on the cloud
+and put it 7.7 cm below the highest point (palm origin 4.5 cm above it). Measured with the lift
+protocol (yaw +-30 deg, xy +-2 cm): 9/9 on the seen set with 3 seeds each, 30/30 with 10 seeds
+for palm heights 4.2 and 4.7 cm, 28/30 at 5.2 cm.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.hand.layout import NQ, RING_CLEAR
+from dexgrasp_env.plan import GraspPlan
+
+TRIPOD_FINGERS = np.array([-0.005, 1.160, 0.388, 0.300,  # index ffj0..3 (rad)
+                           0.038, 1.178, 0.390, 0.297,   # middle
+                           *RING_CLEAR,                  # ring, held clear
+                           1.342, 0.436, 0.242, 0.566])  # thumb
+"""Finger joints (16,) rad of the tuned tripod."""
+
+
+@dataclass(frozen=True)
+class HardcodedPlanner:
+    """Top-down tripod baseline (paper, appendix "Hardcoded Baseline Design").
+
+    Attributes:
+        offset: (x_off, y_off, z_off) m; x along the fingers, y lateral (thumb side +), in the
+            yaw-rotated hand frame; z above the highest cloud point.
+        fingers: (16,) fixed finger joints (rad).
+    """
+
+    offset: tuple[float, float, float] = (0.002, -0.025, 0.045)
+    fingers: np.ndarray = field(default_factory=lambda: TRIPOD_FINGERS.copy())
+    name: str = "hardcoded"
+
+    def plan(self, observation: Mapping[str, np.ndarray], rng: np.random.Generator) -> GraspPlan:
+        """Plan from ``observation["point_cloud"]`` (N, 3) world frame (m); ``rng`` unused
+        (the baseline is deterministic)."""
+        cloud = _cloud(observation)
+        yaw = short_axis_yaw(cloud[:, :2])
+        c, s = np.cos(yaw), np.sin(yaw)
+        x_off, y_off, z_off = self.offset
+        q = np.zeros(NQ)
+        q[0:2] = cloud[:, :2].mean(axis=0) + np.array([c * x_off - s * y_off,
+                                                      s * x_off + c * y_off])
+        q[2] = cloud[:, 2].max() + z_off
+        q[3] = yaw
+        q[6:] = self.fingers
+        return GraspPlan(q=q, planner=self.name)
+
+
+def short_axis_yaw(xy: np.ndarray) -> float:
+    """Yaw (rad, in (-pi/2, pi/2]) of the short principal axis of points ``xy`` (N, 2)."""
+    centred = xy - xy.mean(axis=0)
+    _, vecs = np.linalg.eigh(centred.T @ centred)
+    short = vecs[:, 0]  # eigh sorts eigenvalues ascending
+    yaw = float(np.arctan2(short[1], short[0]))
+    if yaw > np.pi / 2:
+        yaw -= np.pi
+    elif yaw <= -np.pi / 2:
+        yaw += np.pi
+    return yaw
+
+
+def _cloud(observation: Mapping[str, np.ndarray]) -> np.ndarray:
+    if "point_cloud" not in observation:
+        raise InvalidArgumentError(f"observation needs 'point_cloud' (N, 3); got keys "
+                                   f"{sorted(observation)}")
+    cloud = np.asarray(observation["point_cloud"], dtype=float)
+    if cloud.ndim != 2 or cloud.shape[1] != 3 or cloud.shape[0] < 3:
+        raise InvalidArgumentError(f"point_cloud must be (N >= 3, 3), got shape {cloud.shape}")
+    cloud = cloud[np.all(np.isfinite(cloud), axis=1)]
+    if cloud.shape[0] < 3:
+        raise InvalidArgumentError("point_cloud has fewer than 3 finite points")
+    return cloud
+
+
+__all__ = ["TRIPOD_FINGERS", "HardcodedPlanner", "short_axis_yaw"]

@@ -1,0 +1,89 @@
+"""Scene composition, physics presets and the Physics accessors."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from dexgrasp_env.arena import DEPTH_CAMERAS
+from dexgrasp_env.errors import UnknownNameError
+from dexgrasp_env.hand import hand_spec
+from dexgrasp_env.hand.layout import JOINT_NAMES, PAD_SITES
+from dexgrasp_env.physics_presets import PHYSICS_PRESETS, apply_physics_preset
+
+
+def test_scene_keeps_hand_names_and_has_cameras(make_physics):
+    _, phys = make_physics("sugar_box")
+    m = phys.model
+    hand = hand_spec().compile()
+    for name in JOINT_NAMES:
+        assert m.joint(name).name == name and m.actuator(name).name == name
+    assert [m.body(i).name for i in range(hand.nbody)] == [hand.body(i).name
+                                                          for i in range(hand.nbody)]
+    for cam in (*DEPTH_CAMERAS, "overview"):
+        assert m.camera(cam).id >= 0
+    assert m.vis.global_.offwidth >= 640 and m.vis.global_.offheight >= 480
+    # the table top is z = 0
+    table = m.geom("table")
+    assert table.pos[2] + table.size[2] == pytest.approx(0.0)
+
+
+def test_presets_set_documented_options(make_physics):
+    _, default = make_physics("sugar_box")
+    _, bench = make_physics("sugar_box", physics="dexgraspbench")
+    assert default.model.opt.timestep == 0.002 and bench.model.opt.timestep == 0.004
+    for phys in (default, bench):
+        assert phys.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+        assert phys.model.opt.impratio == 10
+    assert bench.model.geom("ff_tip").friction[:2] == pytest.approx([0.6, 0.02])
+    assert default.model.geom("ff_tip").solref == pytest.approx([-300, -400])
+    assert PHYSICS_PRESETS == ("default", "dexgraspbench")
+    with pytest.raises(UnknownNameError, match="valid choices: default, dexgraspbench"):
+        apply_physics_preset(hand_spec(), "soft")
+
+
+@pytest.mark.parametrize("name", ["sugar_box", "tomato_soup_can", "mustard_bottle"])
+def test_resting_object_stays_put_for_2s(make_physics, name):
+    _, phys = make_physics(name)
+    q = np.zeros(22)
+    q[2] = 0.7  # parked far above
+    phys.set_hand_q(q)
+    start, _ = phys.object_pose()
+    mujoco.mj_step(phys.model, phys.data, nstep=round(2.0 / phys.model.opt.timestep))
+    assert np.linalg.norm(phys.object_pose()[0] - start) < 1e-3
+    assert phys.object_table_contact() and not phys.hand_touches_scene()
+
+
+def test_pad_jacobians_match_finite_differences(make_physics):
+    _, phys = make_physics("sugar_box")
+    rng = np.random.default_rng(0)
+    lo, hi = phys.model.jnt_range[phys.index.hand_joints].T
+    q = lo + (hi - lo) * rng.uniform(0.3, 0.7, 22)
+    q[:3] = (0.1, 0.2, 0.5)
+    phys.set_hand_q(q)
+    jac = phys.pad_jacobians()
+    eps = 1e-6
+    for j in (0, 3, 5, 7, 20):
+        dq = np.zeros(22)
+        dq[j] = eps
+        phys.set_hand_q(q + dq)
+        plus = phys.fingertip_positions()
+        phys.set_hand_q(q - dq)
+        fd = (plus - phys.fingertip_positions()) / (2 * eps)
+        assert np.allclose(jac[:, :, j], fd, atol=1e-6), JOINT_NAMES[j]
+    assert jac.shape == (len(PAD_SITES), 3, 22)
+
+
+def test_contacts_and_penetration_accessors(make_physics):
+    asset, phys = make_physics("sugar_box")
+    pos, quat = phys.object_pose()
+    q = np.zeros(22)
+    q[:3] = (pos[0] - 0.06, pos[1], pos[2] + asset.mesh.bounds[1][2] - 0.005)  # palm into the top
+    phys.set_hand_q(q)
+    assert phys.non_pad_hand_object_contact()
+    assert phys.hand_object_penetration() > 0.0
+    for c in phys.contacts_between("hand", "object"):
+        assert c.dist <= phys.model.geom_margin[c.geom1] + 1e-9
+    with pytest.raises(UnknownNameError, match="valid choices"):
+        phys.contacts_between("hand", "chair")
