@@ -1,16 +1,40 @@
 """dexgrasp_env: the simulated world of dexgrasp (Allegro hand, objects, physics, grasp mechanics).
 
-Importing this package registers the Gymnasium environment ``DexGrasp-v0``.
+Importing this package registers the Gymnasium environment ``DexGrasp-v0``
+(``gym.make("DexGrasp-v0", object_name="sugar_box")``; see :class:`dexgrasp_env.env.DexGraspEnv`).
+``DexGraspEnv``, ``list_objects`` and ``load_object`` are imported on first use, so that
+``import dexgrasp_env`` stays light.
 """
 
 from __future__ import annotations
 
 import os
+from typing import Any
 
 # Headless rendering needs EGL, and the choice must be made before mujoco is first imported.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from gymnasium.envs.registration import register  # noqa: E402
+
 from dexgrasp_env.errors import DexGraspError  # noqa: E402
 from dexgrasp_env.plan import Certificate, GraspPlan  # noqa: E402
 
-__all__ = ["Certificate", "DexGraspError", "GraspPlan"]
+register(id="DexGrasp-v0", entry_point="dexgrasp_env.env:DexGraspEnv")
+
+_LAZY = {
+    "DexGraspEnv": ("dexgrasp_env.env", "DexGraspEnv"),
+    "list_objects": ("dexgrasp_env.objects", "list_objects"),
+    "load_object": ("dexgrasp_env.objects", "load_object"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        module, attr = _LAZY[name]
+        return getattr(importlib.import_module(module), attr)
+    raise AttributeError(f"module 'dexgrasp_env' has no attribute {name!r}")
+
+
+__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "list_objects", "load_object"]
