@@ -24,7 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--planner",
         default="hardcoded",
-        help=f"planner name; one of: {', '.join(sorted(PLANNERS))}",
+        help=f"planner name, one of: {', '.join(sorted(PLANNERS))}; or a user planner as 'package.module:Factory'",
     )
     p.add_argument(
         "--objects",

@@ -69,10 +69,10 @@ def test_cli_one_object_writes_consistent_outputs(tmp_path, capsys):
 
 def test_unknown_planner_lists_valid_ones(capsys):
     assert main(["--planner", "magic", "--objects", "sugar_box", "--quiet"]) == 2
-    assert (
-        "unknown planner 'magic'; valid choices: hardcoded" in capsys.readouterr().err
-    )
-    with pytest.raises(UnknownNameError, match="valid choices: hardcoded"):
+    err = capsys.readouterr().err
+    assert "unknown planner 'magic'; valid choices:" in err and "hardcoded" in err
+    assert "<module>:<factory>" in err
+    with pytest.raises(UnknownNameError, match="valid choices: .*hardcoded"):
         make_planner("magic")
 
 
@@ -90,3 +90,15 @@ def test_tables_count_per_object_category_and_overall():
     assert "| hardcoded | 2/3       | 2/3     | 66.7      |" in text
     assert "Familiar objects grasp statistics" in text and "33.3" in text
     assert "3/6" in text and "50.0%" in text and "Overall (2)" in text
+
+
+def test_user_planner_by_import_path():
+    planner = make_planner("dexgrasp_agents.hardcoded:HardcodedPlanner")
+    assert planner.name == "hardcoded"
+
+
+def test_bad_import_path_names_it():
+    from dexgrasp_env.errors import InvalidArgumentError
+
+    with pytest.raises(InvalidArgumentError, match="no_such_module:Planner"):
+        make_planner("no_such_module:Planner")
