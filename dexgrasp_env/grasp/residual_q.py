@@ -1,0 +1,47 @@
+"""J(q): the wrench residual composed with the hand's forward kinematics (pad points)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Protocol
+
+import numpy as np
+import torch
+
+from dexgrasp_env.errors import unknown_name
+from dexgrasp_env.grasp.lower_level import WrenchResidual, wrench_residual_envelope
+from dexgrasp_env.hand.layout import FINGERS
+
+METHODS = ("cvxpylayers", "envelope")
+
+
+class FingertipModel(Protocol):
+    """Anything with ``fingertips(q (B,22)) -> (B,4,3)`` in finger order ff, mf, rf, th (m)."""
+
+    def fingertips(self, q: torch.Tensor) -> torch.Tensor: ...
+
+
+def residual_of_q(kinematics: FingertipModel, q: torch.Tensor, normals: torch.Tensor | np.ndarray,
+                  fingers: Sequence[str] = ("th", "ff", "mf"), method: str = "envelope",
+                  mu: float = 0.5, f_min: float = 1.0, length_scale: float | None = None,
+                  tangents: torch.Tensor | np.ndarray | None = None) -> torch.Tensor:
+    """J(q) (B,) N^2 with the pads of ``fingers`` as contact points; differentiable in q.
+
+    Args:
+        kinematics: e.g. :class:`dexgrasp_env.kinematics.HandKinematics`.
+        q: (B, 22) hand configurations (design layout). normals: (B, 3, 3) object normals at the
+            contacts, in the order of ``fingers`` (constants).
+        fingers: three of ff, mf, rf, th (default the placement order thumb, index, middle).
+        method: ``"envelope"`` (daqp + envelope gradient) or ``"cvxpylayers"``.
+        mu, f_min, length_scale, tangents: as in :func:`wrench_residual_envelope`.
+    """
+    if method not in METHODS:
+        raise unknown_name("residual method", method, METHODS)
+    for f in fingers:
+        if f not in FINGERS:
+            raise unknown_name("finger", f, FINGERS)
+    idx = [FINGERS.index(f) for f in fingers]
+    points = kinematics.fingertips(q)[:, idx, :]
+    if method == "envelope":
+        return wrench_residual_envelope(points, normals, mu, f_min, tangents, length_scale)
+    return WrenchResidual(mu, f_min, length_scale)(points, normals, tangents)
