@@ -1,5 +1,6 @@
 """Wrench-closure benchmark: the exact triplet filter vs cvxpy + Clarabel, the lower-level paths,
-and (if available) hand FK/IK. Run: ``python benchmarks/bench_wrench.py`` (prints a table)."""
+signed distance (MeshDistance vs trimesh.proximity) and (if available) hand FK/IK.
+Run: ``python benchmarks/bench_wrench.py`` (prints a table)."""
 
 from __future__ import annotations
 
@@ -11,10 +12,11 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import cvxpy as cp  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
+import trimesh  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from dexgrasp_env.grasp import (WrenchResidual, feasible_triplets, friction_tangents,  # noqa: E402
-                                wrench_residual_envelope)
+from dexgrasp_env.grasp import (MeshDistance, WrenchResidual, feasible_triplets,  # noqa: E402
+                                friction_tangents, wrench_residual_envelope)
 from dexgrasp_env.grasp.qp import default_length_scale, frame_matrix  # noqa: E402
 
 
@@ -115,6 +117,32 @@ def lower_level_rows(rows: list[tuple[str, str]]) -> None:
         rows.append(("  ratio cvxpylayers / envelope", f"{t_layer / t_env:.0f}x"))
 
 
+def trimesh_signed_distance(points: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
+    """The previous path: trimesh.proximity.closest_point magnitude, mesh.contains sign."""
+    _, dist, _ = trimesh.proximity.closest_point(mesh, points)
+    return np.where(mesh.contains(points), -dist, dist)
+
+
+def sdf_rows(rows: list[tuple[str, str]]) -> None:
+    mesh = trimesh.creation.icosphere(subdivisions=4, radius=0.05)  # 5,120 faces
+    rng = np.random.default_rng(2)
+    pts = rng.uniform(-0.08, 0.08, size=(100_000, 3))
+    MeshDistance(mesh).signed_distance(pts[:10])  # compile / warm
+    t0 = time.perf_counter()
+    md = MeshDistance(mesh)
+    build = time.perf_counter() - t0
+    new = best_of(lambda: md.signed_distance(pts))
+    few = pts[:1000]
+    old = best_of(lambda: trimesh_signed_distance(few, mesh), reps=1)
+    err = np.abs(trimesh_signed_distance(few, mesh) - md.signed_distance(few)).max()
+    name = f"signed distance, icosphere {len(mesh.faces)} faces"
+    rows.append((f"{name}: MeshDistance build s", f"{build:.3f}"))
+    rows.append((f"{name}: MeshDistance points/s (1e5 points)", f"{len(pts) / new:,.0f}"))
+    rows.append((f"{name}: trimesh closest_point+contains points/s (1e3)", f"{len(few) / old:,.0f}"))
+    rows.append(("  ratio MeshDistance / trimesh", f"{(len(pts) / new) / (len(few) / old):.0f}x"))
+    rows.append(("  max |trimesh - MeshDistance| on those 1e3 points, m", f"{err:.1e}"))
+
+
 def kinematics_rows(rows: list[tuple[str, str]]) -> None:
     try:
         from dexgrasp_env.kinematics import HandKinematics
@@ -137,6 +165,7 @@ def main() -> None:
     import numba
     rows: list[tuple[str, str]] = [("numba threads", str(numba.get_num_threads()))]
     filter_rows(rows)
+    sdf_rows(rows)
     lower_level_rows(rows)
     kinematics_rows(rows)
     width = max(len(r[0]) for r in rows)

@@ -9,6 +9,7 @@ from dexgrasp_env.grasp.feasibility import is_wrench_feasible
 from dexgrasp_env.grasp.forces import ContactForces, solve_contact_forces
 from dexgrasp_env.grasp.lower_level import (EnvelopeQP, WrenchResidual,
                                             wrench_residual_envelope)
+from dexgrasp_env.grasp.mesh_distance import MeshDistance
 from dexgrasp_env.grasp.metrics import force_ratio, torque_ratio
 from dexgrasp_env.grasp.residual_q import residual_of_q
 from dexgrasp_env.grasp.sdf import signed_distance
@@ -18,6 +19,7 @@ from dexgrasp_env.grasp.triplets import feasible_triplets
 __all__ = [
     "ContactForces",
     "EnvelopeQP",
+    "MeshDistance",
     "WrenchResidual",
     "feasible_triplets",
     "force_ratio",

@@ -36,8 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.grasp.exact_kernel import decide_batch
-from dexgrasp_env.grasp.exact_kernel import FEASIBLE, UNDECIDED
+from dexgrasp_env.grasp.exact_kernel import FEASIBLE, UNDECIDED, decide_batch, soa
 from dexgrasp_env.grasp.lp import lp_feasible
 from dexgrasp_env.grasp.tangents import resolve_tangents
 from dexgrasp_env.grasp.validate import as_array, check_mu, check_normals
@@ -57,8 +56,7 @@ def labels_and_witness(p: np.ndarray, n: np.ndarray, t: np.ndarray, mu: float
                        ) -> tuple[np.ndarray, np.ndarray]:
     """Validated inputs -> (feasible (B,) bool, witness forces (B,3,3), zero where infeasible)."""
     witness = np.zeros(p.shape)
-    lab = decide_batch(np.ascontiguousarray(p.reshape(-1, 3)), np.ascontiguousarray(
-        n.reshape(-1, 3)), np.ascontiguousarray(t.reshape(-1, 2, 3)), mu, witness)
+    lab = decide_batch(*soa(p.reshape(-1, 3), n.reshape(-1, 3), t.reshape(-1, 2, 3)), mu, witness)
     for b in np.flatnonzero(lab == UNDECIDED):
         ok, f = lp_feasible(p[b], n[b], t[b], mu)
         lab[b] = FEASIBLE if ok else 0

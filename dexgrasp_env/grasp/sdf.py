@@ -9,6 +9,7 @@ import trimesh
 from numpy.typing import ArrayLike
 
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.grasp.mesh_distance import MeshDistance
 from dexgrasp_env.grasp.validate import as_array
 
 
@@ -16,8 +17,11 @@ def signed_distance(points: ArrayLike, mesh: trimesh.Trimesh,
                     allow_non_watertight: bool = False) -> np.ndarray:
     """``D(p, O)``: distance to the closest surface point, negated for points inside.
 
-    The magnitude is exact (closest point on the triangles, ``trimesh.proximity``); the sign comes
-    from ``mesh.contains`` (ray parity), which is only meaningful for a watertight mesh.
+    Exact (float64): the magnitude is the distance to the closest point on the triangles and the
+    sign comes from the angle-weighted pseudo-normal of the closest face / edge / vertex
+    (:class:`MeshDistance`, a BVH built once per mesh and kept in the mesh's trimesh cache, which
+    trimesh clears when the mesh changes). On a non-watertight mesh (only with
+    ``allow_non_watertight``) the sign comes from ``mesh.contains`` (ray parity), as before.
 
     Args:
         points: (N, 3) query points, m, in the mesh's frame.
@@ -39,6 +43,8 @@ def signed_distance(points: ArrayLike, mesh: trimesh.Trimesh,
         warnings.warn(msg + "; signs may be wrong", RuntimeWarning, stacklevel=2)
     if len(p) == 0:
         return np.zeros(0)
-    _, dist, _ = trimesh.proximity.closest_point(mesh, p)
-    inside = mesh.contains(p)
-    return np.where(inside, -dist, dist)
+    md = MeshDistance.of(mesh)
+    if md.watertight:
+        return md.signed_distance(p)
+    dist, _ = md.distance_and_sign(p)
+    return np.where(mesh.contains(p), -dist, dist)

@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.grasp.exact_kernel import decide_pairs
-from dexgrasp_env.grasp.exact_kernel import FEASIBLE, UNDECIDED
+from dexgrasp_env.grasp.exact_kernel import (
+    FEASIBLE,
+    UNDECIDED,
+    emit_rows,
+    label_rows,
+    soa,
+)
 from dexgrasp_env.grasp.lp import lp_feasible
 from dexgrasp_env.grasp.tangents import resolve_tangents
 from dexgrasp_env.grasp.validate import as_array, check_mu, check_normals
@@ -17,24 +24,28 @@ CHUNK_TRIPLETS = 1 << 22
 """Triplets labelled per compiled call (one int8 each: bounded memory for any N)."""
 
 
-def _pair_chunks(n: int, budget: int):
-    """Yield (pairs (P,2) int64, offsets (P,) int64) blocks of pairs i<j with <= budget triplets."""
-    i, j = np.triu_indices(n, k=1)
-    work = (n - 1 - j).astype(np.int64)
-    start = 0
-    while start < len(i):
-        stop = start + max(1, int(np.searchsorted(np.cumsum(work[start:]), budget, "right")))
-        offsets = np.concatenate([[0], np.cumsum(work[start:stop - 1])])
-        yield np.stack([i[start:stop], j[start:stop]], 1).astype(np.int64), offsets, work[start:stop]
-        start = stop
+def _row_blocks(n: int, budget: int) -> Iterator[tuple[int, np.ndarray, int]]:
+    """Yield (i0, row_start (R,) int64, size): consecutive first indices i0 .. i0 + R - 1 with at
+    most ``budget`` triplets (at least one row); row i0 + r's triplets start at row_start[r]."""
+    m = np.arange(max(n - 2, 0), dtype=np.int64)
+    work = (n - 1 - m) * (n - 2 - m) // 2  # triplets (i, j > i, k > j) of row i
+    i0 = 0
+    while i0 < n - 2:
+        cum = np.cumsum(work[i0:])
+        rows = max(1, int(np.searchsorted(cum, budget, "right")))
+        yield i0, np.concatenate([[0], cum[:rows - 1]]).astype(np.int64), int(cum[rows - 1])
+        i0 += rows
 
 
 def feasible_triplets(points: ArrayLike, normals: ArrayLike, mu: float,
                       tangents: ArrayLike | None = None) -> np.ndarray:
     """Index triplets ``(i < j < k)`` of all wrench-feasible contact triples, lexicographic order.
 
-    The same exact test as :func:`is_wrench_feasible` (numba, parallel over point pairs; cheap
-    pruning first: a contact whose pyramid does not reach the contact plane ends the test).
+    The same exact test as :func:`is_wrench_feasible`, bit for bit (same compiled arithmetic):
+    numba, parallel over first indices ``i``, pair constants computed once per ``(i, j)``, and the
+    loop over ``k`` branch-free so it runs as SIMD code (see :mod:`exact_kernel`). Labels go to an
+    int8 buffer per block of rows with per-row counts, then a second compiled pass writes the
+    triplets in order; collinear / rank-deficient triplets (rare) go to the exact LP.
 
     Args:
         points: (N, 3) candidate contact points, m.
@@ -45,29 +56,41 @@ def feasible_triplets(points: ArrayLike, normals: ArrayLike, mu: float,
     Returns:
         (M, 3) int64 array of feasible triplets.
     """
-    p = as_array("points", points, (3,), lead=1)
-    n = check_normals("normals", as_array("normals", normals, (3,), lead=1))
+    p = np.ascontiguousarray(as_array("points", points, (3,), lead=1))
+    n = np.ascontiguousarray(check_normals("normals", as_array("normals", normals, (3,), lead=1)))
     if n.shape != p.shape:
         raise InvalidArgumentError(f"normals must have the shape of points {p.shape}, got {n.shape}")
     t = np.ascontiguousarray(resolve_tangents(n, tangents))
     mu = check_mu(mu)
-    found = [np.zeros((0, 3), dtype=np.int64)]
-    for pairs, offsets, work in _pair_chunks(len(p), CHUNK_TRIPLETS):
-        lab = decide_pairs(p, n, t, mu, pairs, offsets, np.empty(int(work.sum()), np.int8))
-        _resolve_undecided(lab, p, n, t, mu, pairs, offsets, work)
-        hit = np.flatnonzero(lab == FEASIBLE)
-        row = np.searchsorted(offsets, hit, side="right") - 1
-        k = pairs[row, 1] + 1 + hit - offsets[row]
-        found.append(np.stack([pairs[row, 0], pairs[row, 1], k], 1))
-    return np.concatenate(found).astype(np.int64)
+    found = [_block(p, n, t, mu, *blk) for blk in _row_blocks(len(p), CHUNK_TRIPLETS)]
+    if not found:
+        return np.zeros((0, 3), dtype=np.int64)
+    return found[0] if len(found) == 1 else np.concatenate(found)
 
 
-def _resolve_undecided(lab, p, n, t, mu, pairs, offsets, work) -> None:
+def _block(p, n, t, mu, i0: int, row_start: np.ndarray, size: int) -> np.ndarray:
+    """(M, 3) feasible triplets whose first index is in the block's rows."""
+    labels = np.empty(size, dtype=np.int8)
+    counts = np.zeros((len(row_start), 2), dtype=np.int64)
+    label_rows(*soa(p, n, t), mu, i0, row_start, labels, counts)
+    if counts[:, 1].any():
+        _resolve_undecided(p, n, t, mu, i0, row_start, labels, counts)
+    out_start = np.concatenate([[0], np.cumsum(counts[:-1, 0])]).astype(np.int64)
+    out = np.empty((int(counts[:, 0].sum()), 3), dtype=np.int64)
+    emit_rows(labels, len(p), i0, row_start, FEASIBLE, out_start, out, np.empty(0, np.int64))
+    return out
+
+
+def _resolve_undecided(p, n, t, mu, i0, row_start, labels, counts) -> None:
     """Replace UNDECIDED labels (collinear / rank-deficient triplets) by the exact LP's answer."""
-    for flat in np.flatnonzero(lab == UNDECIDED):
-        row = int(np.searchsorted(offsets, flat, side="right") - 1)
-        idx = [pairs[row, 0], pairs[row, 1], pairs[row, 1] + 1 + flat - offsets[row]]
-        lab[flat] = FEASIBLE if lp_feasible(p[idx], n[idx], t[idx], mu)[0] else 0
+    start = np.concatenate([[0], np.cumsum(counts[:-1, 1])]).astype(np.int64)
+    idx = np.empty((int(counts[:, 1].sum()), 3), dtype=np.int64)
+    flat = np.empty(len(idx), dtype=np.int64)
+    emit_rows(labels, len(p), i0, row_start, UNDECIDED, start, idx, flat)
+    for tri, pos in zip(idx, flat):
+        ok = lp_feasible(p[tri], n[tri], t[tri], mu)[0]
+        labels[pos] = FEASIBLE if ok else 0
+        counts[tri[0] - i0, 0] += int(ok)
 
 
 def compiled_threads() -> int:
