@@ -1,1 +1,35 @@
-"""dexgrasp_dataset"""
+"""dexgrasp_dataset: the offline generator of the paper's physically feasible grasp dataset.
+
+Per object: rest poses by drop simulation; per rest pose: a Poisson-disk point cloud (table
+points removed), the exhaustive exact wrench-closure filter over all point triplets, the 3! finger
+assignments of each feasible triplet checked by batched IK, pad signed-distance band, joint
+limits and a MuJoCo collision check; the verified records go to atomically published Parquet
+shards. ``dexgrasp-dataset generate|stats|export-dexgraspbench`` is the command line;
+``dexgrasp_dataset.load(DIR)`` reads a dataset as torch batches.
+
+Importing this package is light (no torch / mujoco): worker processes set their thread limits
+before the numeric libraries load.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from dexgrasp_dataset.config import GenerateConfig
+    from dexgrasp_dataset.generate import generate
+    from dexgrasp_dataset.reader import DatasetReader, load
+
+_LAZY = {"load": "reader", "DatasetReader": "reader", "generate": "generate",
+         "GenerateConfig": "config", "RunSummary": "generate"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(f"dexgrasp_dataset.{_LAZY[name]}"), name)
+    raise AttributeError(f"module 'dexgrasp_dataset' has no attribute {name!r}")
+
+
+__all__ = ["DatasetReader", "GenerateConfig", "RunSummary", "generate", "load"]

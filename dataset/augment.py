@@ -1,0 +1,52 @@
+"""The paper's training augmentation: random table-plane translation and yaw of whole samples.
+
+A sample (point cloud, hand configuration, contacts, normals, forces, rest pose) is rigidly moved
+by ``x -> Rz(yaw) (x - c) + c + (dx, dy, 0)`` with ``c`` the object's rest position, so the grasp
+stays physically identical relative to the object (and the table, which is invariant under it).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dexgrasp_env.hand.pose import palm_rotation_from_q, q_wrist_from_palm_pose, quat_from_rotation, rotation_from_quat
+
+
+def _rz(yaw: float) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def move_sample(sample: dict[str, np.ndarray], yaw: float, shift: np.ndarray) -> dict[str, np.ndarray]:
+    """One sample's arrays (unbatched shapes of the reader) moved by ``yaw`` (rad) about the
+    vertical through its rest position and by ``shift`` (2,) m in x, y."""
+    rot = _rz(yaw)
+    c = sample["rest_pose"][:3]
+    d = np.r_[shift, 0.0]
+    move = lambda x: (x - c) @ rot.T + c + d  # noqa: E731
+    out = dict(sample)
+    out["point_cloud"] = move(sample["point_cloud"])
+    out["contacts"] = move(sample["contacts"])
+    out["normals"] = sample["normals"] @ rot.T
+    out["forces"] = sample["forces"] @ rot.T
+    pose = sample["rest_pose"].copy()
+    pose[:3] = c + d
+    pose[3:] = quat_from_rotation(rot @ rotation_from_quat(pose[3:]))
+    out["rest_pose"] = pose
+    q = sample["q"].copy()
+    q[:6] = q_wrist_from_palm_pose(move(q[None, :3])[0], rot @ palm_rotation_from_q(q))
+    out["q"] = q
+    return out
+
+
+def augment_batch(arrays: dict[str, np.ndarray], rng: np.random.Generator,
+                  max_translation: float) -> dict[str, np.ndarray]:
+    """Batched :func:`move_sample` with yaw ~ U[-pi, pi) and shift ~ U[-t, t]^2 per sample."""
+    b = len(arrays["q"])
+    yaws = rng.uniform(-np.pi, np.pi, b)
+    shifts = rng.uniform(-max_translation, max_translation, (b, 2))
+    moved = [move_sample({k: v[i] for k, v in arrays.items()}, yaws[i], shifts[i]) for i in range(b)]
+    return {k: np.stack([m[k] for m in moved]) for k in arrays}
+
+
+__all__ = ["augment_batch", "move_sample"]

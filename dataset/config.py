@@ -1,0 +1,80 @@
+"""``GenerateConfig``: every parameter of a dataset generation run (stored in meta/info.json)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.hand.layout import PAD_BAND
+
+
+@dataclass(frozen=True)
+class GenerateConfig:
+    """Generation parameters (SI units).
+
+    Attributes:
+        rest_poses: rest poses per object (the most frequent ones of the drop simulation).
+        n_drops: drops simulated per object to find rest poses.
+        points: Poisson-disk candidate contacts per rest pose (before table removal).
+        table_tol: a point with world z <= this (m) touches the table and is removed.
+        mu: friction coefficient of the wrench-closure test and force QP.
+        f_min: minimum normal force (N).
+        pad_depth: IK target depth of the pad site below the contact, along -normal (m).
+        pad_band: accepted pad signed distance [d_min, d_max] (m, negative inside).
+        ik_tol: accepted distance from each pad to its target (m).
+        ik_iters: Levenberg-Marquardt iterations of the batched IK.
+        seeds_per_grasp: wrist seeds tried per (triplet, finger assignment).
+        seed_clearance: seeds whose palm or proximal links penetrate the object or table deeper
+            than this (m) are skipped before the IK.
+        batch: finger assignments per IK batch.
+        max_grasps_per_pose: cap on records per rest pose (seeded subsample); None = all.
+        seed: run seed; each task's streams derive from (seed, object, pose).
+        hand: hand model source; physics: scene physics preset.
+        mesh_density: density (kg/m^3) given to objects loaded from mesh paths.
+    """
+
+    rest_poses: int = 4
+    n_drops: int = 24
+    points: int = 256
+    table_tol: float = 0.003
+    mu: float = 0.5
+    f_min: float = 1.0
+    pad_depth: float = 0.005
+    pad_band: tuple[float, float] = PAD_BAND
+    ik_tol: float = 1e-3
+    ik_iters: int = 60
+    seeds_per_grasp: int = 4
+    seed_clearance: float = 0.005
+    batch: int = 1024
+    max_grasps_per_pose: int | None = None
+    seed: int = 0
+    hand: str = "builtin"
+    physics: str = "default"
+    mesh_density: float = 500.0
+
+    def __post_init__(self) -> None:
+        for name in ("rest_poses", "n_drops", "ik_iters", "seeds_per_grasp", "batch"):
+            if int(getattr(self, name)) < 1:
+                raise InvalidArgumentError(f"{name} must be >= 1, got {getattr(self, name)}")
+        if self.points < 8:
+            raise InvalidArgumentError(f"points must be >= 8, got {self.points}")
+        if self.mu <= 0 or self.f_min <= 0 or self.ik_tol <= 0:
+            raise InvalidArgumentError(
+                f"mu, f_min, ik_tol must be > 0, got {self.mu}, {self.f_min}, {self.ik_tol}")
+        lo, hi = self.pad_band
+        if not lo < -self.pad_depth < hi <= 0:
+            raise InvalidArgumentError(
+                f"pad_band {self.pad_band} m must bracket -pad_depth = {-self.pad_depth} m")
+        if self.max_grasps_per_pose is not None and self.max_grasps_per_pose < 1:
+            raise InvalidArgumentError(
+                f"max_grasps_per_pose must be >= 1 or None, got {self.max_grasps_per_pose}")
+
+    def parameters(self) -> dict[str, Any]:
+        """JSON-ready dict of every parameter (what meta/info.json stores and resume compares)."""
+        out = asdict(self)
+        out["pad_band"] = list(self.pad_band)
+        return out
+
+
+__all__ = ["GenerateConfig"]

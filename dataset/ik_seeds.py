@@ -1,0 +1,136 @@
+"""Wrist seeds for the grasp IK: the palm faces the contacts, each pad faces its surface normal.
+
+For a finger assignment with pad targets ``T`` (thumb, index, middle) and outward normals ``n``,
+a nominal tripod posture of the fingers is fitted rigidly (weighted Kabsch) so that its pads land
+on ``T`` and each pad's outward direction ``u_i`` lines up with ``-n_i`` (six correspondences:
+``L_i -> T_i`` and ``L_i + w u_i -> T_i - w n_i``), then swung about the thumb-to-fingers axis by a
+few angles. Several postures (mid-range, more open, more closed) give different apertures. Seeds
+whose palm centre is low over the table or whose palm faces away from the object centre rank
+last; the best ``count`` per assignment are returned, best first.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from dexgrasp_env.hand.layout import FINGER_SLICES, GRASP_FINGERS, WRIST_POS, WRIST_ROT
+from dexgrasp_env.hand.pose import R_MOUNT, wrist_angles
+from dexgrasp_env.kinematics import HandKinematics
+from dexgrasp_env.kinematics.seed import mid_range_q
+
+SWING = np.deg2rad([0.0, -25.0, 25.0])
+"""Rotations (rad) of the fitted hand about the thumb-to-fingers axis."""
+PALM_CENTRE = np.array([0.0111, 0.0, -0.0475])
+"""The palm_center site in the palm frame (m)."""
+PALM_NORMAL_WRIST = np.array([0.0, 0.0, -1.0])
+"""The palm's grasping-side normal at zero wrist angles (world), rotated by the wrist."""
+PAD_DIRECTION_TIP = np.array([np.sqrt(0.5), 0.0, np.sqrt(0.5)])
+"""Outward direction of the pad site on the tip capsule, in the tip body frame."""
+DIRECTION_WEIGHT = 0.3
+"""Lever (m) of the direction correspondences in the weighted Kabsch fit."""
+CURL = (1.0, 0.7, 1.25)
+"""Scales of the mid-range flexion (joints 1-3) of the nominal postures."""
+
+
+def nominal_postures(kin: HandKinematics) -> np.ndarray:
+    """(K, 22) tripod postures with the wrist at the origin: flexion scaled by :data:`CURL`."""
+    mid = mid_range_q(kin).numpy().copy()
+    out = []
+    for scale in CURL:
+        q = mid.copy()
+        for f in GRASP_FINGERS:
+            q[FINGER_SLICES[f]] *= np.array([1.0, scale, scale, scale])
+        out.append(np.clip(q, kin.lower.numpy(), kin.upper.numpy()))
+    return np.stack(out)
+
+
+def nominal_pads(kin: HandKinematics, posture: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pad positions (3, 3) m and outward pad directions (3, 3) (thumb, index, middle)."""
+    q = torch.as_tensor(posture, dtype=kin.dtype)
+    frames = kin.link_frames(q)
+    dirs = np.stack([frames[f"{f}_tip"][0, :3, :3].numpy() @ PAD_DIRECTION_TIP for f in GRASP_FINGERS])
+    tips = kin.fingertips(q)[0].numpy()
+    order = [("ff", "mf", "rf", "th").index(f) for f in GRASP_FINGERS]
+    return tips[order], dirs
+
+
+def _kabsch(local: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """Rotations (B, 3, 3) best mapping ``local`` (k, 3) onto ``targets`` (B, k, 3) (centred)."""
+    a = local - local.mean(0)
+    b = targets - targets.mean(1, keepdims=True)
+    u, _, vt = np.linalg.svd(np.einsum("ki,bkj->bij", a, b))
+    v = np.swapaxes(vt, 1, 2)
+    d = np.sign(np.linalg.det(v @ np.swapaxes(u, 1, 2)))
+    d[d == 0] = 1.0
+    fix = np.zeros((len(d), 3, 3))
+    fix[:, 0, 0] = fix[:, 1, 1] = 1.0
+    fix[:, 2, 2] = d
+    return v @ fix @ np.swapaxes(u, 1, 2)
+
+
+def _axis_rotations(axes: np.ndarray, angle: float) -> np.ndarray:
+    """Rodrigues rotations (B, 3, 3) by ``angle`` about unit ``axes`` (B, 3)."""
+    k = np.zeros((len(axes), 3, 3))
+    k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
+    k = k - np.swapaxes(k, 1, 2)
+    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+
+
+def _fit(pads: np.ndarray, dirs: np.ndarray, targets: np.ndarray,
+         normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rotations (B, 3, 3) and translations (B, 3) of the weighted pad + direction fit."""
+    w = DIRECTION_WEIGHT
+    local = np.concatenate([pads, pads + w * dirs])
+    world = np.concatenate([targets, targets - w * normals], axis=1)
+    rot = _kabsch(local, world)
+    return rot, world.mean(1) - np.einsum("bij,j->bi", rot, local.mean(0))
+
+
+def _seed_batch(pads: np.ndarray, dirs: np.ndarray, posture: np.ndarray, targets: np.ndarray,
+                normals: np.ndarray, angle: float, centre: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Seeds (B, 22) for one posture and swing angle, and their scores (B,) (higher = better)."""
+    rot, pos = _fit(pads, dirs, targets, normals)
+    axis = targets[:, 1:].mean(1) - targets[:, 0]
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True) + 1e-12
+    swing = _axis_rotations(axis, angle)
+    c = targets.mean(1)
+    rot = swing @ rot
+    pos = c + np.einsum("bij,bj->bi", swing, pos - c)
+    q = np.tile(posture, (len(targets), 1))
+    q[:, WRIST_POS] = pos
+    q[:, WRIST_ROT] = np.stack([wrist_angles(r) for r in rot])
+    palm = pos + np.einsum("bij,j->bi", rot, R_MOUNT @ PALM_CENTRE)
+    facing = np.einsum("bij,j->bi", rot, PALM_NORMAL_WRIST)
+    to_obj = centre - palm
+    to_obj /= np.linalg.norm(to_obj, axis=1, keepdims=True) + 1e-12
+    score = np.einsum("bi,bi->b", facing, to_obj) - 10.0 * (palm[:, 2] < 0.03)
+    return q, score - 0.2 * abs(angle)
+
+
+def wrist_seeds(kin: HandKinematics, targets: np.ndarray, normals: np.ndarray, centre: np.ndarray,
+                count: int) -> np.ndarray:
+    """IK initial guesses (B, count, 22) for pad targets (B, 3, 3) (thumb, index, middle; m).
+
+    Args:
+        kin: the hand kinematics (for the nominal pad positions and directions).
+        targets: pad targets, world frame (m).
+        normals: (B, 3, 3) outward unit normals at the contacts, world frame.
+        centre: (3,) object centre (m), world frame; the palm should face it.
+        count: seeds per assignment, best first.
+    """
+    qs, scores = [], []
+    for posture in nominal_postures(kin):
+        pads, dirs = nominal_pads(kin, posture)
+        for angle in SWING:
+            q, s = _seed_batch(pads, dirs, posture, targets, normals, float(angle),
+                               np.asarray(centre, float))
+            qs.append(q)
+            scores.append(s)
+    q_all, s_all = np.stack(qs, 1), np.stack(scores, 1)  # (B, K*J, 22), (B, K*J)
+    order = np.argsort(-s_all, axis=1, kind="stable")[:, :count]
+    lo, hi = kin.lower.numpy(), kin.upper.numpy()
+    return np.clip(np.take_along_axis(q_all, order[..., None], 1), lo, hi)
+
+
+__all__ = ["nominal_postures", "nominal_pads", "wrist_seeds"]

@@ -1,0 +1,61 @@
+"""Worker pools: ``multiprocessing`` with the ``spawn`` context, or Ray's drop-in ``Pool``.
+
+Spawned workers start clean (a parent holding an EGL renderer makes forked workers hang) and are
+pinned to one BLAS/torch/numba thread each, so ``N`` workers use ``N`` cores and results do not
+depend on thread scheduling. ``--backend ray`` runs the same worker functions through
+``ray.util.multiprocessing.Pool`` (the optional ``ray`` extra; ``RAY_ADDRESS`` selects a cluster).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+from dexgrasp_env.errors import InvalidArgumentError
+
+BACKENDS = ("process", "ray")
+_THREAD_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+
+
+def init_worker() -> None:
+    """Pool initializer: one thread per worker for every numeric library, headless rendering.
+
+    BLAS variables only act if set before the library loads (a spawned child may already have
+    imported numpy while unpickling its task); torch and numba are limited through their runtime
+    APIs (changing ``NUMBA_NUM_THREADS`` after numba started makes its next compile fail).
+    """
+    for var in _THREAD_VARS:
+        os.environ[var] = "1"
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    import numba
+    import torch
+
+    torch.set_num_threads(1)
+    numba.set_num_threads(1)
+
+
+def make_pool(backend: str, workers: int) -> Any:
+    """A pool with ``imap_unordered`` / ``close`` / ``join`` running :func:`init_worker` first.
+
+    Args:
+        backend: ``"process"`` (multiprocessing, spawn) or ``"ray"``.
+        workers: number of worker processes (>= 1).
+    """
+    if workers < 1:
+        raise InvalidArgumentError(f"workers must be >= 1, got {workers}")
+    if backend == "process":
+        import multiprocessing
+
+        return multiprocessing.get_context("spawn").Pool(workers, initializer=init_worker)
+    if backend == "ray":
+        try:
+            from ray.util.multiprocessing import Pool as RayPool
+        except ImportError as exc:
+            raise InvalidArgumentError(
+                "backend 'ray' needs the optional extra: pip install 'dexgrasp[ray]'"
+            ) from exc
+        return RayPool(processes=workers, initializer=init_worker)
+    raise InvalidArgumentError(f"unknown backend {backend!r}; valid choices: {', '.join(BACKENDS)}")
+
+
+__all__ = ["BACKENDS", "init_worker", "make_pool"]

@@ -1,0 +1,77 @@
+"""End-to-end generation: every stored record re-verifies; resume; a broken object is reported."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import trimesh
+
+from conftest import TINY
+from dexgrasp_dataset import meta
+from dexgrasp_dataset.config import GenerateConfig
+from dexgrasp_dataset.generate import generate
+from dexgrasp_dataset.shards import list_shards
+from dexgrasp_dataset.verify import CHECKS, verify_shard
+
+
+def test_every_record_reverifies(tiny_dataset) -> None:
+    out, summary = tiny_dataset
+    assert summary.records > 0
+    for shard in list_shards(out):
+        rows = pq.read_table(shard).to_pydict()
+        result = verify_shard(rows, "sugar_box", TINY)
+        assert set(result) == set(CHECKS)
+        for check, ok in result.items():
+            assert ok.all(), f"{shard.name}: {check} fails for rows {np.flatnonzero(~ok)}"
+
+
+def test_verifier_catches_broken_records(tiny_dataset) -> None:
+    """The re-verification is not vacuous: corrupting each stored quantity makes it fail."""
+    out, _ = tiny_dataset
+    rows = pq.read_table(list_shards(out)[0]).to_pydict()
+    bad = {k: [list(v) for v in rows[k]] for k in ("q", "forces", "contacts")}
+    bad["forces"][0][0] += 1.0  # unbalanced force
+    bad["q"][1][2] -= 0.05  # whole hand 5 cm lower: pads off target, hand in the table/object
+    bad["q"][2][8] = 10.0  # beyond the joint limit
+    result = verify_shard({**rows, **bad}, "sugar_box", TINY)
+    assert not result["wrench"][0]
+    assert not result["ik"][1] and not result["band"][1]
+    assert not result["limits"][2]
+
+
+def test_records_are_consistent_with_the_cloud(tiny_dataset) -> None:
+    out, _ = tiny_dataset
+    for shard in list_shards(out):
+        t = pq.read_table(shard)
+        cloud = np.array(t.column("point_cloud")[0].as_py())
+        asg = np.array(t.column("assignment").to_pylist())
+        contacts = np.array(t.column("contacts").to_pylist()).reshape(-1, 3, 3)
+        np.testing.assert_allclose(cloud[asg], contacts, atol=1e-7)
+        assert len(set(map(tuple, asg))) == len(asg)  # each assignment once
+        assert t.num_rows <= TINY.max_grasps_per_pose
+        assert cloud[:, 2].min() > TINY.table_tol
+
+
+def test_info_and_resume(tiny_dataset) -> None:
+    out, summary = tiny_dataset
+    info = meta.read_info(out)
+    assert info["schema_version"] == 1
+    assert info["parameters"] == TINY.parameters()
+    assert info["parameters"]["mu"] == TINY.mu and info["parameters"]["pad_band"] == list(TINY.pad_band)
+    again = generate("sugar_box", out, TINY, workers=1, progress=False)
+    assert again.written == [] and sorted(again.skipped) == sorted(summary.written)
+
+
+def test_broken_object_is_reported_and_others_continue(tmp_path: Path) -> None:
+    broken = tmp_path / "broken.obj"
+    broken.write_text("this is not a mesh\nf 1 2 3\n")
+    good = tmp_path / "brick.obj"  # a user mesh path works like a catalog name
+    trimesh.creation.box((0.05, 0.08, 0.06)).export(good)
+    cfg = GenerateConfig(rest_poses=1, points=32, max_grasps_per_pose=3, seed=1)
+    s = generate(f"{broken},{good}", tmp_path / "out", cfg, workers=1, progress=False)
+    assert [f["object"] for f in s.failures] == [str(broken)]
+    assert (tmp_path / "out" / "meta" / "failed-broken.json").exists()
+    assert [p.name for p in s.written] == ["shard-brick-00.parquet"]
+    assert pq.read_table(s.written[0]).num_rows == 3
