@@ -24,6 +24,8 @@ class GenerateConfig:
         pad_band: accepted pad signed distance [d_min, d_max] (m, negative inside).
         ik_tol: accepted distance from each pad to its target (m).
         ik_iters: Levenberg-Marquardt iterations of the batched IK.
+        normal_weight: weight of the IK's soft pad-normal residual that turns each pad against
+            its contact normal (see ``HandKinematics.solve_ik``); 0 = positions only.
         seeds_per_grasp: wrist seeds tried per (triplet, finger assignment).
         seed_clearance: seeds whose palm or proximal links penetrate the object or table deeper
             than this (m) are skipped before the IK.
@@ -43,7 +45,8 @@ class GenerateConfig:
     pad_depth: float = 0.005
     pad_band: tuple[float, float] = PAD_BAND
     ik_tol: float = 1e-3
-    ik_iters: int = 60
+    ik_iters: int = 20
+    normal_weight: float = 0.3
     seeds_per_grasp: int = 4
     seed_clearance: float = 0.005
     batch: int = 1024
@@ -59,6 +62,8 @@ class GenerateConfig:
                 raise InvalidArgumentError(f"{name} must be >= 1, got {getattr(self, name)}")
         if self.points < 8:
             raise InvalidArgumentError(f"points must be >= 8, got {self.points}")
+        if not self.normal_weight >= 0:
+            raise InvalidArgumentError(f"normal_weight must be >= 0, got {self.normal_weight}")
         if self.mu <= 0 or self.f_min <= 0 or self.ik_tol <= 0:
             raise InvalidArgumentError(
                 f"mu, f_min, ik_tol must be > 0, got {self.mu}, {self.f_min}, {self.ik_tol}")

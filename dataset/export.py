@@ -9,8 +9,8 @@ One file per grasp, ``OUT/<object>/<object>-<pose:02d>-<row:05d>.npy``: a pickle
   finger joints ffj0..thj3 (rad).
 ``pregrasp``: the palm backed off ``PREGRASP_BACKOFF`` along its grasping-side normal, fingers
 open (thumb keeps its opposition joint). ``squeeze``: each grasping pad pushed ``SQUEEZE_DEPTH``
-further along its planned force (finger joints by the pad Jacobian's pseudo-inverse), a target
-inside the object, as DexGraspBench expects.
+further into the object along its inward contact normal (finger-only IK), a target inside the
+object, as DexGraspBench expects.
 """
 
 from __future__ import annotations
@@ -47,17 +47,17 @@ def pregrasp_q(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarra
     return np.clip(out, lower, upper)
 
 
-def squeeze_q(kin, q: np.ndarray, forces: np.ndarray) -> np.ndarray:
-    """``q`` with the thumb, index and middle pads pushed along their forces (3, 3) (N)."""
+def squeeze_q(kin, q: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """``q`` with the thumb, index and middle pads pushed ``SQUEEZE_DEPTH`` into the object along
+    the inward contact normals ``-normals`` (3, 3): finger-only IK (wrist fixed, joint limits
+    kept) onto the pushed pad targets. (Pushing along the planned forces instead would slide
+    pads tangentially by up to mu times the depth, past an edge near the contact.)"""
     qt = torch.as_tensor(np.asarray(q, float)[None])
-    jac = kin.fingertip_jacobians(qt)[0].numpy()  # (4, 3, 22)
-    out = np.asarray(q, float).copy()
-    for k, finger in enumerate(GRASP_FINGERS):
-        sl = FINGER_SLICES[finger]
-        f = forces[k]
-        step = SQUEEZE_DEPTH * f / max(np.linalg.norm(f), 1e-9)
-        out[sl] += np.linalg.pinv(jac[FINGERS.index(finger), :, sl]) @ step
-    return np.clip(out, kin.lower.numpy(), kin.upper.numpy())
+    pads = kin.fingertips(qt)[0, [FINGERS.index(f) for f in GRASP_FINGERS]].numpy()
+    dirs = -normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-9)
+    res = kin.solve_ik(torch.as_tensor(pads + SQUEEZE_DEPTH * dirs)[None], GRASP_FINGERS, qt,
+                       max_iters=50, fixed_wrist=True)
+    return res.q[0].numpy()
 
 
 def _object_specs(root: Path) -> dict[str, str]:
@@ -71,12 +71,12 @@ def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path) -> int:
     specs, params = _object_specs(Path(dataset_dir)), reader.info["parameters"]
     kin = cached_kinematics(params["hand"])
     lo, hi = kin.lower.numpy(), kin.upper.numpy()
-    t = reader.table(["object", "rest_pose", "rest_pose_index", "q", "forces"])
+    t = reader.table(["object", "rest_pose", "rest_pose_index", "q", "normals"])
     names = t.column("object").to_pylist()
     poses = np.array(t.column("rest_pose").to_pylist(), float)
     idx = np.array(t.column("rest_pose_index").to_pylist())
     qs = np.array(t.column("q").to_pylist(), float)
-    forces = np.array(t.column("forces").to_pylist(), float).reshape(-1, 3, 3)
+    normals = np.array(t.column("normals").to_pylist(), float).reshape(-1, 3, 3)
     meshes, counter = {}, {}
     for i, name in enumerate(names):
         if name not in meshes:
@@ -85,7 +85,7 @@ def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path) -> int:
         counter[(name, idx[i])] += 1
         grasp = {"obj_path": str(meshes[name]), "obj_scale": 1.0, "obj_pose": poses[i],
                  "grasp_qpos": qpos23(qs[i]), "pregrasp_qpos": qpos23(pregrasp_q(qs[i], lo, hi)),
-                 "squeeze_qpos": qpos23(squeeze_q(kin, qs[i], forces[i]))}
+                 "squeeze_qpos": qpos23(squeeze_q(kin, qs[i], normals[i]))}
         path = out / safe_name(name) / f"{safe_name(name)}-{idx[i]:02d}-{row:05d}.npy"
         path.parent.mkdir(parents=True, exist_ok=True)
         np.save(path, grasp, allow_pickle=True)

@@ -114,7 +114,7 @@ class KinematicFilter:
             self.times.collision += time.perf_counter() - t0
             if len(todo) == 0:
                 continue
-            q32 = self._ik(targets[todo], seeds[todo, s])
+            q32 = self._ik(targets[todo], seeds[todo, s], normals[todo])
             t0 = time.perf_counter()
             ok, pads = self._cheap_checks(q32, targets[todo])
             t1 = time.perf_counter()
@@ -129,11 +129,14 @@ class KinematicFilter:
             q_out[todo[ok]] = q32[ok]
         return done, q_out
 
-    def _ik(self, targets: np.ndarray, q0: np.ndarray) -> np.ndarray:
+    def _ik(self, targets: np.ndarray, q0: np.ndarray, normals: np.ndarray) -> np.ndarray:
         t0 = time.perf_counter()
+        turn = self.cfg.normal_weight > 0
         res = self.kin.solve_ik(torch.as_tensor(targets), fingers=GRASP_FINGERS,
                                 q0=torch.as_tensor(q0), max_iters=self.cfg.ik_iters,
-                                tol=0.5 * self.cfg.ik_tol)
+                                tol=0.5 * self.cfg.ik_tol,
+                                normals=torch.as_tensor(normals) if turn else None,
+                                normal_weight=self.cfg.normal_weight)
         self.times.ik += time.perf_counter() - t0
         self.times.attempts += len(targets)
         return round_q(res.q.numpy(), self.lower, self.upper)

@@ -9,7 +9,7 @@ import pytorch_kinematics as pk
 import torch
 
 from dexgrasp_env.errors import AssetError
-from dexgrasp_env.hand import JOINT_NAMES, PAD_SITES
+from dexgrasp_env.hand import JOINT_NAMES, PAD_SITES, TIP_GEOMS
 from dexgrasp_env.kinematics.chain import ROOT_BODY, build_hand_chain
 from dexgrasp_env.kinematics.checks import as_q
 from dexgrasp_env.kinematics.ik import IKResult, solve_ik
@@ -47,6 +47,7 @@ class HandKinematics:
             model.body(i).name for i in range(model.nbody) if model.body(i).name in self.tree.names)
         self._bodies = torch.tensor([self.tree.index(b) for b in self.body_names], device=self.device)
         self._pads = torch.tensor([self.tree.index(s) for s in PAD_SITES], device=self.device)
+        self._pad_dir_local = torch.tensor(_pad_directions(model), dtype=dtype, device=self.device)[..., None]
 
     def _q(self, q: torch.Tensor | np.ndarray) -> torch.Tensor:
         return as_q(q, self.dtype, self.device)
@@ -65,6 +66,29 @@ class HandKinematics:
         world = self.tree.forward(self._q(q))
         return world[self._pads, :, :3, 3].transpose(0, 1), self.tree.point_jacobian(world, self._pads)
 
+    def pad_normals(self, q: torch.Tensor | np.ndarray) -> torch.Tensor:
+        """Outward unit normals (B, 4, 3) of the pad surfaces at the pad sites (world frame).
+
+        The pad site sits on the tip capsule's hemisphere; its normal points from the hemisphere
+        centre through the site. At a proper fingertip contact it is opposite the object's
+        outward surface normal.
+        """
+        world = self.tree.forward(self._q(q))
+        return self._pad_normals(world)
+
+    def _pad_normals(self, world: torch.Tensor) -> torch.Tensor:
+        rot = world[self._pads, :, :3, :3].transpose(0, 1)  # (B, 4, 3, 3)
+        return (rot @ self._pad_dir_local)[..., 0]  # (B, 4, 3)
+
+    def pads_and_normal_points(self, q: torch.Tensor, lever: float) -> tuple[torch.Tensor, ...]:
+        """Pads (B, 4, 3), their Jacobians (B, 4, 3, 22), the points ``pad + lever * normal``
+        (B, 4, 3) and their Jacobians (B, 4, 3, 22), all from one FK pass (``lever`` in m)."""
+        world = self.tree.forward(self._q(q))
+        pads = world[self._pads, :, :3, 3].transpose(0, 1)
+        ahead = pads + lever * self._pad_normals(world)
+        return (pads, self.tree.point_jacobian(world, self._pads), ahead,
+                self.tree.point_jacobian(world, self._pads, ahead))
+
     def link_frames(self, q: torch.Tensor | np.ndarray) -> dict[str, torch.Tensor]:
         """Body name -> world transform (B, 4, 4) (rotation, translation in m) of every hand body."""
         world = self.tree.forward(self._q(q))
@@ -76,10 +100,36 @@ class HandKinematics:
 
     def solve_ik(self, targets: torch.Tensor | np.ndarray, fingers: Sequence[str] = ("th", "ff", "mf"),
                  q0: torch.Tensor | np.ndarray | None = None, *, max_iters: int = 100, tol: float = 1e-3,
-                 damping: float = 1e-3, fixed_wrist: bool = False, rest_weight: float = 1e-4) -> IKResult:
-        """Joint values that put the pads of ``fingers`` at ``targets``; see :func:`solve_ik`."""
+                 damping: float = 1e-3, fixed_wrist: bool = False, rest_weight: float = 1e-4,
+                 normals: torch.Tensor | np.ndarray | None = None, normal_weight: float = 0.1) -> IKResult:
+        """Joint values that put the pads of ``fingers`` at ``targets`` (optionally turning the
+        pads against the object ``normals``); see :func:`dexgrasp_env.kinematics.ik.solve_ik`."""
         return solve_ik(self, targets, fingers, q0, max_iters=max_iters, tol=tol, damping=damping,
-                        fixed_wrist=fixed_wrist, rest_weight=rest_weight)
+                        fixed_wrist=fixed_wrist, rest_weight=rest_weight, normals=normals,
+                        normal_weight=normal_weight)
+
+
+def _pad_directions(model) -> np.ndarray:
+    """(4, 3) unit pad normals in each pad site's frame: from the tip capsule's hemisphere
+    centre (the capsule end nearest the site) through the site."""
+    import mujoco
+
+    out = []
+    for site_name, geom_name in zip(PAD_SITES, TIP_GEOMS):
+        site, geom = model.site(site_name), model.geom(geom_name)
+        if model.site_bodyid[site.id] != model.geom_bodyid[geom.id]:
+            raise AssetError(f"pad site {site_name!r} and geom {geom_name!r} are on different bodies")
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, geom.quat)
+        axis = rot.reshape(3, 3)[:, 2]
+        half = float(geom.size[1])
+        ends = geom.pos + np.array([[1.0], [-1.0]]) * half * axis
+        centre = ends[np.argmin(np.linalg.norm(ends - site.pos, axis=1))]
+        d = site.pos - centre
+        srot = np.empty(9)
+        mujoco.mju_quat2Mat(srot, site.quat)
+        out.append(srot.reshape(3, 3).T @ (d / np.linalg.norm(d)))
+    return np.stack(out)
 
 
 __all__ = ["HandKinematics"]

@@ -74,7 +74,8 @@ def _free_mask(fingers: list[int], fixed_wrist: bool, device: torch.device) -> t
 
 def solve_ik(kin: HandKinematics, targets: torch.Tensor | np.ndarray, fingers: Sequence[str] = ("th", "ff", "mf"),
              q0: torch.Tensor | np.ndarray | None = None, *, max_iters: int = 100, tol: float = 1e-3,
-             damping: float = 1e-3, fixed_wrist: bool = False, rest_weight: float = 1e-4) -> IKResult:
+             damping: float = 1e-3, fixed_wrist: bool = False, rest_weight: float = 1e-4,
+             normals: torch.Tensor | np.ndarray | None = None, normal_weight: float = 0.1) -> IKResult:
     """Batched pad IK (see the module docstring for the method).
 
     Args:
@@ -89,6 +90,12 @@ def solve_ik(kin: HandKinematics, targets: torch.Tensor | np.ndarray, fingers: S
         damping: initial LM damping, in the mm^2 units of ``J^T J`` (floored at 1e-6).
         fixed_wrist: hold the 6 wrist entries at q0, move only the fingers.
         rest_weight: weight of ``|q - q0|^2`` (rad^2, m^2) against the mm^2 residual.
+        normals: optional (B, k, 3) outward unit object normals at the targets. Adds the soft
+            residual ``normal_weight * LEVER * (n_obj + n_pad)`` (in mm, ``LEVER`` = 2 cm) that
+            turns each pad's surface normal against the object's, i.e. a fingertip contact made
+            with the pad rather than reached through the object; convergence still means the
+            position residuals only.
+        normal_weight: weight of that residual relative to the position residual.
     """
     idx = finger_indices(fingers)
     t = as_batch(targets, (len(idx), 3), "targets", kin.dtype, kin.device).detach()
@@ -98,10 +105,14 @@ def solve_ik(kin: HandKinematics, targets: torch.Tensor | np.ndarray, fingers: S
     lam0 = max(positive(damping, "damping", allow_zero=True), LAM_MIN)
     w = positive(rest_weight, "rest_weight", allow_zero=True)
     q = _initial(kin, t, idx, q0)
-    prob = LMProblem(kin, t, idx, q.clone(), _free_mask(idx, fixed_wrist, kin.device), w)
+    n = None if normals is None else as_batch(normals, (len(idx), 3), "normals", kin.dtype, kin.device)
+    if n is not None and n.shape[0] != t.shape[0]:
+        raise InvalidArgumentError(f"normals have batch {n.shape[0]}, expected {t.shape[0]} (targets)")
+    prob = LMProblem(kin, t, idx, q.clone(), _free_mask(idx, fixed_wrist, kin.device), w,
+                     normals=n, normal_weight=positive(normal_weight, "normal_weight", allow_zero=True))
     with torch.no_grad():
         q, r, it = iterate(prob, q, lam0, int(max_iters), tol)
-    res = r.reshape(t.shape[0], len(idx), 3).norm(dim=-1) / SCALE
+    res = r[:, :prob.n_position].reshape(t.shape[0], len(idx), 3).norm(dim=-1) / SCALE
     return IKResult(q=q, residuals=res, converged=(res <= tol).all(1), iterations=it)
 
 

@@ -15,6 +15,7 @@ if TYPE_CHECKING:
     from dexgrasp_env.kinematics.hand import HandKinematics
 
 SCALE = 1e3  # residuals in millimetres
+LEVER = 0.02  # m: the pad-normal residual compares points this far along the pad and object normals
 LAM_MIN, LAM_MAX = 1e-6, 1e10
 
 
@@ -28,13 +29,29 @@ class LMProblem:
     q0: torch.Tensor  # (B, 22)
     free: torch.Tensor  # (22,) bool, joints the solver may move
     rest_weight: float
+    normals: torch.Tensor | None = None  # (B, k, 3) outward object normals at the targets
+    normal_weight: float = 0.0
+
+    @property
+    def n_position(self) -> int:
+        """Number of position residual rows (3k); orientation rows, if any, follow them."""
+        return 3 * len(self.fingers)
 
     def evaluate(self, q: torch.Tensor, rows: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """For samples ``rows`` (n,) at q (n, 22): scaled residuals (n, 3k), Jacobian (n, 3k, m)
-        over the m free joints, and E (n,)."""
-        p, jac = self.kin.fingertips_and_jacobians(q)
+        """For samples ``rows`` (n,) at q (n, 22): scaled residuals (n, 3k or 6k), Jacobian
+        (n, rows, m) over the m free joints, and E (n,)."""
+        if self.normals is None:
+            p, jac = self.kin.fingertips_and_jacobians(q)
+        else:
+            p, jac, ahead, jac_ahead = self.kin.pads_and_normal_points(q, LEVER)
         r = (self.targets[rows] - p[:, self.fingers]).flatten(1) * SCALE
         j = jac[:, self.fingers][..., self.free].flatten(1, 2) * SCALE
+        if self.normals is not None:
+            w = self.normal_weight * SCALE
+            lever = (ahead - p)[:, self.fingers]  # LEVER * pad normal, (n, k, 3)
+            r_dir = (-LEVER * self.normals[rows] - lever).flatten(1) * w
+            j_dir = (jac_ahead - jac)[:, self.fingers][..., self.free].flatten(1, 2) * w
+            r, j = torch.cat([r, r_dir], 1), torch.cat([j, j_dir], 1)
         rest = (q - self.q0[rows])[:, self.free]
         return r, j, r.square().sum(1) + self.rest_weight * rest.square().sum(1)
 
@@ -77,7 +94,7 @@ def iterate(prob: LMProblem, q: torch.Tensor, lam0: float, max_iters: int,
         e[rows] = torch.where(ok, e2, e[rows])
         j = torch.where(ok[:, None, None], j2, j)
         lam[rows] = torch.where(ok, lam[rows] / 3.0, lam[rows] * 4.0).clamp(LAM_MIN, LAM_MAX)
-        worst = r[rows].reshape(len(rows), -1, 3).norm(dim=-1).amax(1)
+        worst = r[rows][:, :prob.n_position].reshape(len(rows), -1, 3).norm(dim=-1).amax(1)
         if bool((worst <= tol * SCALE).all()):
             break
         keep = (worst > 1e-2 * tol * SCALE) & (lam[rows] < LAM_MAX)

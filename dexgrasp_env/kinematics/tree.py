@@ -67,16 +67,19 @@ class FrameTree:
             world.append(prev @ local[start:stop])
         return torch.cat(world)
 
-    def point_jacobian(self, world: torch.Tensor, frames: torch.Tensor) -> torch.Tensor:
-        """d(world origin of each frame in ``frames`` (k,)) / d q: (B, k, 3, nq), from :meth:`forward`.
+    def point_jacobian(self, world: torch.Tensor, frames: torch.Tensor,
+                       points: torch.Tensor | None = None) -> torch.Tensor:
+        """d(world point fixed to each frame in ``frames`` (k,)) / d q: (B, k, 3, nq).
 
-        Column j is ``a_j x (p - o_j)`` for a hinge and ``a_j`` for a slide, where ``a_j`` is the
-        world axis and ``o_j`` the world origin of joint j's frame; zero if j is not an ancestor.
+        ``points`` (B, k, 3) are world positions of points rigidly attached to those frames
+        (default: the frames' origins), ``world`` comes from :meth:`forward`. Column j is
+        ``a_j x (p - o_j)`` for a hinge and ``a_j`` for a slide, where ``a_j`` is the world axis
+        and ``o_j`` the world origin of joint j's frame; zero if j is not an ancestor.
         """
         tj = world[self.joint_frame]  # (nq, B, 4, 4)
         a = (tj[..., :3, :3] @ self.axis[:, None, :, None])[..., 0].transpose(0, 1)  # (B, nq, 3)
         o = tj[..., :3, 3].transpose(0, 1)  # (B, nq, 3)
-        p = world[frames, :, :3, 3].transpose(0, 1)  # (B, k, 3)
+        p = world[frames, :, :3, 3].transpose(0, 1) if points is None else points  # (B, k, 3)
         a = a[:, None].expand(-1, len(frames), -1, -1)
         lever = p[:, :, None, :] - o[:, None]  # (B, k, nq, 3)
         col = torch.where(self.hinge[:, None], torch.linalg.cross(a, lever), a)

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 
+from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand import FINGER_SLICES, FINGERS, GRASP_FINGER_INDEX, RING_CLEAR
+from dexgrasp_env.kinematics import HandKinematics
 
 N = 256
 
@@ -78,3 +81,57 @@ def test_rest_weight_keeps_solution_near_q0(kin, random_q):
     d_near = (near.q - q0)[ok].norm(dim=1)
     d_free = (free.q - q0)[ok].norm(dim=1)
     assert d_near.median() <= d_free.median()
+
+
+def test_pad_normals_match_mujoco_capsule_geometry():
+    """Pad normals point from the tip capsule's hemisphere centre through the pad site."""
+    import mujoco
+
+    from dexgrasp_env.hand import PAD_SITES, TIP_GEOMS, hand_spec, joint_limits
+
+    kin = HandKinematics()
+    model = hand_spec().compile()
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        q = rng.uniform(*joint_limits(model).T)
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        got = kin.pad_normals(torch.tensor(q))[0].numpy()
+        for i, (site, geom) in enumerate(zip(PAD_SITES, TIP_GEOMS)):
+            axis = data.geom(geom).xmat.reshape(3, 3)[:, 2]
+            centre = data.geom(geom).xpos + axis * model.geom(geom).size[1]
+            want = data.site(site).xpos - centre
+            np.testing.assert_allclose(got[i], want / np.linalg.norm(want), atol=1e-7)
+
+
+def test_normal_point_jacobian_matches_finite_differences():
+    kin = HandKinematics()
+    q = torch.tensor(np.random.default_rng(4).uniform(kin.lower, kin.upper))[None]
+    _, _, _, jac = kin.pads_and_normal_points(q, 0.02)
+    eps = 1e-6
+    for j in range(22):
+        e = torch.zeros(22, dtype=torch.float64)
+        e[j] = eps
+        num = (kin.pads_and_normal_points(q + e, 0.02)[2] - kin.pads_and_normal_points(q - e, 0.02)[2]) / (2 * eps)
+        np.testing.assert_allclose(num[0].numpy(), jac[0, :, :, j].numpy(), atol=1e-8)
+
+
+def test_ik_with_normals_turns_pads_against_the_surface():
+    """Same reachable targets: with object normals the pads end up facing them far better."""
+    kin = HandKinematics()
+    rng = np.random.default_rng(5)
+    q_true = torch.tensor(rng.uniform(kin.lower, kin.upper, size=(128, 22)))
+    q_true[:, 14:18] = torch.tensor(RING_CLEAR)
+    order = [3, 0, 1]  # th, ff, mf
+    targets = kin.fingertips(q_true)[:, order]
+    normals = -kin.pad_normals(q_true)[:, order]  # the surface the true pads face
+    q0 = q_true + 0.3 * torch.randn(q_true.shape, generator=torch.Generator().manual_seed(0), dtype=torch.float64)
+    plain = kin.solve_ik(targets, q0=q0, max_iters=60)
+    turned = kin.solve_ik(targets, q0=q0, max_iters=60, normals=normals, normal_weight=0.3)
+    assert turned.converged.float().mean() >= 0.9
+    def misalignment(q):
+        return (kin.pad_normals(q)[:, order] + normals).norm(dim=-1).mean().item()
+    assert misalignment(turned.q) < 0.5 * misalignment(plain.q)
+    with pytest.raises(InvalidArgumentError, match="normals must have shape"):
+        kin.solve_ik(targets, q0=q0, normals=normals[:, :2])
