@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from dexgrasp_dataset.config import GenerateConfig
-    from dexgrasp_dataset.generate import generate
+    from dexgrasp_dataset.generation import generate
     from dexgrasp_dataset.reader import DatasetReader, load
 
-_LAZY = {"load": "reader", "DatasetReader": "reader", "generate": "generate",
-         "GenerateConfig": "config", "RunSummary": "generate"}
+_LAZY = {"load": "reader", "DatasetReader": "reader", "generate": "generation",
+         "GenerateConfig": "config", "RunSummary": "generation"}
 
 
 def __getattr__(name: str) -> Any:

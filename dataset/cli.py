@@ -46,7 +46,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _generate(a: argparse.Namespace) -> int:
-    from dexgrasp_dataset.generate import generate
+    from dexgrasp_dataset.generation import generate
 
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu,
                          max_grasps_per_pose=a.max_grasps_per_pose)

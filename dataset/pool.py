@@ -34,8 +34,41 @@ def init_worker() -> None:
     numba.set_num_threads(1)
 
 
+class InProcessPool:
+    """One worker, run in the calling process (no spawn: scripts need no ``__main__`` guard).
+
+    Tasks run with one torch and numba thread, like a pool worker, so the records do not depend
+    on the worker count; the caller's thread settings are restored by :meth:`close`.
+    """
+
+    def __init__(self) -> None:
+        import numba
+        import torch
+
+        self._threads = (torch.get_num_threads(), numba.get_num_threads())
+        torch.set_num_threads(1)
+        numba.set_num_threads(1)
+
+    def imap_unordered(self, func: Any, jobs: Any) -> Any:
+        """Lazily apply ``func`` to each job, in order."""
+        return map(func, jobs)
+
+    def close(self) -> None:
+        """Restore the caller's torch and numba thread counts."""
+        import numba
+        import torch
+
+        torch.set_num_threads(self._threads[0])
+        numba.set_num_threads(self._threads[1])
+
+    def join(self) -> None:
+        """Nothing to wait for (tasks ran synchronously)."""
+
+
 def make_pool(backend: str, workers: int) -> Any:
     """A pool with ``imap_unordered`` / ``close`` / ``join`` running :func:`init_worker` first.
+
+    ``backend="process"`` with one worker runs the tasks in this process (:class:`InProcessPool`).
 
     Args:
         backend: ``"process"`` (multiprocessing, spawn) or ``"ray"``.
@@ -43,6 +76,8 @@ def make_pool(backend: str, workers: int) -> Any:
     """
     if workers < 1:
         raise InvalidArgumentError(f"workers must be >= 1, got {workers}")
+    if backend == "process" and workers == 1:
+        return InProcessPool()
     if backend == "process":
         import multiprocessing
 

@@ -11,7 +11,7 @@ import trimesh
 from conftest import TINY
 from dexgrasp_dataset import meta
 from dexgrasp_dataset.config import GenerateConfig
-from dexgrasp_dataset.generate import generate
+from dexgrasp_dataset.generation import generate
 from dexgrasp_dataset.shards import list_shards
 from dexgrasp_dataset.verify import CHECKS, verify_shard
 

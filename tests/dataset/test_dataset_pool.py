@@ -8,7 +8,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from conftest import TINY
-from dexgrasp_dataset.generate import generate
+from dexgrasp_dataset.generation import generate
 from dexgrasp_dataset.pool import make_pool
 from dexgrasp_env.errors import InvalidArgumentError
 
