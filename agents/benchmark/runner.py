@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from functools import partial
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -20,45 +21,21 @@ def _plan_and_execute(
     env: Any, planner: Any, name: str, trial: int, seed: int
 ) -> TrialResult:
     obs, _ = env.reset(seed=seed, options={"object_name": name})
-    cat = category(tuple(env.unwrapped.asset.sets))
+    result = partial(TrialResult, name, category(tuple(env.unwrapped.asset.sets)), trial, seed)
     start = time.perf_counter()
     try:
         plan = planner.plan(obs, np.random.default_rng([seed, trial]))
     except DexGraspError as err:  # an infeasible plan is a failed trial, not a crash
-        return TrialResult(
-            name,
-            cat,
-            trial,
-            seed,
-            False,
-            error=f"{type(err).__name__}: {err}",
-            plan_time=time.perf_counter() - start,
-        )
+        return result(False, error=f"{type(err).__name__}: {err}",
+                      plan_time=time.perf_counter() - start)
     plan_time = time.perf_counter() - start
     try:
         info = env.step(plan.action())[4]
     except SimulationError as err:  # a diverged simulation fails this trial only
-        return TrialResult(
-            name,
-            cat,
-            trial,
-            seed,
-            False,
-            plan=jsonable(plan),
-            error=f"SimulationError: {err}",
-            plan_time=plan_time,
-        )
-    return TrialResult(
-        name,
-        cat,
-        trial,
-        seed,
-        bool(info["is_success"]),
-        info=jsonable(info),
-        plan=jsonable(plan),
-        plan_time=plan_time,
-        exec_time=float(env.unwrapped.last_wall_time),
-    )
+        return result(False, plan=jsonable(plan), error=f"SimulationError: {err}",
+                      plan_time=plan_time)
+    return result(bool(info["is_success"]), info=jsonable(info), plan=jsonable(plan),
+                  plan_time=plan_time, exec_time=float(env.unwrapped.last_wall_time))
 
 
 def run_benchmark(
