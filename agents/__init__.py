@@ -1,19 +1,27 @@
-"""dexgrasp_agents"""
+"""dexgrasp_agents: grasp planners, the simulated benchmark and (next) the learned models and the
+robot pipeline. Depends on :mod:`dexgrasp_env` and :mod:`dexgrasp_dataset`, never the reverse.
 
-from dexgrasp_agents.benchmark import (
+Layout: ``planners/`` (protocol, registry, planners), ``benchmark/`` (runner, tables, report,
+CLI), ``robot/`` (reserved for the real-robot pipeline).
+"""
+
+from dexgrasp_agents.benchmark import BenchmarkResult, run_benchmark
+from dexgrasp_agents.planners import (
     PLANNERS,
-    BenchmarkResult,
+    GraspPlanner,
+    HardcodedPlanner,
+    PlannerRegistry,
     make_planner,
-    run_benchmark,
+    register_planner,
 )
-from dexgrasp_agents.hardcoded import HardcodedPlanner
-from dexgrasp_agents.planner import GraspPlanner
 
 __all__ = [
     "PLANNERS",
     "BenchmarkResult",
     "GraspPlanner",
     "HardcodedPlanner",
+    "PlannerRegistry",
     "make_planner",
+    "register_planner",
     "run_benchmark",
 ]

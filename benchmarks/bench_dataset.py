@@ -20,7 +20,7 @@ import numpy as np
 import pyarrow.parquet as pq
 
 from dexgrasp_dataset.config import GenerateConfig
-from dexgrasp_dataset.generation import RunSummary, generate
+from dexgrasp_dataset.run.generation import RunSummary, generate
 
 STAGES = ("sampling", "triplets", "ik", "checks", "collision", "forces", "write")
 

@@ -20,12 +20,12 @@ import numpy as np  # noqa: E402
 import trimesh  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from dexgrasp_agents.hardcoded import HardcodedPlanner  # noqa: E402
+from dexgrasp_agents.planners.hardcoded import HardcodedPlanner  # noqa: E402
 from dexgrasp_env.execution import PROTOCOLS, execute_plan  # noqa: E402
 from dexgrasp_env.objects.loader import load_object  # noqa: E402
-from dexgrasp_env.physics import Physics  # noqa: E402
-from dexgrasp_env.physics_presets import PHYSICS_PRESETS  # noqa: E402
-from dexgrasp_env.scene import SceneConfig, build_scene  # noqa: E402
+from dexgrasp_env.sim.physics import Physics  # noqa: E402
+from dexgrasp_env.sim.presets import PHYSICS_PRESETS  # noqa: E402
+from dexgrasp_env.sim.scene import SceneConfig, build_scene  # noqa: E402
 
 
 def _episode(phys: Physics, asset, planner, rng, protocol: str) -> tuple[float, int, bool]:

@@ -15,9 +15,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import numpy as np
 
 from dexgrasp_env.objects import load_object
-from dexgrasp_env.perception import DepthCameraRig, resample, surface_points
-from dexgrasp_env.physics import Physics
-from dexgrasp_env.scene import SceneConfig, build_scene
+from dexgrasp_env.sim.perception import DepthCameraRig, resample, surface_points
+from dexgrasp_env.sim.physics import Physics
+from dexgrasp_env.sim.scene import SceneConfig, build_scene
 
 
 def _time(fn, repeats: int) -> float:

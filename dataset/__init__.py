@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from dexgrasp_dataset.config import GenerateConfig
-    from dexgrasp_dataset.generation import generate
-    from dexgrasp_dataset.reader import DatasetReader, load
+    from dexgrasp_dataset.run.generation import generate
+    from dexgrasp_dataset.io.reader import DatasetReader, load
 
-_LAZY = {"load": "reader", "DatasetReader": "reader", "generate": "generation",
-         "GenerateConfig": "config", "RunSummary": "generation"}
+_LAZY = {"load": "io.reader", "DatasetReader": "io.reader", "generate": "run.generation",
+         "GenerateConfig": "config", "RunSummary": "run.generation"}
 
 
 def __getattr__(name: str) -> Any:

@@ -16,7 +16,7 @@ from dexgrasp_env.errors import DexGraspError
 
 def build_parser() -> argparse.ArgumentParser:
     """The command-line interface (see ``dexgrasp-bench --help``)."""
-    from dexgrasp_agents.benchmark.registry import PLANNERS
+    from dexgrasp_agents.planners.registry import PLANNERS
 
     p = argparse.ArgumentParser(
         prog="dexgrasp-bench", description=__doc__.splitlines()[0]
@@ -62,7 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit status (2 on bad arguments)."""
-    from dexgrasp_agents.benchmark.registry import make_planner
+    from dexgrasp_agents.planners.registry import make_planner
     from dexgrasp_agents.benchmark.runner import run_benchmark
     from dexgrasp_agents.benchmark.tables import format_report
 

@@ -56,7 +56,7 @@ def run_benchmark(
     every planner) and gives the planner ``np.random.default_rng([seed + t, t])``.
 
     Args:
-        planner: a :class:`dexgrasp_agents.planner.GraspPlanner` (``name``, ``plan(obs, rng)``).
+        planner: a :class:`dexgrasp_agents.planners.base.GraspPlanner` (``name``, ``plan(obs, rng)``).
         objects: a set name (``seen`` ...), comma-separated names, or a sequence of names.
         out_dir: folder for results.json, results.csv, success.png and ``grasp_<object>.png``
             (the first trial of each object, rendered at the end of its execution).

@@ -8,11 +8,11 @@ import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.execution.config import ExecutionConfig
-from dexgrasp_env.execution.grasp import GraspRecord, form_grasp
+from dexgrasp_env.execution.approach import GraspRecord, form_grasp
 from dexgrasp_env.execution.lift import run_lift
 from dexgrasp_env.execution.phases import FrameCallback, PhaseRunner
 from dexgrasp_env.execution.six_direction import run_six_direction
-from dexgrasp_env.physics import Physics, validate_q
+from dexgrasp_env.sim.physics import Physics, validate_q
 
 PROTOCOLS = ("lift", "six_direction")
 

@@ -9,7 +9,7 @@ import numpy as np
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.hand.layout import GRASP_FINGERS
-from dexgrasp_env.physics import Physics
+from dexgrasp_env.sim.physics import Physics
 
 MIN_RISE = 0.05
 """The wrist rises at least this much (m) even when planned above ``lift_height``."""

@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 
 from dexgrasp_env.errors import SimulationError
-from dexgrasp_env.physics import Physics
+from dexgrasp_env.sim.physics import Physics
 
 FrameCallback = Callable[[Physics, str], None]
 

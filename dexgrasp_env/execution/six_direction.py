@@ -14,7 +14,7 @@ import numpy as np
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.hand.layout import GRASP_FINGERS
-from dexgrasp_env.physics import Physics
+from dexgrasp_env.sim.physics import Physics
 
 DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0),
               "+z": (0, 0, 1), "-z": (0, 0, -1)}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS
-from dexgrasp_env.physics import Physics
+from dexgrasp_env.sim.physics import Physics
 
 
 def default_forces(pads: np.ndarray, magnitude: float) -> np.ndarray:

@@ -1,7 +1,7 @@
 """Where the hand model comes from: the built-in MJCF in ``assets/`` (default) or MuJoCo Menagerie.
 
 The built-in model (``assets/hand/allegro_right.xml``) already carries the 6-DoF wrist, so its joint
-vector is the design's 22-entry ``q``. Both the simulator (:mod:`dexgrasp_env.scene`) and the
+vector is the design's 22-entry ``q``. Both the simulator (:mod:`dexgrasp_env.sim.scene`) and the
 kinematics (:mod:`dexgrasp_env.kinematics`) read the same file, so FK agrees with MuJoCo by
 construction.
 """

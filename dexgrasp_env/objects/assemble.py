@@ -10,7 +10,7 @@ import trimesh
 
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.objects.asset import ObjectAsset
-from dexgrasp_env.objects.rotations import quat_pointing_down
+from dexgrasp_env.rotations import quat_pointing_down
 
 
 def check_positive(label: str, value: float | None) -> None:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from dexgrasp_env.objects.rotations import quat_to_mat
+from dexgrasp_env.rotations import quat_to_mat
 
 
 @dataclass(frozen=True, eq=False)

@@ -13,7 +13,7 @@ from dexgrasp_env.objects.asset import ObjectAsset
 from dexgrasp_env.objects.cache import cache_root, content_key, load_arrays, save_arrays
 from dexgrasp_env.objects.dropsim import FRICTION, SOLREF, TIMESTEP, simulate_drops
 from dexgrasp_env.objects.rest_cluster import ANGLE_TOL, SHAPE_TOL, cluster_poses
-from dexgrasp_env.objects.rotations import canonical_yaw, mat_to_quat, quat_to_mat, random_quats
+from dexgrasp_env.rotations import canonical_yaw, mat_to_quat, quat_to_mat, random_quats
 
 DROP_HEIGHT = 0.01  # m: lowest point above the table at release
 MAX_TIME = 3.0  # s of simulated time per batch of drops

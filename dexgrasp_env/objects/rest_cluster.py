@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from dexgrasp_env.objects.rotations import quat_to_mat
+from dexgrasp_env.rotations import quat_to_mat
 
 ANGLE_TOL = np.deg2rad(5.0)
 SHAPE_TOL = 0.01  # fraction of the bounding-box diagonal

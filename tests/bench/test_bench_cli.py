@@ -9,11 +9,11 @@ import pytest
 from dexgrasp_agents.benchmark import (
     BenchmarkResult,
     TrialResult,
-    make_planner,
     resolve_objects,
 )
 from dexgrasp_agents.benchmark.cli import main
 from dexgrasp_agents.benchmark.tables import format_report
+from dexgrasp_agents.planners import make_planner
 
 from dexgrasp_env.errors import UnknownNameError
 
@@ -93,7 +93,7 @@ def test_tables_count_per_object_category_and_overall():
 
 
 def test_user_planner_by_import_path():
-    planner = make_planner("dexgrasp_agents.hardcoded:HardcodedPlanner")
+    planner = make_planner("dexgrasp_agents.planners.hardcoded:HardcodedPlanner")
     assert planner.name == "hardcoded"
 
 

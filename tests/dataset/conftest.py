@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from dexgrasp_dataset.config import GenerateConfig
-from dexgrasp_dataset.generation import RunSummary, generate
+from dexgrasp_dataset.run.generation import RunSummary, generate
 
 TINY = GenerateConfig(rest_poses=2, points=48, max_grasps_per_pose=12, seed=3)
 

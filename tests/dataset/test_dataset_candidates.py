@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from dexgrasp_dataset import candidates as c
-from dexgrasp_dataset.seeding import stream_int, stream_rng
+from dexgrasp_dataset.pipeline import candidates as c
+from dexgrasp_dataset.run.seeding import stream_int, stream_rng
 from dexgrasp_env.kinematics import HandKinematics
 
 

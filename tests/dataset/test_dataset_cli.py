@@ -6,7 +6,7 @@ from pathlib import Path
 
 import imageio.v3 as iio
 
-from dexgrasp_dataset.cli import main
+from dexgrasp_dataset.run.cli import main
 
 
 def test_stats_prints_counts_and_writes_png(tiny_dataset, capsys, tmp_path: Path) -> None:

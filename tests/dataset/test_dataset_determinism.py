@@ -17,7 +17,7 @@ ARGS = ["--objects", "sugar_box,gelatin_box,potted_meat_can", "--rest-poses", "2
 
 
 def _cli(out: Path, workers: int) -> list[str]:
-    return [sys.executable, "-m", "dexgrasp_dataset.cli", "generate", *ARGS, "--workers",
+    return [sys.executable, "-m", "dexgrasp_dataset.run.cli", "generate", *ARGS, "--workers",
             str(workers), "--out", str(out)]
 
 

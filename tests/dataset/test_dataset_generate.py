@@ -9,11 +9,11 @@ import pyarrow.parquet as pq
 import trimesh
 
 from conftest import TINY
-from dexgrasp_dataset import meta
+from dexgrasp_dataset.io import meta
 from dexgrasp_dataset.config import GenerateConfig
-from dexgrasp_dataset.generation import generate
-from dexgrasp_dataset.shards import list_shards
-from dexgrasp_dataset.verify import CHECKS, verify_shard
+from dexgrasp_dataset.run.generation import generate
+from dexgrasp_dataset.io.shards import list_shards
+from dexgrasp_dataset.pipeline.verify import CHECKS, verify_shard
 
 
 def test_every_record_reverifies(tiny_dataset) -> None:

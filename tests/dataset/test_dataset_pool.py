@@ -8,8 +8,8 @@ import pyarrow.parquet as pq
 import pytest
 
 from conftest import TINY
-from dexgrasp_dataset.generation import generate
-from dexgrasp_dataset.pool import make_pool
+from dexgrasp_dataset.run.generation import generate
+from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_env.errors import InvalidArgumentError
 
 

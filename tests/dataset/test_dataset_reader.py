@@ -9,8 +9,8 @@ import torch
 
 from conftest import TINY
 from dexgrasp_dataset import load
-from dexgrasp_dataset.assets import cached_asset
-from dexgrasp_dataset.kinematic import KinematicFilter
+from dexgrasp_dataset.run.caches import cached_asset
+from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter
 from dexgrasp_dataset.sdf import signed_distance
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand.pose import rotation_from_quat

@@ -10,9 +10,9 @@ import pyarrow.dataset as pads
 import pyarrow.parquet as pq
 import pytest
 
-from dexgrasp_dataset import meta
-from dexgrasp_dataset.schema import SCHEMA, records_table
-from dexgrasp_dataset.shards import list_shards, publish_shard, remove_stale_temporaries, shard_path
+from dexgrasp_dataset.io import meta
+from dexgrasp_dataset.io.schema import SCHEMA, records_table
+from dexgrasp_dataset.io.shards import list_shards, publish_shard, remove_stale_temporaries, shard_path
 from dexgrasp_env.errors import InvalidArgumentError
 
 DESIGN_COLUMNS = ["object", "rest_pose", "rest_pose_index", "point_cloud", "q", "contacts",

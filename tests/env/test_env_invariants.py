@@ -43,7 +43,7 @@ def test_gym_make_and_spaces_are_finite():
 
 
 def test_same_seed_same_observation_and_outcome(env):
-    from dexgrasp_agents.hardcoded import HardcodedPlanner
+    from dexgrasp_agents.planners.hardcoded import HardcodedPlanner
 
     outcomes = []
     for _ in range(2):

@@ -18,7 +18,7 @@ def env():
 
 
 def _hardcoded_action(obs):
-    from dexgrasp_agents.hardcoded import HardcodedPlanner
+    from dexgrasp_agents.planners.hardcoded import HardcodedPlanner
 
     return HardcodedPlanner().plan(obs, np.random.default_rng(0)).action()
 

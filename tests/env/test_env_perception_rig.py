@@ -8,7 +8,7 @@ import pytest
 import trimesh
 
 from dexgrasp_env.errors import InvalidArgumentError, SimulationError, UnknownNameError
-from dexgrasp_env.perception import DepthCameraRig, resample, surface_points
+from dexgrasp_env.sim.perception import DepthCameraRig, resample, surface_points
 
 HALF = np.array([0.03, 0.05, 0.045])  # box half extents (m)
 XML = f"""<mujoco><visual><global offwidth="640" offheight="480"/></visual><worldbody>

@@ -74,7 +74,7 @@ def test_write_video_gif_and_errors(tmp_path):
     import imageio.v3 as iio
 
     from dexgrasp_env.errors import InvalidArgumentError
-    from dexgrasp_env.recording import write_video
+    from dexgrasp_env.sim.recording import write_video
 
     frames = [np.full((24, 32, 3), 10 * i, np.uint8) for i in range(6)]
     path = write_video(frames, tmp_path / "clip.gif", fps=10)

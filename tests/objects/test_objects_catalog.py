@@ -10,7 +10,7 @@ from dexgrasp_env.errors import UnknownNameError
 from dexgrasp_env.objects import list_objects, load_object
 from dexgrasp_env.objects.catalog import expected_size
 from dexgrasp_env.objects.catalog_data import CATALOG
-from dexgrasp_env.objects.rotations import quat_to_mat
+from dexgrasp_env.rotations import quat_to_mat
 
 ALL = list_objects()
 

@@ -9,7 +9,7 @@ import trimesh
 
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.objects import find_rest_poses, load_object, rest
-from dexgrasp_env.objects.rotations import quat_to_mat
+from dexgrasp_env.rotations import quat_to_mat
 
 
 def gravity_in_object(pose):

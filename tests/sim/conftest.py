@@ -9,8 +9,8 @@ from sim_support import pad_ik, place, world_vertices
 
 from dexgrasp_env.hand.layout import RING_CLEAR
 from dexgrasp_env.objects.loader import load_object
-from dexgrasp_env.physics import Physics
-from dexgrasp_env.scene import SceneConfig, build_scene
+from dexgrasp_env.sim.physics import Physics
+from dexgrasp_env.sim.scene import SceneConfig, build_scene
 
 _SCENES: dict[tuple[str, str], object] = {}
 

@@ -8,7 +8,7 @@ import numpy as np
 import trimesh
 
 from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS
-from dexgrasp_env.physics import Physics
+from dexgrasp_env.sim.physics import Physics
 
 
 def yaw_quat(angle: float) -> np.ndarray:

@@ -7,7 +7,7 @@ import pytest
 
 from sim_support import place, surface_cloud
 from dexgrasp_agents import GraspPlanner, HardcodedPlanner
-from dexgrasp_agents.hardcoded import short_axis_yaw
+from dexgrasp_agents.planners.hardcoded import short_axis_yaw
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.execution import execute_plan
 

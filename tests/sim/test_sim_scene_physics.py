@@ -6,11 +6,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from dexgrasp_env.arena import DEPTH_CAMERAS
+from dexgrasp_env.sim.arena import DEPTH_CAMERAS
 from dexgrasp_env.errors import UnknownNameError
 from dexgrasp_env.hand import hand_spec
 from dexgrasp_env.hand.layout import JOINT_NAMES, PAD_SITES
-from dexgrasp_env.physics_presets import PHYSICS_PRESETS, apply_physics_preset
+from dexgrasp_env.sim.presets import PHYSICS_PRESETS, apply_physics_preset
 
 
 def test_scene_keeps_hand_names_and_has_cameras(make_physics):

@@ -1,0 +1,2 @@
+"""Reading and writing datasets: the Parquet schema, atomic shards, ``meta/`` files, the reader
+with the paper's augmentation, and the DexGraspBench exporter."""

@@ -1,0 +1,111 @@
+"""``load(DIR)``: read a dataset folder as torch-ready batches, with the paper's augmentation.
+
+Augmentation (paper, supplementary "dataset generation" step 6): each sample is moved by a random
+horizontal translation and a random rotation about the world z axis (yaw) through the object's
+rest position; the point cloud, q's wrist, contacts, normals and forces move together, so an
+augmented sample is the same physical grasp of the same object placed elsewhere on the table.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.dataset as pads
+import torch
+
+from dexgrasp_dataset.io.augment import augment_batch
+from dexgrasp_dataset.io.meta import read_info
+from dexgrasp_dataset.io.shards import list_shards
+from dexgrasp_env.errors import InvalidArgumentError
+
+ARRAY_SHAPES = {"rest_pose": (7,), "q": (22,), "contacts": (3, 3), "normals": (3, 3),
+                "forces": (3, 3), "assignment": (3,)}
+
+
+def _column(table: pa.Table, name: str, shape: tuple[int, ...]) -> np.ndarray:
+    flat = table.column(name).combine_chunks().flatten().to_numpy(zero_copy_only=False)
+    return flat.reshape(table.num_rows, *shape)
+
+
+def _clouds(table: pa.Table) -> list[np.ndarray]:
+    col = table.column("point_cloud").combine_chunks()
+    offsets = col.offsets.to_numpy()
+    pts = col.flatten().flatten().to_numpy(zero_copy_only=False).reshape(-1, 3)
+    return [pts[offsets[i]:offsets[i + 1]] for i in range(table.num_rows)]
+
+
+class DatasetReader:
+    """A dataset folder: ``len()``, ``.table()``, ``.info`` and :meth:`batches`.
+
+    Args:
+        path: the folder written by ``dexgrasp-dataset generate`` (published shards only).
+    """
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self.info: dict[str, Any] = read_info(self.path)
+        self.shards = list_shards(self.path)
+        self._dataset = pads.dataset([str(s) for s in self.shards], format="parquet")
+
+    def __len__(self) -> int:
+        return int(self._dataset.count_rows()) if self.shards else 0
+
+    def table(self, columns: list[str] | None = None) -> pa.Table:
+        """All rows as one Arrow table (``columns`` to read a subset)."""
+        return self._dataset.to_table(columns=columns)
+
+    def batches(self, batch_size: int = 64, *, shuffle: bool = False, augment: bool = False,
+                rng: np.random.Generator | None = None, max_translation: float = 0.1,
+                dtype: torch.dtype = torch.float32, drop_last: bool = False) -> Iterator[dict]:
+        """Yield dicts of tensors: ``point_cloud`` (B, N, 3) (N = the batch's largest cloud, padded
+        by repeating points; ``point_count`` (B,) has the true sizes), ``q`` (B, 22),
+        ``contacts``/``normals``/``forces`` (B, 3, 3), ``assignment`` (B, 3) int64, ``rest_pose``
+        (B, 7), ``residual`` (B,), and ``object`` (list of names).
+
+        Args:
+            batch_size: rows per batch; shuffle: random row order (needs ``rng``);
+            augment: random translation (uniform in +-``max_translation`` m in x and y) and
+                yaw (uniform in [-pi, pi)) per sample (needs ``rng``);
+            dtype: float dtype of the tensors; drop_last: skip a final short batch.
+        """
+        if batch_size < 1:
+            raise InvalidArgumentError(f"batch_size must be >= 1, got {batch_size}")
+        if (shuffle or augment) and rng is None:
+            raise InvalidArgumentError("shuffle and augment need rng=np.random.Generator(...)")
+        table = self.table()
+        order = rng.permutation(table.num_rows) if shuffle else np.arange(table.num_rows)
+        for start in range(0, len(order), batch_size):
+            idx = order[start:start + batch_size]
+            if drop_last and len(idx) < batch_size:
+                return
+            yield self._batch(table.take(pa.array(idx)), augment, rng, max_translation, dtype)
+
+    def _batch(self, t: pa.Table, augment: bool, rng: np.random.Generator | None,
+               max_translation: float, dtype: torch.dtype) -> dict[str, Any]:
+        arrays = {k: _column(t, k, s).astype(np.float64) for k, s in ARRAY_SHAPES.items()}
+        clouds = _clouds(t)
+        count = np.array([len(c) for c in clouds])
+        n = int(count.max()) if len(count) else 0
+        cloud = np.stack([np.resize(c, (n, 3)) for c in clouds]) if n else np.zeros((len(t), 0, 3))
+        arrays["point_cloud"] = cloud
+        if augment:
+            arrays = augment_batch(arrays, rng, max_translation)
+        out: dict[str, Any] = {k: torch.as_tensor(v, dtype=dtype) for k, v in arrays.items()
+                               if k != "assignment"}
+        out["assignment"] = torch.as_tensor(arrays["assignment"], dtype=torch.int64)
+        out["point_count"] = torch.as_tensor(count, dtype=torch.int64)
+        out["residual"] = torch.tensor(t.column("residual").to_numpy(), dtype=dtype)
+        out["object"] = t.column("object").to_pylist()
+        return out
+
+
+def load(path: str | Path) -> DatasetReader:
+    """Open a dataset folder (see :class:`DatasetReader`)."""
+    return DatasetReader(path)
+
+
+__all__ = ["DatasetReader", "load"]

@@ -1,0 +1,92 @@
+"""Re-verification of stored records: every physical claim of a row, recomputed from the row.
+
+For each record (float32 values as stored):
+- ``wrench``: ``|sum f|`` and ``|sum (p - c) x f| / L`` (``L`` the object size) at most ``rel``
+  times the grasp's force scale ``sum |f_i|``;
+- ``cone``: ``-f_i . n_i >= f_min (1 - rel)`` and ``|f_i . t_ij| <= mu (-f_i . n_i) + rel sum |f|``,
+  the tangents being the object-fixed ones rotated by the stored rest pose;
+- ``ik``: FK of ``q`` puts each pad within ``ik_tol`` of its target ``p_i - pad_depth n_i``;
+- ``band``: each pad's signed distance to the object lies in ``pad_band``;
+- ``limits``: ``q`` within the joint limits;
+- ``collision``: MuJoCo finds no hand-object contact outside the three pads, no hand-table
+  contact and no hand-hand contact (:class:`~dexgrasp_dataset.pipeline.collision.CollisionChecker`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from dexgrasp_dataset.run.caches import cached_asset, cached_kinematics, cached_model
+from dexgrasp_dataset.pipeline.collision import CollisionChecker
+from dexgrasp_dataset.config import GenerateConfig
+from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter
+from dexgrasp_env.grasp import friction_tangents
+from dexgrasp_env.hand.pose import rotation_from_quat
+
+CHECKS = ("wrench", "cone", "ik", "band", "limits", "collision")
+
+
+def _as(rows: dict[str, Any], key: str, shape: tuple[int, ...]) -> np.ndarray:
+    return np.asarray(rows[key], dtype=np.float32).astype(np.float64).reshape(-1, *shape)
+
+
+def verify_shard(rows: dict[str, Any], spec: str, config: GenerateConfig,
+                 rel: float = 1e-5) -> dict[str, np.ndarray]:
+    """Per-record results ``{check: (B,) bool}`` for one shard's columns (``Table.to_pydict()``).
+
+    Args:
+        rows: the shard's columns; spec: the object spec it was generated from;
+        config: the run's parameters (``GenerateConfig(**info['parameters'])``).
+        rel: relative tolerance of the equilibrium and cone tests (see :func:`mechanics`).
+    """
+    asset = cached_asset(spec, config.mesh_density)
+    pose = _as(rows, "rest_pose", (7,))[0] if len(rows["q"]) else np.r_[0, 0, 0, 1.0, 0, 0, 0]
+    rot = rotation_from_quat(pose[3:])
+    q = _as(rows, "q", (22,))
+    p, n, f = (_as(rows, k, (3, 3)) for k in ("contacts", "normals", "forces"))
+    n = n / np.linalg.norm(n, axis=2, keepdims=True)
+    out = mechanics(p, n, f, rot, config, float(np.linalg.norm(asset.extents)), rel)
+    checker = CollisionChecker(cached_model(spec, config.mesh_density, config.hand, config.physics))
+    checker.set_object(pose[:3], pose[3:])
+    kf = KinematicFilter(cached_kinematics(config.hand), checker, asset.sdf_mesh, rot, pose[:3], config)
+    pads = kf.pads(q) if len(q) else np.zeros((0, 3, 3))
+    out["ik"] = (np.linalg.norm(pads - (p - config.pad_depth * n), axis=2) <= config.ik_tol).all(1)
+    sd = kf.pad_signed_distance(pads) if len(q) else np.zeros((0, 3))
+    out["band"] = ((sd >= config.pad_band[0]) & (sd <= config.pad_band[1])).all(1)
+    out["limits"] = ((q >= kf.lower) & (q <= kf.upper)).all(1)
+    out["collision"] = checker.check(q)
+    return out
+
+
+def mechanics(p: np.ndarray, n: np.ndarray, f: np.ndarray, rot: np.ndarray, cfg: GenerateConfig,
+              length: float, rel: float = 1e-5) -> dict[str, np.ndarray]:
+    """``{"wrench", "cone"}`` (B,) bool for contacts, unit normals, forces (B, 3, 3) (m, N) at an
+    object rotation ``rot`` (3, 3); ``length`` scales the moments (m).
+
+    Tolerances are relative to the grasp's force scale ``F = sum |f_i|`` (float32 storage rounds
+    forces by ~6e-8 relative): ``|sum f| <= rel F``, ``|sum (p - c) x f| / L <= rel F``,
+    ``|f_i . t_ij| <= mu (-f_i . n_i) + rel F`` and ``-f_i . n_i >= f_min (1 - rel)``.
+    """
+    c = p.mean(1, keepdims=True)
+    scale = np.linalg.norm(f, axis=2).sum(1)  # (B,) N
+    f_ok = np.linalg.norm(f.sum(1), axis=1) <= rel * scale
+    m_ok = np.linalg.norm(np.cross(p - c, f).sum(1), axis=1) / length <= rel * scale
+    local = n.reshape(-1, 3) @ rot  # object-frame normals; tangents are object-fixed
+    t = (friction_tangents(local) @ rot.T).reshape(*n.shape[:-1], 2, 3)
+    normal = -(f * n).sum(2)  # (B, 3)
+    tang = np.abs(np.einsum("bkd,bkjd->bkj", f, t))  # (B, 3, 2)
+    cone = (normal >= cfg.f_min * (1 - rel)).all(1)
+    cone &= (tang <= cfg.mu * normal[..., None] + rel * scale[:, None, None]).all((1, 2))
+    return {"wrench": f_ok & m_ok, "cone": cone}
+
+
+def mechanics_ok(p: np.ndarray, n: np.ndarray, f: np.ndarray, rot: np.ndarray, cfg: GenerateConfig,
+                 length: float) -> np.ndarray:
+    """(B,) bool: both :func:`mechanics` checks pass with a 5x margin on the verifier's ``rel``."""
+    res = mechanics(p, n, f, rot, cfg, length, rel=2e-6)
+    return res["wrench"] & res["cone"]
+
+
+__all__ = ["CHECKS", "mechanics", "mechanics_ok", "verify_shard"]

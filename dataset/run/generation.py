@@ -1,0 +1,160 @@
+"""``generate()``: the whole run - objects to rest poses to shards - on a worker pool, resumable.
+
+1. ``meta/info.json`` is written (or checked against the stored parameters when resuming) and
+   temporaries of a killed run are removed.
+2. Objects without ``meta/object-<name>.json`` get their rest poses (one task per object).
+3. Every (object, rest pose) without a published shard becomes one task; its records come back to
+   this process, which publishes the shard atomically. Failures are written to
+   ``meta/failed-*.json`` and reported; the other tasks go on.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from dexgrasp_dataset.io import meta
+from dexgrasp_dataset.run.caches import expand_objects, is_mesh_path
+from dexgrasp_dataset.config import GenerateConfig
+from dexgrasp_dataset.run.pool import make_pool
+from dexgrasp_dataset.io.schema import SCHEMA_VERSION, records_table
+from dexgrasp_dataset.io.shards import publish_shard, remove_stale_temporaries, safe_name, shard_path
+from dexgrasp_dataset.run.task import ObjectPlan, PoseResult, plan_object, run_pose
+
+
+@dataclass
+class RunSummary:
+    """What a run did: shards written and skipped, records, failures, per-task stage times."""
+
+    out_dir: Path
+    written: list[Path] = field(default_factory=list)
+    skipped: list[Path] = field(default_factory=list)
+    records: int = 0
+    failures: list[dict[str, Any]] = field(default_factory=list)
+    tasks: list[dict[str, Any]] = field(default_factory=list)
+    seconds: float = 0.0
+
+
+def _info(config: GenerateConfig, objects: list[str]) -> dict[str, Any]:
+    from dexgrasp_env.hand.model import builtin_hand_xml_path
+
+    return {"schema_version": SCHEMA_VERSION, "format": "dexgrasp grasp dataset (parquet shards)",
+            "hand": {"source": config.hand, "model": builtin_hand_xml_path().name},
+            "objects": objects, "parameters": config.parameters(),
+            "seeds": {"run": config.seed, "derivation": "numpy SeedSequence([seed, crc32(object), pose, stream])"},
+            "pad_target": "contact - pad_depth * normal",
+            "columns": "see dexgrasp_dataset.io.schema.SCHEMA"}
+
+
+def _object_key(spec: str) -> str:
+    return Path(spec).stem if is_mesh_path(spec) else spec
+
+
+def _plans(pool: Any, specs: list[str], config: GenerateConfig, out: Path,
+           summary: RunSummary) -> list[ObjectPlan]:
+    """Rest poses of every object (stored ones reused)."""
+    plans, todo = [], []
+    for spec in specs:
+        path = meta.object_meta_path(out, _object_key(spec))
+        if path.exists():
+            plans.append(ObjectPlan(**meta.read_json(path)))
+        else:
+            todo.append(spec)
+    for plan in pool.imap_unordered(_plan_task, [(s, config) for s in todo]):
+        key = _object_key(plan.spec)
+        if plan.error is not None:
+            _fail(out, summary, key, None, plan.spec, plan.error)
+            continue
+        meta.failure_path(out, key, None).unlink(missing_ok=True)
+        meta.write_json(meta.object_meta_path(out, key), plan.__dict__)
+        plans.append(plan)
+    return sorted(plans, key=lambda p: specs.index(p.spec) if p.spec in specs else len(specs))
+
+
+def _plan_task(args: tuple[str, GenerateConfig]) -> ObjectPlan:
+    return plan_object(*args)
+
+
+def _pose_task(args: tuple[str, int, dict, GenerateConfig]) -> PoseResult:
+    return run_pose(*args)
+
+
+def _fail(out: Path, summary: RunSummary, key: str, pose: int | None, spec: str, error: str) -> None:
+    record = {"object": spec, "pose_index": pose, "error": error}
+    meta.write_json(meta.failure_path(out, key, pose), record)
+    summary.failures.append(record)
+
+
+def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConfig = GenerateConfig(),
+             *, workers: int = 1, backend: str = "process", progress: bool = True) -> RunSummary:
+    """Generate (or resume) a dataset in ``out_dir``; see the module docstring.
+
+    Args:
+        objects: ``--objects`` text or a list of specs (names, ``ycb:<name>``, paths, set names).
+        out_dir: dataset folder (created).
+        config: generation parameters.
+        workers: worker processes; backend: ``"process"`` or ``"ray"``.
+        progress: show a tqdm bar over the pose tasks.
+    """
+    t0 = time.perf_counter()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    specs = expand_objects(objects)
+    remove_stale_temporaries(out)
+    meta.write_info(out, _info(config, specs))
+    summary = RunSummary(out_dir=out)
+    pool = make_pool(backend, workers)
+    try:
+        plans = _plans(pool, specs, config, out, summary)
+        jobs = _pose_jobs(plans, config, out, summary)
+        bar = tqdm(total=len(jobs), desc="rest poses", unit="pose", disable=not progress)
+        for res in pool.imap_unordered(_pose_task, jobs):
+            _publish(res, out, summary)
+            bar.update(1)
+            bar.set_postfix(records=summary.records)
+        bar.close()
+    finally:
+        pool.close()
+        pool.join()
+    summary.seconds = time.perf_counter() - t0
+    return summary
+
+
+def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path,
+               summary: RunSummary) -> list[tuple[str, int, dict, GenerateConfig]]:
+    jobs = []
+    for plan in plans:
+        for i, pose in enumerate(plan.poses):
+            path = shard_path(out, plan.name, i)
+            if path.exists():
+                summary.skipped.append(path)
+            else:
+                jobs.append((plan.spec, i, pose, config))
+    return jobs
+
+
+def _publish(res: PoseResult, out: Path, summary: RunSummary) -> None:
+    key = _object_key(res.spec)
+    if res.error is not None or res.columns is None:
+        _fail(out, summary, key, res.pose_index, res.spec, res.error or "no records returned")
+        return
+    t0 = time.perf_counter()
+    c = res.columns
+    table = records_table(str(c["object"]), c["rest_pose"], int(c["rest_pose_index"]),
+                          c["point_cloud"], c["q"], c["contacts"], c["normals"], c["forces"],
+                          c["assignment"], c["residual"])
+    path = shard_path(out, res.name, res.pose_index)
+    publish_shard(table, path)
+    meta.failure_path(out, key, res.pose_index).unlink(missing_ok=True)
+    summary.written.append(path)
+    summary.records += table.num_rows
+    summary.tasks.append({"object": res.name, "pose_index": res.pose_index,
+                          "times": {**res.times, "write": time.perf_counter() - t0},
+                          "counts": res.counts})
+
+
+__all__ = ["RunSummary", "generate", "safe_name"]

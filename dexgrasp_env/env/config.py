@@ -1,0 +1,89 @@
+"""Every setting of :class:`dexgrasp_env.env.DexGraspEnv`, validated once at construction."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dexgrasp_env.env.placement import DEFAULT_XY_RANGE, DEFAULT_YAW_RANGE
+from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+from dexgrasp_env.execution import PROTOCOLS, ExecutionConfig
+from dexgrasp_env.hand import HAND_SOURCES
+from dexgrasp_env.sim.presets import PHYSICS_PRESETS
+
+POINT_CLOUD_MODES = ("cameras", "surface")
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Settings of ``DexGrasp-v0`` (the env's keyword arguments; see its docstring).
+
+    Attributes:
+        protocol: evaluation protocol, one of :data:`dexgrasp_env.execution.PROTOCOLS`.
+        hand, physics: hand source and physics preset of the scene.
+        n_points: points per observed cloud; point_cloud_mode: ``"cameras"`` or ``"surface"``.
+        point_noise: std (m) of Gaussian noise on every observed point.
+        object_path: a mesh file to use instead of a catalog object (needs ``object_mass``).
+        object_mass: kg, overriding the catalog mass.
+        record_video: keep the frames of the last executed episode.
+        camera_size, render_size: (width, height) px of the depth cameras and of render().
+        yaw_range (rad), xy_range (m): half-widths of the uniform placement yaw and offset.
+        settle_time: s simulated after placing the object, before observing.
+        execution_config: timings and thresholds of the executed grasp.
+    """
+
+    protocol: str = "lift"
+    hand: str = "builtin"
+    physics: str = "default"
+    n_points: int = 1024
+    point_cloud_mode: str = "cameras"
+    point_noise: float = 0.0
+    object_path: str | None = None
+    object_mass: float | None = None
+    record_video: bool = False
+    camera_size: tuple[int, int] = (320, 240)
+    render_size: tuple[int, int] = (640, 480)
+    yaw_range: float = DEFAULT_YAW_RANGE
+    xy_range: float = DEFAULT_XY_RANGE
+    settle_time: float = 0.5
+    execution_config: ExecutionConfig = field(default_factory=ExecutionConfig)
+
+    def __post_init__(self) -> None:
+        for name, value, choices in (
+            ("protocol", self.protocol, PROTOCOLS),
+            ("hand source", self.hand, HAND_SOURCES),
+            ("physics preset", self.physics, PHYSICS_PRESETS),
+            ("point cloud mode", self.point_cloud_mode, POINT_CLOUD_MODES),
+        ):
+            if value not in choices:
+                raise unknown_name(name, value, choices)
+        check_number("n_points", self.n_points, integer=True)
+        for name in ("point_noise", "yaw_range", "xy_range", "settle_time"):
+            check_number(name, getattr(self, name), allow_zero=True)
+        if not isinstance(self.execution_config, ExecutionConfig):
+            raise InvalidArgumentError(
+                f"execution_config must be an ExecutionConfig, got "
+                f"{type(self.execution_config).__name__}"
+            )
+
+
+def check_number(
+    name: str, value: object, *, integer: bool = False, allow_zero: bool = False
+) -> None:
+    """Raise InvalidArgumentError unless ``value`` is a finite number > 0 (>= 0 with allow_zero)."""
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        number = float("nan")
+    ok = bool(np.isfinite(number)) and (number >= 0 if allow_zero else number > 0)
+    if integer:
+        ok = ok and number.is_integer()
+    if not ok:
+        kind = "an integer" if integer else "a number"
+        raise InvalidArgumentError(
+            f"{name} must be {kind} {'>= 0' if allow_zero else '> 0'}, got {value!r}"
+        )
+
+
+__all__ = ["POINT_CLOUD_MODES", "EnvConfig", "check_number"]

@@ -1,0 +1,83 @@
+"""Forming the grasp: pre-grasp, approach, close, squeeze, settle (shared by every protocol)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dexgrasp_env.execution.config import ExecutionConfig
+from dexgrasp_env.execution.phases import PhaseRunner
+from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, squeeze_targets
+from dexgrasp_env.hand.layout import JOINT_NAMES, OPEN_FINGERS
+from dexgrasp_env.hand.pose import palm_rotation_from_q
+from dexgrasp_env.sim.physics import Physics
+
+
+@dataclass
+class GraspRecord:
+    """What happened while the grasp was formed (filled in by :func:`form_grasp`)."""
+
+    approach_collision: bool = False
+    max_penetration: float = 0.0
+    planned_penetration: float = 0.0
+    clipped_joints: list[str] = field(default_factory=list)
+    squeeze_forces: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
+
+
+def clip_to_limits(physics: Physics, q: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """``q`` (22,) clipped to the model's joint ranges, and the names of the clipped joints."""
+    ranges = physics.model.jnt_range[physics.index.hand_joints]
+    clipped = np.clip(q, ranges[:, 0], ranges[:, 1])
+    names = [JOINT_NAMES[i] for i in np.flatnonzero(np.abs(clipped - q) > 1e-12)]
+    return clipped, names
+
+
+def pregrasp_q(q: np.ndarray, backoff: float) -> np.ndarray:
+    """Open hand backed off by ``backoff`` m against the approach direction (palm normal, the
+    palm frame's +x axis in the world)."""
+    pre = np.array(q, float)
+    pre[0:3] -= backoff * palm_rotation_from_q(q)[:, 0]
+    pre[6:] = OPEN_FINGERS
+    return pre
+
+
+def form_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray, config: ExecutionConfig,
+               runner: PhaseRunner, record: GraspRecord) -> np.ndarray:
+    """Run approach, close, squeeze and settle; returns the final actuator targets (22,)."""
+    q, record.clipped_joints = clip_to_limits(physics, q)
+    record.planned_penetration = _static_penetration(physics, q)
+    pre, _ = clip_to_limits(physics, pregrasp_q(q, config.pregrasp_backoff))
+    physics.set_hand_q(pre)
+
+    def watch_approach() -> None:
+        record.approach_collision |= physics.hand_touches_scene()
+
+    def watch_contact() -> None:
+        record.max_penetration = max(record.max_penetration, physics.hand_object_penetration())
+
+    watch_approach()
+    approach_end = pre.copy()
+    approach_end[:6] = q[:6]
+    runner.ramp("approach", pre, approach_end, config.approach_time, watch_approach)
+    runner.ramp("close", approach_end, q, config.close_time, watch_contact)
+    if not np.any(forces):
+        forces = default_forces(grasp_pads(physics), config.default_force)
+    record.squeeze_forces = np.asarray(forces, float)
+    squeezed, _ = clip_to_limits(physics, squeeze_targets(physics, q, forces, config.squeeze_gain))
+    runner.ramp("squeeze", q, squeezed, config.squeeze_time, watch_contact)
+    runner.hold("settle", config.settle_time, watch_contact)
+    return squeezed
+
+
+def _static_penetration(physics: Physics, q: np.ndarray) -> float:
+    """Hand-object penetration (m) with the hand teleported to ``q``; the state is restored."""
+    saved_q, saved_ctrl = physics.hand_q(), physics.hand_ctrl()
+    physics.set_hand_q(q)
+    depth = physics.hand_object_penetration()
+    physics.set_hand_q(saved_q)
+    physics.set_hand_ctrl(saved_ctrl)
+    return depth
+
+
+__all__ = ["GraspRecord", "clip_to_limits", "form_grasp", "pregrasp_q"]

@@ -1,0 +1,157 @@
+"""Named accessors over a scene's ``MjModel`` / ``MjData``: the one view of the simulation that
+the env, the dataset tools and the benchmark share (as dm_control's per-domain ``Physics``).
+
+Frames: world (z up, table top at z = 0). Hand configurations ``q`` are (22,) in the design's
+layout (:mod:`dexgrasp_env.hand.layout`). Geom sets are resolved once, at construction, by name:
+the hand is every geom under body ``wrist_mount``, the object every colliding geom of body
+``object``, the table the geom ``table``.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.hand.layout import FINGERS, JOINT_NAMES, NQ, PAD_SITES
+from dexgrasp_env.sim.index import SceneIndex
+
+
+class Contact(NamedTuple):
+    """One active contact: geom ids, position (3,) m, normal (3,) from geom1 to geom2, distance
+    (m, negative = penetration)."""
+
+    geom1: int
+    geom2: int
+    pos: np.ndarray
+    normal: np.ndarray
+    dist: float
+
+
+class Physics:
+    """Named views of a dexgrasp scene; ``model`` and ``data`` stay public for MuJoCo calls."""
+
+    GROUPS = ("hand", "object", "table", "pads")
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData | None = None) -> None:
+        self.model = model
+        self.data = mujoco.MjData(model) if data is None else data
+        self.index = SceneIndex(model)
+
+    # --- hand -------------------------------------------------------------------------------
+    def hand_q(self) -> np.ndarray:
+        """Current hand configuration (22,) (m, rad)."""
+        return self.data.qpos[self.index.hand_qpos].copy()
+
+    def set_hand_q(self, q: np.ndarray) -> None:
+        """Teleport the hand to ``q`` (22,): qpos and actuator targets, zero hand velocity."""
+        q = validate_q(q)
+        self.data.qpos[self.index.hand_qpos] = q
+        self.data.qvel[self.index.hand_dof] = 0.0
+        self.data.ctrl[self.index.hand_act] = q
+        mujoco.mj_forward(self.model, self.data)
+
+    def set_hand_ctrl(self, targets: np.ndarray) -> None:
+        """Actuator targets (22,) in ``q`` order (m, rad)."""
+        self.data.ctrl[self.index.hand_act] = targets
+
+    def hand_ctrl(self) -> np.ndarray:
+        """Current actuator targets (22,) in ``q`` order."""
+        return self.data.ctrl[self.index.hand_act].copy()
+
+    def fingertip_positions(self) -> np.ndarray:
+        """World positions (4, 3) of the pad sites, order ff, mf, rf, th (m)."""
+        return self.data.site_xpos[self.index.pad_sites].copy()
+
+    def pad_jacobians(self) -> np.ndarray:
+        """Positional Jacobians (4, 3, 22) of the pad sites w.r.t. ``q`` (order ff, mf, rf, th)."""
+        jac = np.zeros((3, self.model.nv))
+        out = np.empty((len(PAD_SITES), 3, NQ))
+        for i, site in enumerate(self.index.pad_sites):
+            mujoco.mj_jacSite(self.model, self.data, jac, None, int(site))
+            out[i] = jac[:, self.index.hand_dof]
+        return out
+
+    # --- object -----------------------------------------------------------------------------
+    def object_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Object COM position (3,) m and orientation quaternion (4,) (w, x, y, z), world."""
+        qpos = self.data.qpos[self.index.object_qpos]
+        return qpos[:3].copy(), qpos[3:7].copy()
+
+    def set_object_pose(self, pos: np.ndarray, quat: np.ndarray) -> None:
+        """Teleport the object (position m, quaternion w,x,y,z), zero its velocity."""
+        pos = np.asarray(pos, float).reshape(-1)
+        quat = np.asarray(quat, float).reshape(-1)
+        if pos.shape != (3,) or quat.shape != (4,) or not np.all(np.isfinite(np.r_[pos, quat])):
+            raise InvalidArgumentError(f"object pose needs finite pos (3,), quat (4,); got "
+                                       f"{pos.tolist()}, {quat.tolist()}")
+        norm = np.linalg.norm(quat)
+        if norm < 1e-9:
+            raise InvalidArgumentError(f"object quaternion must be non-zero, got {quat.tolist()}")
+        self.data.qpos[self.index.object_qpos] = np.r_[pos, quat / norm]
+        self.data.qvel[self.index.object_dof] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
+    # --- contacts ---------------------------------------------------------------------------
+    def contacts_between(self, a: str, b: str) -> list[Contact]:
+        """Active contacts between two geom sets: a group name (``hand``, ``object``, ``table``,
+        ``pads``) or a body name (all geoms of that body)."""
+        mask_a, mask_b = self.index.geom_mask(a), self.index.geom_mask(b)
+        g1, g2, sel = self._pairs(mask_a, mask_b)
+        con = self.data.contact
+        return [Contact(int(g1[i]), int(g2[i]), con.pos[i].copy(), con.frame[i, :3].copy(),
+                        float(con.dist[i])) for i in np.flatnonzero(sel)]
+
+    def _pairs(self, mask_a: np.ndarray, mask_b: np.ndarray):
+        n = self.data.ncon
+        g1, g2 = self.data.contact.geom1[:n], self.data.contact.geom2[:n]
+        sel = (mask_a[g1] & mask_b[g2]) | (mask_b[g1] & mask_a[g2])
+        return g1, g2, sel
+
+    def _touching(self, mask_a: np.ndarray, mask_b: np.ndarray) -> bool:
+        return bool(np.any(self._pairs(mask_a, mask_b)[2]))
+
+    def finger_object_contacts(self) -> dict[str, bool]:
+        """For each finger (ff, mf, rf, th): does its tip or distal geom touch the object?"""
+        obj = self.index.masks["object"]
+        return {f: self._touching(self.index.finger_masks[f], obj) for f in FINGERS}
+
+    def hand_object_penetration(self) -> float:
+        """Largest penetration depth (m, >= 0) over current hand-object contacts."""
+        g1, g2, sel = self._pairs(self.index.masks["hand"], self.index.masks["object"])
+        if not np.any(sel):
+            return 0.0
+        return float(max(0.0, -np.min(self.data.contact.dist[: self.data.ncon][sel])))
+
+    def non_pad_hand_object_contact(self) -> bool:
+        """True if any hand geom other than a fingertip pad touches the object."""
+        return self._touching(self.index.masks["hand_non_pad"], self.index.masks["object"])
+
+    def hand_table_contact(self) -> bool:
+        """True if any hand geom touches the table."""
+        return self._touching(self.index.masks["hand"], self.index.masks["table"])
+
+    def hand_touches_scene(self) -> bool:
+        """True if any hand geom touches the object or the table."""
+        return self._touching(self.index.masks["hand"], self.index.masks["object_or_table"])
+
+    def object_table_contact(self) -> bool:
+        """True if the object touches the table."""
+        return self._touching(self.index.masks["object"], self.index.masks["table"])
+
+
+def validate_q(q: np.ndarray) -> np.ndarray:
+    """``q`` as a float64 (22,) array; raises InvalidArgumentError naming bad shape or entries."""
+    arr = np.asarray(q, dtype=float)
+    if arr.shape != (NQ,):
+        raise InvalidArgumentError(f"q must have shape ({NQ},) (joints {JOINT_NAMES[0]}.."
+                                   f"{JOINT_NAMES[-1]}), got shape {arr.shape}")
+    bad = [JOINT_NAMES[i] for i in np.flatnonzero(~np.isfinite(arr))]
+    if bad:
+        raise InvalidArgumentError(f"q must be finite; non-finite (NaN/inf) entries: {bad}")
+    return arr.copy()
+
+
+__all__ = ["Contact", "Physics", "validate_q"]
