@@ -32,6 +32,10 @@ class SimulationError(DexGraspError, RuntimeError):
     """MuJoCo reported an unrecoverable state (instability, NaN) during a simulation."""
 
 
+class SolverError(DexGraspError, RuntimeError):
+    """A numerical solver (QP, LP, IK) failed to return a solution it should have found."""
+
+
 class InfeasibleError(DexGraspError, RuntimeError):
     """A planner or solver found no solution satisfying the constraints."""
 
@@ -48,6 +52,7 @@ __all__ = [
     "InfeasibleError",
     "InvalidArgumentError",
     "SimulationError",
+    "SolverError",
     "UnknownNameError",
     "unknown_name",
 ]

@@ -1,16 +1,47 @@
-"""Quaternion helpers for object poses (MuJoCo's w, x, y, z; rotations object -> world)."""
+"""Rotations and quaternions: the one home of every conversion the project uses.
+
+Quaternions are MuJoCo's (w, x, y, z); rotation matrices map body-frame vectors to the world
+(``x_world = R x_body``); angles in rad. Batched functions say so in their shapes.
+"""
 
 from __future__ import annotations
 
 import mujoco
 import numpy as np
 
+from dexgrasp_env.errors import InvalidArgumentError
+
+
+def rot_x(angle: float) -> np.ndarray:
+    """Rotation (3, 3) by ``angle`` about x."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(angle: float) -> np.ndarray:
+    """Rotation (3, 3) by ``angle`` about y."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rot_z(angle: float) -> np.ndarray:
+    """Rotation (3, 3) by ``angle`` about z (a yaw)."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
 
 def quat_to_mat(quat: np.ndarray) -> np.ndarray:
-    """Rotation matrix (3, 3) of a quaternion (4,) (w, x, y, z); normalised first."""
-    q = np.asarray(quat, dtype=float)
+    """Rotation matrix (3, 3) of a quaternion (4,) (w, x, y, z); normalised first.
+
+    Raises:
+        InvalidArgumentError: a zero-length or non-finite quaternion.
+    """
+    q = np.asarray(quat, dtype=float).reshape(4)
+    norm = np.linalg.norm(q)
+    if not np.isfinite(norm) or norm < 1e-12:
+        raise InvalidArgumentError(f"quaternion must be finite and non-zero, got {q.tolist()}")
     out = np.zeros(9)
-    mujoco.mju_quat2Mat(out, q / np.linalg.norm(q))
+    mujoco.mju_quat2Mat(out, q / norm)
     return out.reshape(3, 3)
 
 
@@ -26,6 +57,34 @@ def quat_about_axis(axis: np.ndarray, angle: float) -> np.ndarray:
     """Quaternion (4,) of a rotation by ``angle`` (rad) about ``axis`` (3,)."""
     a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
     return np.concatenate([[np.cos(angle / 2)], np.sin(angle / 2) * a])
+
+
+def yaw_quat(yaw: float) -> np.ndarray:
+    """Quaternion (4,) of a rotation by ``yaw`` (rad) about world z."""
+    return np.array([np.cos(yaw / 2.0), 0.0, 0.0, np.sin(yaw / 2.0)])
+
+
+def axis_angle_matrices(axes: np.ndarray, angle: float) -> np.ndarray:
+    """Rodrigues rotations (B, 3, 3) by ``angle`` about unit ``axes`` (B, 3)."""
+    k = np.zeros((len(axes), 3, 3))
+    k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
+    k = k - np.swapaxes(k, 1, 2)
+    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+
+
+def kabsch(local: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """Rotations (B, 3, 3) minimising ``sum_i |R a_i + t - b_i|^2`` for points ``local`` (k, 3)
+    and ``targets`` (B, k, 3) (least squares, proper rotations: det = +1)."""
+    a = local - local.mean(0)
+    b = targets - targets.mean(1, keepdims=True)
+    u, _, vt = np.linalg.svd(np.einsum("ki,bkj->bij", a, b))
+    v = np.swapaxes(vt, 1, 2)
+    d = np.sign(np.linalg.det(v @ np.swapaxes(u, 1, 2)))
+    d[d == 0] = 1.0
+    fix = np.zeros((len(d), 3, 3))
+    fix[:, 0, 0] = fix[:, 1, 1] = 1.0
+    fix[:, 2, 2] = d
+    return v @ fix @ np.swapaxes(u, 1, 2)
 
 
 def quat_pointing_down(direction: np.ndarray) -> np.ndarray:
@@ -57,6 +116,9 @@ def canonical_yaw(rotation: np.ndarray) -> np.ndarray:
     horizontal = np.linalg.norm(rotation[:2, :], axis=0)  # (3,) per object axis
     k = int(np.argmax(np.round(horizontal, 6)))
     yaw = np.arctan2(rotation[1, k], rotation[0, k])
-    c, s = np.cos(-yaw), np.sin(-yaw)
-    rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    return rz @ rotation
+    return rot_z(-yaw) @ rotation
+
+
+__all__ = ["axis_angle_matrices", "canonical_yaw", "kabsch", "mat_to_quat", "quat_about_axis",
+           "quat_pointing_down", "quat_to_mat", "random_quats", "rot_x", "rot_y", "rot_z",
+           "yaw_quat"]

@@ -9,18 +9,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from dexgrasp_env.hand.pose import palm_rotation_from_q, q_wrist_from_palm_pose, quat_from_rotation, rotation_from_quat
-
-
-def _rz(yaw: float) -> np.ndarray:
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+from dexgrasp_env.hand.pose import palm_rotation_from_q, q_wrist_from_palm_pose
+from dexgrasp_env.rotations import mat_to_quat, quat_to_mat, rot_z
 
 
 def move_sample(sample: dict[str, np.ndarray], yaw: float, shift: np.ndarray) -> dict[str, np.ndarray]:
     """One sample's arrays (unbatched shapes of the reader) moved by ``yaw`` (rad) about the
     vertical through its rest position and by ``shift`` (2,) m in x, y."""
-    rot = _rz(yaw)
+    rot = rot_z(yaw)
     c = sample["rest_pose"][:3]
     d = np.r_[shift, 0.0]
     move = lambda x: (x - c) @ rot.T + c + d  # noqa: E731
@@ -31,7 +27,7 @@ def move_sample(sample: dict[str, np.ndarray], yaw: float, shift: np.ndarray) ->
     out["forces"] = sample["forces"] @ rot.T
     pose = sample["rest_pose"].copy()
     pose[:3] = c + d
-    pose[3:] = quat_from_rotation(rot @ rotation_from_quat(pose[3:]))
+    pose[3:] = mat_to_quat(rot @ quat_to_mat(pose[3:]))
     out["rest_pose"] = pose
     q = sample["q"].copy()
     q[:6] = q_wrist_from_palm_pose(move(q[None, :3])[0], rot @ palm_rotation_from_q(q))

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from dexgrasp_dataset.run.caches import cached_asset, cached_kinematics
+from dexgrasp_dataset.caches import cached_asset, cached_kinematics
 from dexgrasp_dataset.io.meta import read_json
 from dexgrasp_dataset.io.reader import load
 from dexgrasp_dataset.io.shards import safe_name

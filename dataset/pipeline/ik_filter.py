@@ -23,7 +23,7 @@ import torch
 from dexgrasp_dataset.pipeline.collision import CollisionChecker
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.pipeline.wrist_seeds import wrist_seeds
-from dexgrasp_dataset.sdf import signed_distance
+from dexgrasp_env.grasp import signed_distance
 from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX, GRASP_FINGERS
 from dexgrasp_env.kinematics import HandKinematics
 

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from dexgrasp_dataset.pipeline.poisson import poisson_disk_sample
-from dexgrasp_dataset.run.seeding import stream_rng
+from dexgrasp_dataset.seeding import stream_rng
 from dexgrasp_dataset.pipeline.table import off_table_mask
 from dexgrasp_env.grasp import friction_tangents
-from dexgrasp_env.hand.pose import rotation_from_quat
+from dexgrasp_env.rotations import quat_to_mat
 from dexgrasp_env.objects import ObjectAsset
 
 
@@ -45,7 +45,7 @@ def pose_cloud(asset: ObjectAsset, quat: np.ndarray, position: np.ndarray, n_poi
     """Sample ``n_points`` on ``asset.sdf_mesh``, place them at the pose, drop table points."""
     sample = poisson_disk_sample(asset.sdf_mesh, n_points, stream_rng(seed, asset.name, "points"))
     tangents = friction_tangents(sample.normals)  # (n, 2, 3) object frame
-    rot = rotation_from_quat(quat)
+    rot = quat_to_mat(quat)
     pts = sample.points @ rot.T + np.asarray(position, float)
     keep = off_table_mask(pts, table_tol)
     return PoseCloud(points=pts[keep], normals=(sample.normals @ rot.T)[keep],

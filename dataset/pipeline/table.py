@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.pose import rotation_from_quat
+from dexgrasp_env.rotations import quat_to_mat
 
 
 def to_world(
     points: np.ndarray, normals: np.ndarray, position: np.ndarray, quat: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Object-frame points/normals (n, 3) to the world frame of an object pose (m, (w, x, y, z))."""
-    rot = rotation_from_quat(quat)
+    rot = quat_to_mat(quat)
     return points @ rot.T + np.asarray(position, float), normals @ rot.T
 
 

@@ -18,12 +18,12 @@ from typing import Any
 
 import numpy as np
 
-from dexgrasp_dataset.run.caches import cached_asset, cached_kinematics, cached_model
+from dexgrasp_dataset.caches import cached_asset, cached_kinematics, cached_model
 from dexgrasp_dataset.pipeline.collision import CollisionChecker
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter
 from dexgrasp_env.grasp import friction_tangents
-from dexgrasp_env.hand.pose import rotation_from_quat
+from dexgrasp_env.rotations import quat_to_mat
 
 CHECKS = ("wrench", "cone", "ik", "band", "limits", "collision")
 
@@ -43,7 +43,7 @@ def verify_shard(rows: dict[str, Any], spec: str, config: GenerateConfig,
     """
     asset = cached_asset(spec, config.mesh_density)
     pose = _as(rows, "rest_pose", (7,))[0] if len(rows["q"]) else np.r_[0, 0, 0, 1.0, 0, 0, 0]
-    rot = rotation_from_quat(pose[3:])
+    rot = quat_to_mat(pose[3:])
     q = _as(rows, "q", (22,))
     p, n, f = (_as(rows, k, (3, 3)) for k in ("contacts", "normals", "forces"))
     n = n / np.linalg.norm(n, axis=2, keepdims=True)

@@ -18,6 +18,7 @@ from dexgrasp_env.hand.layout import FINGER_SLICES, GRASP_FINGERS, WRIST_POS, WR
 from dexgrasp_env.hand.pose import R_MOUNT, wrist_angles
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_env.kinematics.seed import mid_range_q
+from dexgrasp_env.rotations import axis_angle_matrices, kabsch
 
 SWING = np.deg2rad([0.0, -25.0, 25.0])
 """Rotations (rad) of the fitted hand about the thumb-to-fingers axis."""
@@ -55,35 +56,13 @@ def nominal_pads(kin: HandKinematics, posture: np.ndarray) -> tuple[np.ndarray, 
     return tips[order], dirs
 
 
-def _kabsch(local: np.ndarray, targets: np.ndarray) -> np.ndarray:
-    """Rotations (B, 3, 3) best mapping ``local`` (k, 3) onto ``targets`` (B, k, 3) (centred)."""
-    a = local - local.mean(0)
-    b = targets - targets.mean(1, keepdims=True)
-    u, _, vt = np.linalg.svd(np.einsum("ki,bkj->bij", a, b))
-    v = np.swapaxes(vt, 1, 2)
-    d = np.sign(np.linalg.det(v @ np.swapaxes(u, 1, 2)))
-    d[d == 0] = 1.0
-    fix = np.zeros((len(d), 3, 3))
-    fix[:, 0, 0] = fix[:, 1, 1] = 1.0
-    fix[:, 2, 2] = d
-    return v @ fix @ np.swapaxes(u, 1, 2)
-
-
-def _axis_rotations(axes: np.ndarray, angle: float) -> np.ndarray:
-    """Rodrigues rotations (B, 3, 3) by ``angle`` about unit ``axes`` (B, 3)."""
-    k = np.zeros((len(axes), 3, 3))
-    k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
-    k = k - np.swapaxes(k, 1, 2)
-    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
-
-
 def _fit(pads: np.ndarray, dirs: np.ndarray, targets: np.ndarray,
          normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rotations (B, 3, 3) and translations (B, 3) of the weighted pad + direction fit."""
     w = DIRECTION_WEIGHT
     local = np.concatenate([pads, pads + w * dirs])
     world = np.concatenate([targets, targets - w * normals], axis=1)
-    rot = _kabsch(local, world)
+    rot = kabsch(local, world)
     return rot, world.mean(1) - np.einsum("bij,j->bi", rot, local.mean(0))
 
 
@@ -93,7 +72,7 @@ def _seed_batch(pads: np.ndarray, dirs: np.ndarray, posture: np.ndarray, targets
     rot, pos = _fit(pads, dirs, targets, normals)
     axis = targets[:, 1:].mean(1) - targets[:, 0]
     axis /= np.linalg.norm(axis, axis=1, keepdims=True) + 1e-12
-    swing = _axis_rotations(axis, angle)
+    swing = axis_angle_matrices(axis, angle)
     c = targets.mean(1)
     rot = swing @ rot
     pos = c + np.einsum("bij,bj->bi", swing, pos - c)

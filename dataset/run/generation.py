@@ -18,7 +18,7 @@ from typing import Any
 from tqdm import tqdm
 
 from dexgrasp_dataset.io import meta
-from dexgrasp_dataset.run.caches import expand_objects, is_mesh_path
+from dexgrasp_dataset.caches import expand_objects, is_mesh_path
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_dataset.io.schema import SCHEMA_VERSION, records_table

@@ -5,7 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from dexgrasp_dataset.run.caches import cached_model
+from dexgrasp_dataset.caches import cached_model
 from dexgrasp_env.sim.physics import Physics
 
 

@@ -13,16 +13,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dexgrasp_dataset.run.caches import cached_asset, cached_kinematics, cached_model
+from dexgrasp_dataset.caches import cached_asset, cached_kinematics, cached_model
 from dexgrasp_dataset.pipeline.candidates import candidate_assignments
 from dexgrasp_dataset.pipeline.collision import CollisionChecker
 from dexgrasp_dataset.config import GenerateConfig
-from dexgrasp_dataset.pipeline.forces import contact_forces, wrench_residual
 from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter, pad_targets
 from dexgrasp_dataset.pipeline.sampling import PoseCloud, pose_cloud
-from dexgrasp_dataset.run.seeding import stream_int, stream_rng
+from dexgrasp_dataset.seeding import stream_int, stream_rng
 from dexgrasp_dataset.pipeline.verify import mechanics_ok
-from dexgrasp_env.grasp import friction_tangents
+from dexgrasp_env.grasp import friction_tangents, solve_contact_forces, wrench_objective
 
 
 @dataclass
@@ -144,11 +143,13 @@ def _forces(cloud: PoseCloud, asg: np.ndarray, cfg: GenerateConfig,
     p = cloud.points[asg].astype(np.float32).astype(float)
     n = cloud.normals[asg].astype(np.float32).astype(float)
     n /= np.linalg.norm(n, axis=2, keepdims=True)
-    forces, ok = contact_forces(p, n, stored_tangents(n, cloud.rotation), cfg.mu, cfg.f_min,
-                                length)
+    sol = solve_contact_forces(p, n, cfg.mu, f_min=cfg.f_min,
+                               tangents=stored_tangents(n, cloud.rotation), length_scale=length)
+    ok = np.asarray(sol.feasible, bool)
+    forces = np.where(ok[:, None, None], np.asarray(sol.forces, float), 0.0)
     f32 = forces.astype(np.float32).astype(float)
     ok &= mechanics_ok(p, n, f32, cloud.rotation, cfg, length)
-    return forces, wrench_residual(p, f32, length), ok
+    return forces, wrench_objective(p, f32, np.full(len(p), float(length))), ok
 
 
 def _columns(name: str, quat: np.ndarray, position: np.ndarray, pose_index: int, cloud: PoseCloud,

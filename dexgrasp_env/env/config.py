@@ -8,6 +8,7 @@ import numpy as np
 
 from dexgrasp_env.env.placement import DEFAULT_XY_RANGE, DEFAULT_YAW_RANGE
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+from dexgrasp_env.validation import check_positive
 from dexgrasp_env.execution import PROTOCOLS, ExecutionConfig
 from dexgrasp_env.hand import HAND_SOURCES
 from dexgrasp_env.sim.presets import PHYSICS_PRESETS
@@ -58,9 +59,9 @@ class EnvConfig:
         ):
             if value not in choices:
                 raise unknown_name(name, value, choices)
-        check_number("n_points", self.n_points, integer=True)
+        check_positive("n_points", self.n_points, integer=True)
         for name in ("point_noise", "yaw_range", "xy_range", "settle_time"):
-            check_number(name, getattr(self, name), allow_zero=True)
+            check_positive(name, getattr(self, name), allow_zero=True)
         if not isinstance(self.execution_config, ExecutionConfig):
             raise InvalidArgumentError(
                 f"execution_config must be an ExecutionConfig, got "
@@ -68,22 +69,4 @@ class EnvConfig:
             )
 
 
-def check_number(
-    name: str, value: object, *, integer: bool = False, allow_zero: bool = False
-) -> None:
-    """Raise InvalidArgumentError unless ``value`` is a finite number > 0 (>= 0 with allow_zero)."""
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        number = float("nan")
-    ok = bool(np.isfinite(number)) and (number >= 0 if allow_zero else number > 0)
-    if integer:
-        ok = ok and number.is_integer()
-    if not ok:
-        kind = "an integer" if integer else "a number"
-        raise InvalidArgumentError(
-            f"{name} must be {kind} {'>= 0' if allow_zero else '> 0'}, got {value!r}"
-        )
-
-
-__all__ = ["POINT_CLOUD_MODES", "EnvConfig", "check_number"]
+__all__ = ["POINT_CLOUD_MODES", "EnvConfig"]

@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.rotations import yaw_quat
 
 if TYPE_CHECKING:
     from dexgrasp_env.objects import ObjectAsset
@@ -32,11 +33,6 @@ class Placement:
     yaw: float
     offset: np.ndarray
     rest_pose: int | None
-
-
-def yaw_quat(yaw: float) -> np.ndarray:
-    """(4,) wxyz quaternion of a rotation by ``yaw`` (rad) about world z."""
-    return np.array([np.cos(yaw / 2.0), 0.0, 0.0, np.sin(yaw / 2.0)])
 
 
 def base_orientation(
@@ -77,5 +73,4 @@ __all__ = [
     "Placement",
     "base_orientation",
     "sample_placement",
-    "yaw_quat",
 ]

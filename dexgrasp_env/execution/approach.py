@@ -64,7 +64,7 @@ def form_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray, config: Exec
     if not np.any(forces):
         forces = default_forces(grasp_pads(physics), config.default_force)
     record.squeeze_forces = np.asarray(forces, float)
-    squeezed, _ = clip_to_limits(physics, squeeze_targets(physics, q, forces, config.squeeze_gain))
+    squeezed, _ = clip_to_limits(physics, squeeze_targets(physics, q, forces, config.squeeze_gain_kp))
     runner.ramp("squeeze", q, squeezed, config.squeeze_time, watch_contact)
     runner.hold("settle", config.settle_time, watch_contact)
     return squeezed

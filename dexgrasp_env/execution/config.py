@@ -6,10 +6,6 @@ from dataclasses import dataclass
 
 from dexgrasp_env.errors import InvalidArgumentError
 
-FINGER_KP = 10.0
-"""Position-servo stiffness of the finger actuators (N m / rad), from the hand MJCF."""
-
-
 @dataclass(frozen=True)
 class ExecutionConfig:
     """Timings (s of sim time), distances (m), forces (N) and thresholds of grasp execution.
@@ -21,9 +17,11 @@ class ExecutionConfig:
         settle_time: hold the squeezed grasp before lifting / pushing.
         lift_time: wrist rise to ``lift_height``; hold_time: hold it there.
         pregrasp_backoff: distance (m) backed off along the approach direction (palm normal).
-        squeeze_gain: k of ``theta <- theta + k J^T f`` (rad per N m). 1/kp would exactly
-            produce f against a rigid contact; the compliant pads absorb part of the motion, so
-            the default is 3.5/kp (design notes section 9: 3-4/kp delivered the planned force).
+        squeeze_gain_kp: k x kp (unitless) of the squeeze ``theta <- theta + k J^T f``, with kp
+            each finger servo's stiffness read from the model (10 N m / rad for the built-in
+            hand). 1 would exactly produce f against a rigid contact; the compliant pads absorb
+            part of the motion, so the default is 3.5 (3-4 delivered the planned force in a
+            pinch; see docs/physics.md).
         default_force: magnitude (N) of each pad's push towards the pads' centroid when the plan
             carries no forces.
         lift_height: wrist (palm origin) height above the table at the end of the lift (m).
@@ -44,7 +42,7 @@ class ExecutionConfig:
     lift_time: float = 2.0
     hold_time: float = 1.0
     pregrasp_backoff: float = 0.1
-    squeeze_gain: float = 3.5 / FINGER_KP
+    squeeze_gain_kp: float = 3.5
     default_force: float = 4.0
     lift_height: float = 0.43
     lift_ratio: float = 0.8
@@ -68,4 +66,4 @@ class ExecutionConfig:
             raise InvalidArgumentError(f"push_mass must be > 0 kg or None, got {self.push_mass}")
 
 
-__all__ = ["FINGER_KP", "ExecutionConfig"]
+__all__ = ["ExecutionConfig"]

@@ -31,19 +31,21 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 def squeeze_targets(physics: Physics, targets: np.ndarray, forces: np.ndarray,
-                    gain: float) -> np.ndarray:
+                    gain_kp: float) -> np.ndarray:
     """Finger targets (22,) after the squeeze, from the pad Jacobians at the current state.
 
     Args:
         targets: (22,) current actuator targets (the planned q).
         forces: (3, 3) forces (N, world) the hand applies on the object at (th, ff, mf).
-        gain: k in rad per N m.
+        gain_kp: k x kp (unitless); each joint's k is ``gain_kp`` divided by its servo's kp
+            (read from the model), so ``gain_kp = 1`` would produce f against a rigid contact.
     """
     jac = physics.pad_jacobians()  # (4, 3, 22)
+    kp = physics.servo_gains()
     out = np.array(targets, float)
     for row, finger in enumerate(GRASP_FINGERS):
         cols = FINGER_SLICES[finger]
-        out[cols] += gain * jac[FINGERS.index(finger)][:, cols].T @ forces[row]
+        out[cols] += gain_kp / kp[cols] * (jac[FINGERS.index(finger)][:, cols].T @ forces[row])
     return out
 
 

@@ -6,7 +6,7 @@ the object; a contact's normal force is ``-f_i . n_i``; pyramid ``|f_i . t_ij| <
 """
 
 from dexgrasp_env.grasp.feasibility import is_wrench_feasible
-from dexgrasp_env.grasp.forces import ContactForces, solve_contact_forces
+from dexgrasp_env.grasp.forces import ContactForces, solve_contact_forces, wrench_objective
 from dexgrasp_env.grasp.lower_level import (EnvelopeQP, WrenchResidual,
                                             wrench_residual_envelope)
 from dexgrasp_env.grasp.mesh_distance import MeshDistance
@@ -29,5 +29,6 @@ __all__ = [
     "signed_distance",
     "solve_contact_forces",
     "torque_ratio",
+    "wrench_objective",
     "wrench_residual_envelope",
 ]

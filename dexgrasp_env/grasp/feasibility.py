@@ -39,7 +39,8 @@ from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp.exact_kernel import FEASIBLE, UNDECIDED, decide_batch, soa
 from dexgrasp_env.grasp.lp import lp_feasible
 from dexgrasp_env.grasp.tangents import resolve_tangents
-from dexgrasp_env.grasp.validate import as_array, check_mu, check_normals
+from dexgrasp_env.grasp.validate import check_mu, check_normals
+from dexgrasp_env.validation import as_array
 
 
 def check_triplets(points: ArrayLike, normals: ArrayLike, mu: float, tangents: ArrayLike | None

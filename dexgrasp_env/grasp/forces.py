@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike
 
 from dexgrasp_env.grasp.feasibility import check_triplets, labels_and_witness
 from dexgrasp_env.grasp.qp import default_length_scale, forces_from_y, frame_matrix, solve_qp
-from dexgrasp_env.grasp.validate import check_positive
+from dexgrasp_env.validation import check_positive
 
 
 @dataclass(frozen=True)

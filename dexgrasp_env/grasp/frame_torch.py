@@ -6,7 +6,8 @@ import numpy as np
 import torch
 
 from dexgrasp_env.grasp.tangents import resolve_tangents
-from dexgrasp_env.grasp.validate import as_array, check_normals
+from dexgrasp_env.grasp.validate import check_normals
+from dexgrasp_env.validation import as_array
 
 
 def skew_t(v: torch.Tensor) -> torch.Tensor:
@@ -37,7 +38,8 @@ def frame_matrix_t(points: torch.Tensor, frames: torch.Tensor,
     if length_scale is None:
         ell = torch.linalg.norm(r, dim=-1).amax(dim=-1).clamp_min(1e-12)
     else:
-        ell = torch.full(points.shape[:1], float(length_scale), dtype=points.dtype)
+        ell = torch.full(points.shape[:1], float(length_scale), dtype=points.dtype,
+                         device=points.device)
     top = frames.transpose(-1, -2)  # (B,3,3xyz,3local)
     bottom = skew_t(r / ell[:, None, None]) @ top
     m = torch.cat([top, bottom], dim=-2)  # (B,3,6,3)

@@ -12,14 +12,18 @@ gradients to the contact points (normals and tangents are treated as constants):
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import cvxpy as cp
 import numpy as np
 import torch
 from cvxpylayers.torch import CvxpyLayer
 
+from dexgrasp_env.errors import SolverError
 from dexgrasp_env.grasp.frame_torch import frame_matrix_t, frames_t
 from dexgrasp_env.grasp.qp import solve_qp
-from dexgrasp_env.grasp.validate import check_mu, check_positive
+from dexgrasp_env.grasp.validate import check_mu
+from dexgrasp_env.validation import check_positive
 
 CLARABEL_ARGS = {"solve_method": "Clarabel"}
 
@@ -44,7 +48,8 @@ class WrenchResidual(torch.nn.Module):
             s, u, v = y[3 * i], y[3 * i + 1], y[3 * i + 2]
             cons += [s >= self.f_min, cp.abs(u) <= self.mu * s, cp.abs(v) <= self.mu * s]
         problem = cp.Problem(cp.Minimize(cp.sum_squares(m @ y)), cons)
-        assert problem.is_dpp()
+        if not problem.is_dpp():  # cvxpylayers differentiates DPP problems only
+            raise SolverError("the wrench-residual problem is not DPP; cvxpylayers cannot differentiate it")
         self.layer = CvxpyLayer(problem, parameters=[m], variables=[y], solver="DIFFCP",
                                 solver_args=CLARABEL_ARGS)
 
@@ -54,6 +59,15 @@ class WrenchResidual(torch.nn.Module):
         m = frame_matrix_t(points, frames_t(normals, tangents, points), self.length_scale)
         (y,) = self.layer(m)
         return torch.sum(torch.einsum("bij,bj->bi", m, y) ** 2, dim=-1)
+
+
+@lru_cache(maxsize=16)
+def cached_wrench_residual(mu: float, f_min: float = 1.0,
+                           length_scale: float | None = None) -> WrenchResidual:
+    """A :class:`WrenchResidual` built once per (mu, f_min, length_scale): compiling the cvxpy
+    problem and its layer costs about 20 ms, ten times a solve. The layer holds no state between
+    calls, so sharing it is safe."""
+    return WrenchResidual(mu, f_min, length_scale)
 
 
 class EnvelopeQP(torch.autograd.Function):

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike
 
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp.sdf_kernel import BOX_PAD, build_bvh, query
-from dexgrasp_env.grasp.validate import as_array
+from dexgrasp_env.validation import as_array
 
 CACHE_KEY = "dexgrasp_mesh_distance"
 """Key of the :class:`MeshDistance` in a mesh's trimesh cache (cleared when the mesh changes)."""

@@ -6,7 +6,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
-from dexgrasp_env.grasp.validate import as_array
+from dexgrasp_env.validation import as_array
 
 MOMENT_ORIGINS = ("world", "centroid")
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import daqp
 import numpy as np
 
+from dexgrasp_env.errors import SolverError
 from dexgrasp_env.grasp.lp import skew
 
 _BIG = 1e30
@@ -60,7 +61,8 @@ def solve_qp(m: np.ndarray, mu: float, f_min: float) -> tuple[np.ndarray, np.nda
         y, _, flag, _ = daqp.solve(h, np.zeros(9), a, up, lo, np.zeros(15, dtype=np.int32),
                                    primal_tol=1e-12)
         if flag < 1:
-            raise RuntimeError(f"daqp failed with exit flag {flag}")
+            raise SolverError(f"daqp failed on QP {b} of {m.shape[0]} with exit flag {flag} "
+                              "(expected >= 1: the contact-frame polyhedron is never empty)")
         ys[b] = y
     j = np.sum(np.einsum("bij,bj->bi", m, ys) ** 2, axis=-1)
     return ys, j

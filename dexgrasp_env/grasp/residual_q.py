@@ -3,25 +3,19 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Protocol
 
 import numpy as np
 import torch
 
 from dexgrasp_env.errors import unknown_name
-from dexgrasp_env.grasp.lower_level import WrenchResidual, wrench_residual_envelope
+from dexgrasp_env.grasp.lower_level import cached_wrench_residual, wrench_residual_envelope
 from dexgrasp_env.hand.layout import FINGERS
+from dexgrasp_env.kinematics.protocol import KinematicModel
 
 METHODS = ("cvxpylayers", "envelope")
 
 
-class FingertipModel(Protocol):
-    """Anything with ``fingertips(q (B,22)) -> (B,4,3)`` in finger order ff, mf, rf, th (m)."""
-
-    def fingertips(self, q: torch.Tensor) -> torch.Tensor: ...
-
-
-def residual_of_q(kinematics: FingertipModel, q: torch.Tensor, normals: torch.Tensor | np.ndarray,
+def residual_of_q(kinematics: KinematicModel, q: torch.Tensor, normals: torch.Tensor | np.ndarray,
                   fingers: Sequence[str] = ("th", "ff", "mf"), method: str = "envelope",
                   mu: float = 0.5, f_min: float = 1.0, length_scale: float | None = None,
                   tangents: torch.Tensor | np.ndarray | None = None) -> torch.Tensor:
@@ -44,4 +38,4 @@ def residual_of_q(kinematics: FingertipModel, q: torch.Tensor, normals: torch.Te
     points = kinematics.fingertips(q)[:, idx, :]
     if method == "envelope":
         return wrench_residual_envelope(points, normals, mu, f_min, tangents, length_scale)
-    return WrenchResidual(mu, f_min, length_scale)(points, normals, tangents)
+    return cached_wrench_residual(mu, f_min, length_scale)(points, normals, tangents)

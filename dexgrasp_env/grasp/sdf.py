@@ -10,7 +10,7 @@ from numpy.typing import ArrayLike
 
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp.mesh_distance import MeshDistance
-from dexgrasp_env.grasp.validate import as_array
+from dexgrasp_env.validation import as_array
 
 
 def signed_distance(points: ArrayLike, mesh: trimesh.Trimesh,

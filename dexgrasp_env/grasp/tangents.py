@@ -15,7 +15,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from dexgrasp_env.grasp.validate import as_array, check_normals, check_tangents
+from dexgrasp_env.grasp.validate import check_normals, check_tangents
+from dexgrasp_env.validation import as_array
 
 
 def friction_tangents(normals: ArrayLike) -> np.ndarray:

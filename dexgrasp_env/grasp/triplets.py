@@ -18,7 +18,8 @@ from dexgrasp_env.grasp.exact_kernel import (
 )
 from dexgrasp_env.grasp.lp import lp_feasible
 from dexgrasp_env.grasp.tangents import resolve_tangents
-from dexgrasp_env.grasp.validate import as_array, check_mu, check_normals
+from dexgrasp_env.grasp.validate import check_mu, check_normals
+from dexgrasp_env.validation import as_array
 
 CHUNK_TRIPLETS = 1 << 22
 """Triplets labelled per compiled call (one int8 each: bounded memory for any N)."""

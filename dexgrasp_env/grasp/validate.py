@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.validation import as_array
 
 NORMAL_UNIT_TOL = 1e-6
 """Maximum allowed deviation of a normal's length from 1 before it is rejected (normals are unit)."""
@@ -24,32 +25,6 @@ def check_mu(mu: float) -> float:
     if not np.isfinite(value) or value <= 0.0:
         raise InvalidArgumentError(f"mu must be a positive finite number, got mu={mu!r}")
     return value
-
-
-def check_positive(name: str, value: float) -> float:
-    """Return ``value`` as a float; it must be finite and > 0."""
-    v = float(value)
-    if not np.isfinite(v) or v <= 0.0:
-        raise InvalidArgumentError(f"{name} must be a positive finite number, got {name}={value!r}")
-    return v
-
-
-def as_array(name: str, x: object, tail: tuple[int, ...], lead: int | None = None) -> np.ndarray:
-    """``x`` as a float64 array whose trailing dims are ``tail``; ``lead`` fixes the leading ndim."""
-    a = np.asarray(x, dtype=np.float64)
-    ok = a.ndim >= len(tail) and a.shape[a.ndim - len(tail):] == tail
-    if ok and lead is not None:
-        ok = a.ndim == lead + len(tail)
-    if not ok:
-        want = ("(" + ", ".join(["B"] * (lead or 0) + [str(t) for t in tail]) + ")") if lead \
-            else f"(..., {', '.join(map(str, tail))})"
-        raise InvalidArgumentError(f"{name} must have shape {want}, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        bad = np.argwhere(~np.isfinite(a))[0]
-        raise InvalidArgumentError(
-            f"{name} must be finite, got {a[tuple(bad)]!r} (NaN/inf) at index {tuple(bad.tolist())}"
-        )
-    return a
 
 
 def check_normals(name: str, normals: np.ndarray) -> np.ndarray:

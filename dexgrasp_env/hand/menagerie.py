@@ -13,12 +13,9 @@ import mujoco
 import numpy as np
 
 from dexgrasp_env.errors import AssetError
+from dexgrasp_env.hand.builtin import builtin_hand_spec
 from dexgrasp_env.hand.layout import FINGER_JOINTS, FINGERS, WRIST_JOINTS
 
-_PAD_SITE_POS = {f: (0.0084853, 0.0, 0.0374853) for f in ("ff", "mf", "rf")}
-_PAD_SITE_POS["th"] = (0.0084853, 0.0, 0.0514853)
-_FINGER_KP = 10.0
-_FINGER_FORCE = 0.7
 
 
 def menagerie_hand_spec() -> mujoco.MjSpec:
@@ -44,23 +41,26 @@ def mount_on_wrist(hand: mujoco.MjSpec) -> mujoco.MjSpec:
     """Replace the built-in palm subtree by the palm of ``hand`` (an Allegro MjSpec with body ``palm``).
 
     The wrist, its actuators and the palm mount rotation come from the built-in model; the
-    hand's own actuators are replaced by position servos named after their joints.
+    hand's own actuators are replaced by position servos named after their joints, with the
+    built-in finger servos' stiffness and force range, and the pad sites are placed where the
+    built-in model has them in the fingertip bodies (the two models share the link lengths).
     """
-    from dexgrasp_env.hand.model import hand_spec
-
     if hand.body("palm") is None:
         names = [b.name for b in hand.bodies]
         raise AssetError(f"hand model has no body 'palm'; bodies: {names}")
-    spec = hand_spec("builtin")
+    spec = builtin_hand_spec()
     mount_quat = np.array(spec.body("palm").quat)
+    pads = {f: np.array(spec.site(f"{f}_pad").pos) for f in FINGERS}
+    servos = {j: (float(spec.actuator(j).gainprm[0]), np.array(spec.actuator(j).forcerange))
+              for j in FINGER_JOINTS}
     _strip_builtin_palm(spec)
     for actuator in list(hand.actuators):
         hand.delete(actuator)
     hand.body("palm").quat = [1.0, 0.0, 0.0, 0.0]
     frame = spec.body("wrist_roll_link").add_frame(quat=mount_quat)
     spec.attach(hand, frame=frame, prefix="")
-    _add_pad_sites(spec)
-    _add_finger_actuators(spec)
+    _add_pad_sites(spec, pads)
+    _add_finger_actuators(spec, servos)
     return spec
 
 
@@ -73,24 +73,25 @@ def _strip_builtin_palm(spec: mujoco.MjSpec) -> None:
     spec.delete(spec.body("palm"))
 
 
-def _add_pad_sites(spec: mujoco.MjSpec) -> None:
+def _add_pad_sites(spec: mujoco.MjSpec, pads: dict[str, np.ndarray]) -> None:
     for finger in FINGERS:
         tip = spec.body(f"{finger}_tip")
         if tip is None:
             raise AssetError(f"hand model has no fingertip body '{finger}_tip'")
         if spec.site(f"{finger}_pad") is None:
-            tip.add_site(name=f"{finger}_pad", pos=_PAD_SITE_POS[finger], size=[0.002, 0, 0])
+            tip.add_site(name=f"{finger}_pad", pos=pads[finger], size=[0.002, 0, 0])
 
 
-def _add_finger_actuators(spec: mujoco.MjSpec) -> None:
+def _add_finger_actuators(spec: mujoco.MjSpec, servos: dict[str, tuple[float, np.ndarray]]) -> None:
     for name in FINGER_JOINTS:
         joint = spec.joint(name)
         if joint is None:
             raise AssetError(f"hand model has no joint {name!r}; expected {FINGER_JOINTS}")
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        act.set_to_position(kp=_FINGER_KP)
+        kp, forcerange = servos[name]
+        act.set_to_position(kp=kp)
         act.ctrlrange = joint.range
-        act.forcerange = [-_FINGER_FORCE, _FINGER_FORCE]
+        act.forcerange = forcerange
 
 
 __all__ = ["menagerie_hand_spec", "mount_on_wrist"]

@@ -8,24 +8,15 @@ construction.
 
 from __future__ import annotations
 
-import importlib.resources
-from pathlib import Path
-
 import mujoco
 import numpy as np
 
-from dexgrasp_env.errors import AssetError, unknown_name
+from dexgrasp_env.errors import unknown_name
+from dexgrasp_env.hand.builtin import builtin_hand_spec, builtin_hand_xml_path
 from dexgrasp_env.hand.layout import JOINT_NAMES, NQ
+from dexgrasp_env.hand.menagerie import menagerie_hand_spec
 
 HAND_SOURCES = ("builtin", "menagerie")
-
-
-def builtin_hand_xml_path() -> Path:
-    """Path of the built-in Allegro-on-wrist MJCF shipped in ``dexgrasp_env.assets``."""
-    path = Path(str(importlib.resources.files("dexgrasp_env.assets") / "hand" / "allegro_right.xml"))
-    if not path.is_file():
-        raise AssetError(f"built-in hand model missing at {path}; reinstall dexgrasp")
-    return path
 
 
 def hand_spec(source: str = "builtin") -> mujoco.MjSpec:
@@ -37,10 +28,8 @@ def hand_spec(source: str = "builtin") -> mujoco.MjSpec:
             on first use; see :mod:`dexgrasp_env.hand.menagerie`).
     """
     if source == "builtin":
-        return mujoco.MjSpec.from_file(str(builtin_hand_xml_path()))
+        return builtin_hand_spec()
     if source == "menagerie":
-        from dexgrasp_env.hand.menagerie import menagerie_hand_spec
-
         return menagerie_hand_spec()
     raise unknown_name("hand source", source, HAND_SOURCES)
 

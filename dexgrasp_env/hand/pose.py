@@ -12,29 +12,15 @@ from __future__ import annotations
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.rotations import mat_to_quat, rot_x, rot_y, rot_z
 
 R_MOUNT = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
 """Palm frame in the last wrist link's frame (a rotation of +90 degrees about y)."""
 
 
-def _rz(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _ry(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def _rx(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
 def wrist_rotation(yaw: float, pitch: float, roll: float) -> np.ndarray:
     """Rotation (3, 3) of the last wrist link: ``Rz(yaw) Ry(pitch) Rx(roll)`` (angles in rad)."""
-    return _rz(yaw) @ _ry(pitch) @ _rx(roll)
+    return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
 
 
 def wrist_angles(rotation: np.ndarray) -> np.ndarray:
@@ -65,32 +51,10 @@ def q_wrist_from_palm_pose(position: np.ndarray, rotation: np.ndarray) -> np.nda
     return np.concatenate([position, wrist_angles(r_w)])
 
 
-def quat_from_rotation(rotation: np.ndarray) -> np.ndarray:
-    """MuJoCo quaternion (w, x, y, z) of a rotation matrix (3, 3)."""
-    import mujoco
-
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, np.asarray(rotation, dtype=float).reshape(9))
-    return quat
-
-
-def rotation_from_quat(quat: np.ndarray) -> np.ndarray:
-    """Rotation matrix (3, 3) of a MuJoCo quaternion (w, x, y, z); normalises the input."""
-    import mujoco
-
-    q = np.asarray(quat, dtype=float).reshape(4)
-    norm = np.linalg.norm(q)
-    if not np.isfinite(norm) or norm < 1e-12:
-        raise InvalidArgumentError(f"quaternion must be finite and non-zero, got {q.tolist()}")
-    mat = np.empty(9)
-    mujoco.mju_quat2Mat(mat, q / norm)
-    return mat.reshape(3, 3)
-
-
 def palm_pose_from_q(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Palm frame pose in the world: position (3,) m and quaternion (4,) (w, x, y, z)."""
     q = np.asarray(q, dtype=float)
-    return q[0:3].copy(), quat_from_rotation(palm_rotation_from_q(q))
+    return q[0:3].copy(), mat_to_quat(palm_rotation_from_q(q))
 
 
 __all__ = [
@@ -98,8 +62,6 @@ __all__ = [
     "palm_pose_from_q",
     "palm_rotation_from_q",
     "q_wrist_from_palm_pose",
-    "quat_from_rotation",
-    "rotation_from_quat",
     "wrist_angles",
     "wrist_rotation",
 ]

@@ -48,14 +48,4 @@ def finger_indices(fingers: Sequence[str]) -> list[int]:
     return [FINGERS.index(f) for f in names]
 
 
-def positive(value: float, name: str, *, allow_zero: bool = False) -> float:
-    """``value`` as a float, checked finite and > 0 (or >= 0)."""
-    v = float(value)
-    ok = np.isfinite(v) and (v >= 0.0 if allow_zero else v > 0.0)
-    if not ok:
-        bound = ">= 0" if allow_zero else "> 0"
-        raise InvalidArgumentError(f"{name} must be finite and {bound}, got {value!r}")
-    return v
-
-
-__all__ = ["as_batch", "as_q", "finger_indices", "positive"]
+__all__ = ["as_batch", "as_q", "finger_indices"]

@@ -15,20 +15,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import numpy as np
 import torch
 
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand import FINGER_SLICES, FINGERS, RING_CLEAR
-from dexgrasp_env.kinematics.checks import as_batch, as_q, finger_indices, positive
+from dexgrasp_env.kinematics.checks import as_batch, as_q, finger_indices
+from dexgrasp_env.validation import check_positive
 from dexgrasp_env.kinematics.lm import LAM_MIN, SCALE, LMProblem, iterate
 from dexgrasp_env.kinematics.seed import default_q0
-
-if TYPE_CHECKING:
-    from dexgrasp_env.kinematics.hand import HandKinematics
-
+from dexgrasp_env.kinematics.protocol import KinematicModel
 
 
 @dataclass(frozen=True)
@@ -48,7 +44,7 @@ class IKResult:
     iterations: int
 
 
-def _initial(kin: HandKinematics, targets: torch.Tensor, fingers: list[int],
+def _initial(kin: KinematicModel, targets: torch.Tensor, fingers: list[int],
              q0: torch.Tensor | np.ndarray | None) -> torch.Tensor:
     """q0 (B, 22) clamped into the limits, ring at RING_CLEAR unless it is a target finger."""
     batch = targets.shape[0]
@@ -72,7 +68,7 @@ def _free_mask(fingers: list[int], fixed_wrist: bool, device: torch.device) -> t
     return free
 
 
-def solve_ik(kin: HandKinematics, targets: torch.Tensor | np.ndarray, fingers: Sequence[str] = ("th", "ff", "mf"),
+def solve_ik(kin: KinematicModel, targets: torch.Tensor | np.ndarray, fingers: Sequence[str] = ("th", "ff", "mf"),
              q0: torch.Tensor | np.ndarray | None = None, *, max_iters: int = 100, tol: float = 1e-3,
              damping: float = 1e-3, fixed_wrist: bool = False, rest_weight: float = 1e-4,
              normals: torch.Tensor | np.ndarray | None = None, normal_weight: float = 0.1) -> IKResult:
@@ -101,15 +97,15 @@ def solve_ik(kin: HandKinematics, targets: torch.Tensor | np.ndarray, fingers: S
     t = as_batch(targets, (len(idx), 3), "targets", kin.dtype, kin.device).detach()
     if int(max_iters) < 1:
         raise InvalidArgumentError(f"max_iters must be >= 1, got {max_iters!r}")
-    tol = positive(tol, "tol")
-    lam0 = max(positive(damping, "damping", allow_zero=True), LAM_MIN)
-    w = positive(rest_weight, "rest_weight", allow_zero=True)
+    tol = check_positive("tol", tol)
+    lam0 = max(check_positive("damping", damping, allow_zero=True), LAM_MIN)
+    w = check_positive("rest_weight", rest_weight, allow_zero=True)
     q = _initial(kin, t, idx, q0)
     n = None if normals is None else as_batch(normals, (len(idx), 3), "normals", kin.dtype, kin.device)
     if n is not None and n.shape[0] != t.shape[0]:
         raise InvalidArgumentError(f"normals have batch {n.shape[0]}, expected {t.shape[0]} (targets)")
     prob = LMProblem(kin, t, idx, q.clone(), _free_mask(idx, fixed_wrist, kin.device), w,
-                     normals=n, normal_weight=positive(normal_weight, "normal_weight", allow_zero=True))
+                     normals=n, normal_weight=check_positive("normal_weight", normal_weight, allow_zero=True))
     with torch.no_grad():
         q, r, it = iterate(prob, q, lam0, int(max_iters), tol)
     res = r[:, :prob.n_position].reshape(t.shape[0], len(idx), 3).norm(dim=-1) / SCALE

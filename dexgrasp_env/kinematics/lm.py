@@ -7,12 +7,9 @@ Residuals are in millimetres (``SCALE``); each sample has its own damping ``lam`
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import torch
+from dexgrasp_env.kinematics.protocol import KinematicModel
 
-if TYPE_CHECKING:
-    from dexgrasp_env.kinematics.hand import HandKinematics
 
 SCALE = 1e3  # residuals in millimetres
 LEVER = 0.02  # m: the pad-normal residual compares points this far along the pad and object normals
@@ -23,7 +20,7 @@ LAM_MIN, LAM_MAX = 1e-6, 1e10
 class LMProblem:
     """One batch of pad-IK problems (see :func:`dexgrasp_env.kinematics.ik.solve_ik`)."""
 
-    kin: HandKinematics
+    kin: KinematicModel
     targets: torch.Tensor  # (B, k, 3) m
     fingers: list[int]
     q0: torch.Tensor  # (B, 22)

@@ -9,19 +9,16 @@ Wrist angles come from :func:`dexgrasp_env.hand.pose.wrist_angles` and are clamp
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 import torch
 
 from dexgrasp_env.hand import FINGER_SLICES, RING_CLEAR, WRIST_POS, WRIST_ROT
 from dexgrasp_env.hand.pose import wrist_angles
+from dexgrasp_env.rotations import kabsch
+from dexgrasp_env.kinematics.protocol import KinematicModel
 
-if TYPE_CHECKING:
-    from dexgrasp_env.kinematics.hand import HandKinematics
 
-
-def mid_range_q(kin: HandKinematics) -> torch.Tensor:
+def mid_range_q(kin: KinematicModel) -> torch.Tensor:
     """(22,) fingers at mid-range, ring at RING_CLEAR, wrist at the origin with zero angles."""
     q = 0.5 * (kin.lower + kin.upper)
     q[:6] = 0.0
@@ -29,26 +26,14 @@ def mid_range_q(kin: HandKinematics) -> torch.Tensor:
     return q
 
 
-def _kabsch(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    """Rotations (B, 3, 3) minimising sum |R a_i + t - b_i|^2 for points a (k, 3), b (B, k, 3)."""
-    a0 = a - a.mean(0)
-    b0 = b - b.mean(1, keepdim=True)
-    h = a0.T @ b0  # (B, 3, 3)
-    u, _, vt = torch.linalg.svd(h)
-    v = vt.transpose(-1, -2)
-    d = torch.sign(torch.linalg.det(v @ u.transpose(-1, -2)))
-    d = torch.where(d == 0, torch.ones_like(d), d)
-    fix = torch.diag_embed(torch.stack([torch.ones_like(d), torch.ones_like(d), d], -1))
-    return v @ fix @ u.transpose(-1, -2)
-
-
-def default_q0(kin: HandKinematics, targets: torch.Tensor, fingers: list[int]) -> torch.Tensor:
+def default_q0(kin: KinematicModel, targets: torch.Tensor, fingers: list[int]) -> torch.Tensor:
     """Initial guesses (B, 22) for pads ``fingers`` (indices into FINGERS) at ``targets`` (B, k, 3) m."""
     q = mid_range_q(kin)
     local = kin.fingertips(q)[0, fingers]  # (k, 3) pads with the wrist at the origin, zero angles
     batch = targets.shape[0]
     if len(fingers) >= 3:
-        rot = _kabsch(local, targets)
+        rot = torch.as_tensor(kabsch(local.detach().cpu().numpy(), targets.detach().cpu().numpy()),
+                              dtype=q.dtype, device=q.device)
         angles = np.stack([wrist_angles(r) for r in rot.detach().cpu().numpy()])
         angles_t = torch.as_tensor(angles, dtype=q.dtype, device=q.device)
     else:

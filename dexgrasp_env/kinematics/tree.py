@@ -86,11 +86,4 @@ class FrameTree:
         return (col * self.ancestors[frames][None, :, :, None]).transpose(-1, -2)
 
 
-def check_joint_offset(frame: pk.Frame) -> None:
-    """Raise AssetError unless the frame's joint sits at the frame origin (identity offset)."""
-    off = frame.joint.offset
-    if off is not None and not torch.equal(off.get_matrix()[0], torch.eye(4, dtype=off.dtype)):
-        raise AssetError(f"joint {frame.joint.name!r} has an offset; FrameTree needs joints at frame origins")
-
-
-__all__ = ["FrameTree", "check_joint_offset"]
+__all__ = ["FrameTree"]

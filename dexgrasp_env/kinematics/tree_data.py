@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import pytorch_kinematics as pk
 import torch
 
+from dexgrasp_env.errors import AssetError
+
 
 @dataclass(frozen=True)
 class FrameRow:
@@ -22,10 +24,15 @@ class FrameRow:
     axis: torch.Tensor  # (3,)
 
 
+def check_joint_offset(frame: pk.Frame) -> None:
+    """Raise AssetError unless the frame's joint sits at the frame origin (identity offset)."""
+    off = frame.joint.offset
+    if off is not None and not torch.equal(off.get_matrix()[0], torch.eye(4, dtype=off.dtype)):
+        raise AssetError(f"joint {frame.joint.name!r} has an offset; FrameTree needs joints at frame origins")
+
+
 def frame_rows(chain: pk.Chain, root: str) -> list[FrameRow]:
     """Breadth-first rows of the chain's frames below (and including) ``root``."""
-    from dexgrasp_env.kinematics.tree import check_joint_offset
-
     qnames = list(chain.get_joint_parameter_names())
     rows: list[FrameRow] = []
     queue = [(chain.find_frame(root), -1, 0)]
@@ -90,7 +97,7 @@ def level_parents(parent: list[int], depth: list[int],
                   device: torch.device | str) -> tuple[tuple[int, int, torch.Tensor | None], ...]:
     """Per depth >= 1: (start, stop, parent rows within the previous depth, or None if 1:1)."""
     if any(b < a for a, b in zip(depth, depth[1:])):
-        raise ValueError("frames must be in breadth-first order")
+        raise AssetError(f"chain frames must be in breadth-first order, got depths {depth}")
     bounds = [(d, depth.index(d), len(depth) - depth[::-1].index(d)) for d in range(max(depth) + 1)]
     out = []
     for (_, ps, pe), (_, s, e) in zip(bounds, bounds[1:]):

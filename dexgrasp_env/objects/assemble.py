@@ -9,25 +9,17 @@ import numpy as np
 import trimesh
 
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.validation import check_optional_positive
 from dexgrasp_env.objects.asset import ObjectAsset
 from dexgrasp_env.rotations import quat_pointing_down
-
-
-def check_positive(label: str, value: float | None) -> None:
-    """Raise InvalidArgumentError unless ``value`` is None or a finite number > 0."""
-    if value is None:
-        return
-    ok = isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0
-    if not ok:
-        raise InvalidArgumentError(f"{label}={value!r}: expected a finite number > 0")
 
 
 def resolve_mass(
     mass: float | None, density: float | None, volume: float, default: float | None
 ) -> float:
     """Mass (kg) from ``mass`` or ``density`` (kg/m^3) x ``volume`` (m^3), else ``default``."""
-    check_positive("mass", mass)
-    check_positive("density", density)
+    check_optional_positive("mass", mass)
+    check_optional_positive("density", density)
     if mass is not None and density is not None:
         raise InvalidArgumentError(
             f"mass={mass!r} and density={density!r}: give one of them, not both"

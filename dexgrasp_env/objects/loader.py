@@ -7,7 +7,8 @@ from pathlib import Path
 
 from dexgrasp_env.errors import unknown_name
 from dexgrasp_env.objects.asset import ObjectAsset
-from dexgrasp_env.objects.assemble import assemble, check_positive, resolve_mass
+from dexgrasp_env.objects.assemble import assemble, resolve_mass
+from dexgrasp_env.validation import check_optional_positive
 from dexgrasp_env.objects.catalog import build_shape, catalog_entry
 from dexgrasp_env.objects.catalog_data import CATALOG, YCB_MASSES
 from dexgrasp_env.objects.decompose import convex_parts
@@ -42,9 +43,9 @@ def load_object(
     Raises UnknownNameError (unknown name), AssetError (missing or unreadable file),
     InvalidArgumentError (mass, density or scale not finite and > 0).
     """
-    check_positive("scale", scale)
-    check_positive("mass", mass)
-    check_positive("density", density)
+    check_optional_positive("scale", scale)
+    check_optional_positive("mass", mass)
+    check_optional_positive("density", density)
     text = os.fspath(name)
     if text in CATALOG:
         return _catalog(text, mass, density, scale)

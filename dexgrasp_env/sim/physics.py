@@ -61,6 +61,11 @@ class Physics:
         """Current actuator targets (22,) in ``q`` order."""
         return self.data.ctrl[self.index.hand_act].copy()
 
+    def servo_gains(self) -> np.ndarray:
+        """Position-servo stiffness kp (22,) of the hand actuators in ``q`` order (N/m for the
+        wrist slides, N m / rad for the hinges), read from the compiled model."""
+        return self.model.actuator_gainprm[self.index.hand_act, 0].copy()
+
     def fingertip_positions(self) -> np.ndarray:
         """World positions (4, 3) of the pad sites, order ff, mf, rf, th (m)."""
         return self.data.site_xpos[self.index.pad_sites].copy()

@@ -6,7 +6,7 @@ import numpy as np
 import torch
 
 from dexgrasp_dataset.pipeline import candidates as c
-from dexgrasp_dataset.run.seeding import stream_int, stream_rng
+from dexgrasp_dataset.seeding import stream_int, stream_rng
 from dexgrasp_env.kinematics import HandKinematics
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from dexgrasp_dataset.pipeline.sampling import pose_cloud
-from dexgrasp_dataset.sdf import signed_distance
+from dexgrasp_env.grasp import signed_distance
 from dexgrasp_dataset.pipeline.table import off_table_mask
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.objects import find_rest_poses, load_object

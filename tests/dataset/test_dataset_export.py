@@ -9,17 +9,17 @@ import torch
 
 from conftest import TINY
 from dexgrasp_dataset import load
-from dexgrasp_dataset.run.caches import cached_asset
+from dexgrasp_dataset.caches import cached_asset
 from dexgrasp_dataset.io.export import export_dexgraspbench
-from dexgrasp_dataset.sdf import signed_distance
-from dexgrasp_env.hand.pose import rotation_from_quat
+from dexgrasp_env.grasp import signed_distance
+from dexgrasp_env.rotations import quat_to_mat
 from dexgrasp_env.kinematics import HandKinematics
 
 
 def _pads_from_qpos23(kin: HandKinematics, qpos: np.ndarray) -> np.ndarray:
     from dexgrasp_env.hand.pose import q_wrist_from_palm_pose
 
-    q = np.concatenate([q_wrist_from_palm_pose(qpos[:3], rotation_from_quat(qpos[3:7])), qpos[7:]])
+    q = np.concatenate([q_wrist_from_palm_pose(qpos[:3], quat_to_mat(qpos[3:7])), qpos[7:]])
     return kin.fingertips(torch.as_tensor(q[None]))[0, [3, 0, 1]].numpy()
 
 
@@ -40,7 +40,7 @@ def test_export_layout_and_squeeze(tiny_dataset, tmp_path: Path) -> None:
     np.testing.assert_allclose(grasp["obj_pose"], first["rest_pose"][0].numpy(), atol=1e-6)
     kin = HandKinematics()
     asset = cached_asset("sugar_box", TINY.mesh_density)
-    rot, pos = rotation_from_quat(grasp["obj_pose"][3:]), grasp["obj_pose"][:3]
+    rot, pos = quat_to_mat(grasp["obj_pose"][3:]), grasp["obj_pose"][:3]
     sd = {k: signed_distance((_pads_from_qpos23(kin, grasp[k]) - pos) @ rot, asset.sdf_mesh)
           for k in ("pregrasp_qpos", "grasp_qpos", "squeeze_qpos")}
     assert (sd["squeeze_qpos"] < sd["grasp_qpos"]).all()  # squeeze target deeper inside

@@ -8,7 +8,7 @@ import trimesh
 from scipy.spatial.distance import pdist
 
 from dexgrasp_dataset.pipeline.poisson import poisson_disk_sample
-from dexgrasp_dataset.sdf import signed_distance
+from dexgrasp_env.grasp import signed_distance
 from dexgrasp_env.errors import InvalidArgumentError
 
 MESHES = {

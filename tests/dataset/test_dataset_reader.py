@@ -9,11 +9,11 @@ import torch
 
 from conftest import TINY
 from dexgrasp_dataset import load
-from dexgrasp_dataset.run.caches import cached_asset
+from dexgrasp_dataset.caches import cached_asset
 from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter
-from dexgrasp_dataset.sdf import signed_distance
+from dexgrasp_env.grasp import signed_distance
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.pose import rotation_from_quat
+from dexgrasp_env.rotations import quat_to_mat
 from dexgrasp_env.kinematics import HandKinematics
 
 
@@ -53,10 +53,10 @@ def test_augmented_grasps_stay_physical(tiny_dataset) -> None:
         pads_w = kin.fingertips(torch.as_tensor(q[None]))[0, [3, 0, 1]].numpy()
         target = aug["contacts"][i].numpy() - TINY.pad_depth * aug["normals"][i].numpy()
         assert np.linalg.norm(pads_w - target, axis=1).max() <= TINY.ik_tol + 1e-6
-        local = (pads_w - pose[:3]) @ rotation_from_quat(pose[3:])
+        local = (pads_w - pose[:3]) @ quat_to_mat(pose[3:])
         sd = signed_distance(local, asset.sdf_mesh)
         assert ((sd >= TINY.pad_band[0] - 1e-6) & (sd <= TINY.pad_band[1] + 1e-6)).all()
-        cloud_local = (aug["point_cloud"][i].numpy() - pose[:3]) @ rotation_from_quat(pose[3:])
+        cloud_local = (aug["point_cloud"][i].numpy() - pose[:3]) @ quat_to_mat(pose[3:])
         assert np.abs(signed_distance(cloud_local, asset.sdf_mesh)).max() < 1e-5
         f = aug["forces"][i].numpy()
         assert np.linalg.norm(f.sum(0)) < 1e-4 * np.abs(f).sum()

@@ -59,5 +59,5 @@ def test_ratio_errors() -> None:
         force_ratio(np.zeros((3, 3)))
     with pytest.raises(UnknownNameError, match="unknown moment origin 'com'; valid choices: centroid"):
         torque_ratio(np.ones((3, 3)), np.ones((3, 3)), origin="com")
-    with pytest.raises(InvalidArgumentError, match="f_min=0"):
+    with pytest.raises(InvalidArgumentError, match="f_min must be finite and > 0, got 0"):
         solve_contact_forces(np.ones((1, 3, 3)), np.tile([0.0, 0, 1], (1, 3, 1)), 0.5, f_min=0)

@@ -16,8 +16,8 @@ from dexgrasp_env.hand.pose import (
     palm_pose_from_q,
     palm_rotation_from_q,
     q_wrist_from_palm_pose,
-    rotation_from_quat,
 )
+from dexgrasp_env.rotations import quat_to_mat
 
 
 def test_joint_vector_is_q() -> None:
@@ -42,7 +42,7 @@ def test_pose_conversion_matches_mujoco() -> None:
         np.testing.assert_allclose(palm_rotation_from_q(q), rot, atol=1e-12)
         np.testing.assert_allclose(q_wrist_from_palm_pose(q[:3], rot), q[:6], atol=1e-9)
         pos, quat = palm_pose_from_q(q)
-        np.testing.assert_allclose(rotation_from_quat(quat), rot, atol=1e-12)
+        np.testing.assert_allclose(quat_to_mat(quat), rot, atol=1e-12)
 
 
 def test_top_down_at_zero() -> None:

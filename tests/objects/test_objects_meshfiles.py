@@ -71,7 +71,7 @@ def test_unknown_name_lists_the_catalog():
 
 @pytest.mark.parametrize("mass", [0.0, -1.0, float("nan"), float("inf")])
 def test_bad_mass(mass):
-    with pytest.raises(InvalidArgumentError, match="mass="):
+    with pytest.raises(InvalidArgumentError, match="mass must be finite and > 0, got"):
         load_object("sugar_box", mass=mass)
 
 

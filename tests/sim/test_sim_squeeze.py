@@ -30,7 +30,7 @@ def test_squeeze_moves_only_grasp_fingers_along_jacobian_transpose(make_physics)
     q[18] = 0.8
     phys.set_hand_q(q)
     forces = np.array([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]])
-    out = squeeze_targets(phys, q, forces, gain=0.35)
+    out = squeeze_targets(phys, q, forces, gain_kp=3.5)  # the built-in finger servos have kp = 10
     jac = phys.pad_jacobians()
     assert np.array_equal(out[:6], q[:6]) and np.array_equal(out[FINGER_SLICES["rf"]],
                                                             q[FINGER_SLICES["rf"]])
@@ -43,7 +43,7 @@ def test_squeeze_moves_only_grasp_fingers_along_jacobian_transpose(make_physics)
         assert forces[row] @ jj @ (out[cols] - q[cols]) >= 0
 
 
-@pytest.mark.parametrize("field", ["close_time", "squeeze_gain", "lift_height"])
+@pytest.mark.parametrize("field", ["close_time", "squeeze_gain_kp", "lift_height"])
 def test_config_rejects_negative_values(field):
     with pytest.raises(InvalidArgumentError, match=field):
         ExecutionConfig(**{field: -1.0})
