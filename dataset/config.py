@@ -34,6 +34,16 @@ class GenerateConfig:
         seed: run seed; each task's streams derive from (seed, object, pose).
         hand: hand model source; physics: scene physics preset.
         mesh_density: density (kg/m^3) given to objects loaded from mesh paths.
+        min_finger_gap, max_finger_gap: index-middle contact distance bounds (m) of the
+            candidate pruning; max_thumb_reach: thumb-finger contact distance bound (m);
+            min_contact_height: contacts at most this high above the table (m) are pruned
+            (see :mod:`dexgrasp_dataset.pipeline.candidates`).
+        seed_swing_deg: swings (deg) of each fitted wrist seed about the thumb-to-fingers
+            axis; seed_curl: flexion scales of the nominal postures; seed_direction_weight:
+            lever (m) of the pad-normal correspondences of the seed fit
+            (see :mod:`dexgrasp_dataset.pipeline.wrist_seeds`).
+        check_margin: safety margin (m) inside the IK tolerance and the pad band, so that a
+            record still verifies after its float32 round trip.
     """
 
     rest_poses: int = 4
@@ -55,6 +65,14 @@ class GenerateConfig:
     hand: str = "builtin"
     physics: str = "default"
     mesh_density: float = 500.0
+    min_finger_gap: float = 0.015
+    max_finger_gap: float = 0.24
+    max_thumb_reach: float = 0.32
+    min_contact_height: float = 0.008
+    seed_swing_deg: tuple[float, ...] = (0.0, -25.0, 25.0)
+    seed_curl: tuple[float, ...] = (1.0, 0.7, 1.25)
+    seed_direction_weight: float = 0.3
+    check_margin: float = 1e-5
 
     def __post_init__(self) -> None:
         for name in ("rest_poses", "n_drops", "ik_iters", "seeds_per_grasp", "batch"):
@@ -78,7 +96,8 @@ class GenerateConfig:
     def parameters(self) -> dict[str, Any]:
         """JSON-ready dict of every parameter (what meta/info.json stores and resume compares)."""
         out = asdict(self)
-        out["pad_band"] = list(self.pad_band)
+        for name in ("pad_band", "seed_swing_deg", "seed_curl"):
+            out[name] = list(getattr(self, name))
         return out
 
 

@@ -2,15 +2,16 @@
 cheap necessary-condition pruning, and a seeded processing order.
 
 Pruning, cheap tests before the IK:
-- thumb within ``MAX_THUMB_REACH`` of both fingers and index-middle gap at most
-  ``MAX_FINGER_GAP``: the largest pad distances over the joint ranges (a necessary condition,
+- thumb within ``max_thumb_reach`` of both fingers and index-middle gap at most
+  ``max_finger_gap``: the largest pad distances over the joint ranges (a necessary condition,
   checked against random joint samples in the tests);
-- every contact higher than ``MIN_CONTACT_HEIGHT`` above the table (necessary: a pad capsule of
+- every contact higher than ``min_contact_height`` above the table (necessary: a pad capsule of
   radius 12 mm with its site 5 mm inside the object would otherwise enter the table);
-- index and middle pads at least ``MIN_FINGER_GAP`` apart: a rule, not a necessity (two pad
+- index and middle pads at least ``min_finger_gap`` apart: a rule, not a necessity (two pad
   sites on non-overlapping capsules may come closer); with it off, the 600 verified records of a
   measurement (sugar box and soup can, 2 poses each, 150 per pose) had gaps of 24 mm or more.
-A further rule, "the thumb opposes the fingers" (``n_th . (n_ff + n_mf) <= 0``), would cut 16%
+The thresholds are :class:`~dexgrasp_dataset.config.GenerateConfig` fields (so they are recorded
+in ``meta/info.json``). A further rule, "the thumb opposes the fingers" (``n_th . (n_ff + n_mf) <= 0``), would cut 16%
 of the soup can's candidates but also 2 of its 300 verified records, so it is not used.
 """
 
@@ -20,13 +21,10 @@ import itertools
 
 import numpy as np
 
+from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_env.grasp.triplets import feasible_triplets
 
 PERMUTATIONS = np.array(list(itertools.permutations(range(3))), dtype=np.int64)  # (6, 3)
-MIN_FINGER_GAP = 0.015
-MAX_FINGER_GAP = 0.24
-MAX_THUMB_REACH = 0.32
-MIN_CONTACT_HEIGHT = 0.008
 
 
 def assignments(triplets: np.ndarray) -> np.ndarray:
@@ -34,29 +32,29 @@ def assignments(triplets: np.ndarray) -> np.ndarray:
     return triplets[:, PERMUTATIONS].reshape(-1, 3)
 
 
-def prune_mask(points: np.ndarray, asg: np.ndarray) -> np.ndarray:
+def prune_mask(points: np.ndarray, asg: np.ndarray, cfg: GenerateConfig) -> np.ndarray:
     """(A,) True where assignment ``asg`` (A, 3) passes the necessary conditions above."""
     p = points[asg]  # (A, 3, 3)
     gap = np.linalg.norm(p[:, 1] - p[:, 2], axis=1)
-    ok = (gap >= MIN_FINGER_GAP) & (gap <= MAX_FINGER_GAP)
-    ok &= np.linalg.norm(p[:, 0] - p[:, 1], axis=1) <= MAX_THUMB_REACH
-    ok &= np.linalg.norm(p[:, 0] - p[:, 2], axis=1) <= MAX_THUMB_REACH
-    return ok & (p[:, :, 2].min(1) > MIN_CONTACT_HEIGHT)
+    ok = (gap >= cfg.min_finger_gap) & (gap <= cfg.max_finger_gap)
+    ok &= np.linalg.norm(p[:, 0] - p[:, 1], axis=1) <= cfg.max_thumb_reach
+    ok &= np.linalg.norm(p[:, 0] - p[:, 2], axis=1) <= cfg.max_thumb_reach
+    return ok & (p[:, :, 2].min(1) > cfg.min_contact_height)
 
 
-def candidate_assignments(points: np.ndarray, normals: np.ndarray, tangents: np.ndarray, mu: float,
-                          rng: np.random.Generator) -> tuple[np.ndarray, int]:
+def candidate_assignments(points: np.ndarray, normals: np.ndarray, tangents: np.ndarray,
+                          cfg: GenerateConfig, rng: np.random.Generator) -> tuple[np.ndarray, int]:
     """Pruned assignments (A, 3) in a seeded random order, and the number of feasible triplets.
 
     Args:
         points, normals: (N, 3) stored point cloud and outward normals, world frame.
         tangents: (N, 2, 3) friction tangents (object-frame tangents rotated into the world).
-        mu: friction coefficient.
+        cfg: the run's parameters (``mu`` and the pruning thresholds).
         rng: generator for the processing order.
     """
-    tri = feasible_triplets(points, normals, mu, tangents)
+    tri = feasible_triplets(points, normals, cfg.mu, tangents)
     asg = assignments(tri)
-    asg = asg[prune_mask(points, asg)]
+    asg = asg[prune_mask(points, asg, cfg)]
     return asg[rng.permutation(len(asg))], len(tri)
 
 

@@ -27,8 +27,6 @@ from dexgrasp_env.grasp import signed_distance
 from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX, GRASP_FINGERS
 from dexgrasp_env.kinematics import HandKinematics
 
-MARGIN = 1e-5
-"""Safety margin (m) inside every tolerance, so float32 storage cannot push a record outside."""
 
 
 @dataclass
@@ -87,14 +85,15 @@ class KinematicFilter:
     def _cheap_checks(self, q32: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B,) bool IK residual and joint limits on float32-rounded ``q``; pads (B, 3, 3)."""
         pads = self.pads(q32)
-        ok = (np.linalg.norm(pads - targets, axis=2) <= self.cfg.ik_tol - MARGIN).all(1)
+        ok = (np.linalg.norm(pads - targets, axis=2) <= self.cfg.ik_tol - self.cfg.check_margin).all(1)
         return ok & ((q32 >= self.lower) & (q32 <= self.upper)).all(1), pads
 
     def _band(self, pads: np.ndarray) -> np.ndarray:
-        """(B,) bool: every pad's signed distance inside the band (with :data:`MARGIN`)."""
+        """(B,) bool: every pad's signed distance inside the band (with ``cfg.check_margin``)."""
         sd = self.pad_signed_distance(pads)
         lo, hi = self.cfg.pad_band
-        return ((sd >= lo + MARGIN) & (sd <= hi - MARGIN)).all(1)
+        margin = self.cfg.check_margin
+        return ((sd >= lo + margin) & (sd <= hi - margin)).all(1)
 
     def solve(self, targets: np.ndarray, normals: np.ndarray,
               centre: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -104,7 +103,10 @@ class KinematicFilter:
         configuration), then the exact signed distance (ray parity, the slowest) on survivors.
         """
         b = len(targets)
-        seeds = wrist_seeds(self.kin, targets, normals, centre, self.cfg.seeds_per_grasp)
+        cfg = self.cfg
+        seeds = wrist_seeds(self.kin, targets, normals, centre, cfg.seeds_per_grasp,
+                            swing_deg=cfg.seed_swing_deg, curl=cfg.seed_curl,
+                            direction_weight=cfg.seed_direction_weight)
         q_out = np.zeros((b, 22), np.float32)
         done = np.zeros(b, bool)
         for s in range(seeds.shape[1]):
@@ -142,4 +144,4 @@ class KinematicFilter:
         return round_q(res.q.numpy(), self.lower, self.upper)
 
 
-__all__ = ["KinematicFilter", "MARGIN", "StageTimes", "pad_targets", "round_q"]
+__all__ = ["KinematicFilter", "StageTimes", "pad_targets", "round_q"]

@@ -14,31 +14,23 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from dexgrasp_env.hand.layout import FINGER_SLICES, GRASP_FINGERS, WRIST_POS, WRIST_ROT
-from dexgrasp_env.hand.pose import R_MOUNT, wrist_angles
+from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS, WRIST_POS, WRIST_ROT
+from dexgrasp_env.hand.pose import wrist_angles
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_env.kinematics.seed import mid_range_q
 from dexgrasp_env.rotations import axis_angle_matrices, kabsch
 
-SWING = np.deg2rad([0.0, -25.0, 25.0])
-"""Rotations (rad) of the fitted hand about the thumb-to-fingers axis."""
-PALM_CENTRE = np.array([0.0111, 0.0, -0.0475])
-"""The palm_center site in the palm frame (m)."""
 PALM_NORMAL_WRIST = np.array([0.0, 0.0, -1.0])
-"""The palm's grasping-side normal at zero wrist angles (world), rotated by the wrist."""
-PAD_DIRECTION_TIP = np.array([np.sqrt(0.5), 0.0, np.sqrt(0.5)])
-"""Outward direction of the pad site on the tip capsule, in the tip body frame."""
-DIRECTION_WEIGHT = 0.3
-"""Lever (m) of the direction correspondences in the weighted Kabsch fit."""
-CURL = (1.0, 0.7, 1.25)
-"""Scales of the mid-range flexion (joints 1-3) of the nominal postures."""
+"""The palm's grasping-side normal at zero wrist angles (world), rotated by the wrist: the palm
+frame's +x (grasping side) through the mount rotation ``R_MOUNT`` (see :mod:`dexgrasp_env.hand.pose`)."""
 
 
-def nominal_postures(kin: HandKinematics) -> np.ndarray:
-    """(K, 22) tripod postures with the wrist at the origin: flexion scaled by :data:`CURL`."""
+def nominal_postures(kin: HandKinematics, curl: tuple[float, ...]) -> np.ndarray:
+    """(K, 22) tripod postures with the wrist at the origin: mid-range flexion (joints 1-3)
+    scaled by each entry of ``curl``."""
     mid = mid_range_q(kin).numpy().copy()
     out = []
-    for scale in CURL:
+    for scale in curl:
         q = mid.copy()
         for f in GRASP_FINGERS:
             q[FINGER_SLICES[f]] *= np.array([1.0, scale, scale, scale])
@@ -46,30 +38,32 @@ def nominal_postures(kin: HandKinematics) -> np.ndarray:
     return np.stack(out)
 
 
-def nominal_pads(kin: HandKinematics, posture: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Pad positions (3, 3) m and outward pad directions (3, 3) (thumb, index, middle)."""
+def nominal_pads(kin: HandKinematics, posture: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Pad positions (3, 3) m and outward pad normals (3, 3) (thumb, index, middle), and the
+    palm centre (3,) m, for a posture with the wrist at the origin (all from the model's FK)."""
     q = torch.as_tensor(posture, dtype=kin.dtype)
-    frames = kin.link_frames(q)
-    dirs = np.stack([frames[f"{f}_tip"][0, :3, :3].numpy() @ PAD_DIRECTION_TIP for f in GRASP_FINGERS])
-    tips = kin.fingertips(q)[0].numpy()
-    order = [("ff", "mf", "rf", "th").index(f) for f in GRASP_FINGERS]
-    return tips[order], dirs
+    order = [FINGERS.index(f) for f in GRASP_FINGERS]
+    tips = kin.fingertips(q)[0, order].numpy()
+    dirs = kin.pad_normals(q)[0, order].numpy()
+    return tips, dirs, kin.frame_positions(q, ["palm_center"])[0, 0].numpy()
 
 
-def _fit(pads: np.ndarray, dirs: np.ndarray, targets: np.ndarray,
-         normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Rotations (B, 3, 3) and translations (B, 3) of the weighted pad + direction fit."""
-    w = DIRECTION_WEIGHT
+def _fit(pads: np.ndarray, dirs: np.ndarray, targets: np.ndarray, normals: np.ndarray,
+         w: float) -> tuple[np.ndarray, np.ndarray]:
+    """Rotations (B, 3, 3) and translations (B, 3) of the weighted pad + direction fit; the
+    direction correspondences sit ``w`` (m) along the pad and inward contact normals."""
     local = np.concatenate([pads, pads + w * dirs])
     world = np.concatenate([targets, targets - w * normals], axis=1)
     rot = kabsch(local, world)
     return rot, world.mean(1) - np.einsum("bij,j->bi", rot, local.mean(0))
 
 
-def _seed_batch(pads: np.ndarray, dirs: np.ndarray, posture: np.ndarray, targets: np.ndarray,
-                normals: np.ndarray, angle: float, centre: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _seed_batch(nominal: tuple[np.ndarray, np.ndarray, np.ndarray], posture: np.ndarray,
+                targets: np.ndarray, normals: np.ndarray, angle: float, centre: np.ndarray,
+                weight: float) -> tuple[np.ndarray, np.ndarray]:
     """Seeds (B, 22) for one posture and swing angle, and their scores (B,) (higher = better)."""
-    rot, pos = _fit(pads, dirs, targets, normals)
+    pads, dirs, palm_local = nominal
+    rot, pos = _fit(pads, dirs, targets, normals, weight)
     axis = targets[:, 1:].mean(1) - targets[:, 0]
     axis /= np.linalg.norm(axis, axis=1, keepdims=True) + 1e-12
     swing = axis_angle_matrices(axis, angle)
@@ -79,7 +73,7 @@ def _seed_batch(pads: np.ndarray, dirs: np.ndarray, posture: np.ndarray, targets
     q = np.tile(posture, (len(targets), 1))
     q[:, WRIST_POS] = pos
     q[:, WRIST_ROT] = np.stack([wrist_angles(r) for r in rot])
-    palm = pos + np.einsum("bij,j->bi", rot, R_MOUNT @ PALM_CENTRE)
+    palm = pos + np.einsum("bij,j->bi", rot, palm_local)
     facing = np.einsum("bij,j->bi", rot, PALM_NORMAL_WRIST)
     to_obj = centre - palm
     to_obj /= np.linalg.norm(to_obj, axis=1, keepdims=True) + 1e-12
@@ -88,7 +82,8 @@ def _seed_batch(pads: np.ndarray, dirs: np.ndarray, posture: np.ndarray, targets
 
 
 def wrist_seeds(kin: HandKinematics, targets: np.ndarray, normals: np.ndarray, centre: np.ndarray,
-                count: int) -> np.ndarray:
+                count: int, *, swing_deg: tuple[float, ...] = (0.0, -25.0, 25.0),
+                curl: tuple[float, ...] = (1.0, 0.7, 1.25), direction_weight: float = 0.3) -> np.ndarray:
     """IK initial guesses (B, count, 22) for pad targets (B, 3, 3) (thumb, index, middle; m).
 
     Args:
@@ -97,13 +92,16 @@ def wrist_seeds(kin: HandKinematics, targets: np.ndarray, normals: np.ndarray, c
         normals: (B, 3, 3) outward unit normals at the contacts, world frame.
         centre: (3,) object centre (m), world frame; the palm should face it.
         count: seeds per assignment, best first.
+        swing_deg: rotations (deg) of each fitted hand about the thumb-to-fingers axis.
+        curl: scales of the mid-range finger flexion of the nominal postures.
+        direction_weight: lever (m) of the pad-normal correspondences in the weighted fit.
     """
     qs, scores = [], []
-    for posture in nominal_postures(kin):
-        pads, dirs = nominal_pads(kin, posture)
-        for angle in SWING:
-            q, s = _seed_batch(pads, dirs, posture, targets, normals, float(angle),
-                               np.asarray(centre, float))
+    for posture in nominal_postures(kin, curl):
+        nominal = nominal_pads(kin, posture)
+        for angle in np.deg2rad(swing_deg):
+            q, s = _seed_batch(nominal, posture, targets, normals, float(angle),
+                               np.asarray(centre, float), direction_weight)
             qs.append(q)
             scores.append(s)
     q_all, s_all = np.stack(qs, 1), np.stack(scores, 1)  # (B, K*J, 22), (B, K*J)

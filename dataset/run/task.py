@@ -80,7 +80,7 @@ def _run_pose(result: PoseResult, pose: dict, cfg: GenerateConfig) -> None:
     cloud = pose_cloud(asset, quat, position, cfg.points, cfg.table_tol, cfg.seed)
     t1 = time.perf_counter()
     rng = stream_rng(cfg.seed, asset.name, result.pose_index, "order")
-    asg, n_tri = candidate_assignments(cloud.points, cloud.normals, cloud.tangents, cfg.mu, rng)
+    asg, n_tri = candidate_assignments(cloud.points, cloud.normals, cloud.tangents, cfg, rng)
     t2 = time.perf_counter()
     checker = CollisionChecker(cached_model(result.spec, cfg.mesh_density, cfg.hand, cfg.physics))
     checker.set_object(position, quat)

@@ -8,7 +8,7 @@ import numpy as np
 import pytorch_kinematics as pk
 import torch
 
-from dexgrasp_env.errors import AssetError
+from dexgrasp_env.errors import AssetError, unknown_name
 from dexgrasp_env.hand import JOINT_NAMES, PAD_SITES, TIP_GEOMS
 from dexgrasp_env.kinematics.chain import ROOT_BODY, build_hand_chain
 from dexgrasp_env.kinematics.checks import as_q
@@ -88,6 +88,20 @@ class HandKinematics:
         ahead = pads + lever * self._pad_normals(world)
         return (pads, self.tree.point_jacobian(world, self._pads), ahead,
                 self.tree.point_jacobian(world, self._pads, ahead))
+
+    def frame_positions(self, q: torch.Tensor | np.ndarray, names: Sequence[str]) -> torch.Tensor:
+        """World positions (B, k, 3) (m) of the named chain frames (bodies or sites, e.g.
+        ``"palm_center"``).
+
+        Raises:
+            UnknownNameError: a name that is not a frame of the chain (lists the valid names).
+        """
+        for name in names:
+            if name not in self.tree.names:
+                raise unknown_name("kinematic frame", name, self.tree.names)
+        world = self.tree.forward(self._q(q))
+        rows = [self.tree.index(n) for n in names]
+        return world[rows, :, :3, 3].transpose(0, 1)
 
     def link_frames(self, q: torch.Tensor | np.ndarray) -> dict[str, torch.Tensor]:
         """Body name -> world transform (B, 4, 4) (rotation, translation in m) of every hand body."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.pipeline import candidates as c
 from dexgrasp_dataset.seeding import stream_int, stream_rng
 from dexgrasp_env.kinematics import HandKinematics
@@ -23,9 +24,10 @@ def test_pruning_bounds_hold_for_random_hand_configurations() -> None:
     q = lo + (hi - lo) * rng.random((20000, 22))
     tips = kin.fingertips(torch.as_tensor(q)).numpy()  # ff, mf, rf, th
     ff, mf, th = tips[:, 0], tips[:, 1], tips[:, 3]
-    assert np.linalg.norm(ff - mf, axis=1).max() <= c.MAX_FINGER_GAP
-    assert np.linalg.norm(th - ff, axis=1).max() <= c.MAX_THUMB_REACH
-    assert np.linalg.norm(th - mf, axis=1).max() <= c.MAX_THUMB_REACH
+    cfg = GenerateConfig()
+    assert np.linalg.norm(ff - mf, axis=1).max() <= cfg.max_finger_gap
+    assert np.linalg.norm(th - ff, axis=1).max() <= cfg.max_thumb_reach
+    assert np.linalg.norm(th - mf, axis=1).max() <= cfg.max_thumb_reach
 
 
 def test_prune_mask_rules() -> None:
@@ -33,7 +35,7 @@ def test_prune_mask_rules() -> None:
                     [0.06, 0.03, 0.005], [0.4, 0.0, 0.05], [0.4, 0.03, 0.05]])
     asg = np.array([[0, 1, 2], [0, 1, 3], [0, 1, 4], [0, 5, 6]])
     # ok; fingers overlap; a contact at the table; thumb out of reach
-    np.testing.assert_array_equal(c.prune_mask(pts, asg), [True, False, False, False])
+    np.testing.assert_array_equal(c.prune_mask(pts, asg, GenerateConfig()), [True, False, False, False])
 
 
 def test_streams() -> None:
