@@ -9,10 +9,22 @@ Importing this package registers the Gymnasium environment ``DexGrasp-v0``
 from __future__ import annotations
 
 import os
+import sys
 from typing import Any
 
-# Headless rendering needs EGL, and the choice must be made before mujoco is first imported.
-os.environ.setdefault("MUJOCO_GL", "egl")
+
+def _headless_gl_default() -> None:
+    """On Linux without a display, default MuJoCo to EGL (headless) rendering.
+
+    The choice must be made before ``mujoco`` is first imported. A user's own ``MUJOCO_GL`` is
+    never overridden, and macOS and Windows (where MuJoCo rejects ``egl``) are left alone.
+    """
+    headless = not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    if sys.platform.startswith("linux") and headless and "MUJOCO_GL" not in os.environ:
+        os.environ["MUJOCO_GL"] = "egl"
+
+
+_headless_gl_default()
 
 from gymnasium.envs.registration import register  # noqa: E402
 

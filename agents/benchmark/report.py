@@ -116,9 +116,9 @@ def write_bar_chart(result: BenchmarkResult, path: Path) -> None:
     ax.set_title(
         f"{result.planner} / {result.protocol}: {100 * result.success_rate():.1f}% overall"
     )
-    for cat, color in palette.items():
-        ax.bar([], [], color=color, label=cat)
-    ax.legend(fontsize=8)
+    from matplotlib.patches import Patch
+
+    ax.legend(handles=[Patch(color=color, label=cat) for cat, color in palette.items()], fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

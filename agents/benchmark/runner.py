@@ -14,7 +14,20 @@ from dexgrasp_agents.benchmark.objects import category, resolve_objects
 from dexgrasp_agents.benchmark.results import BenchmarkResult, TrialResult
 from tqdm import tqdm
 
-from dexgrasp_env.errors import DexGraspError, InvalidArgumentError, SimulationError
+from dexgrasp_env.errors import DexGraspError, InvalidArgumentError
+
+
+def _reason(stage: str, err: Exception) -> str:
+    """The failure reason stored with a trial: the stage, the error type and its message."""
+    kind = "" if isinstance(err, DexGraspError) else " (unexpected)"
+    return f"{stage}: {type(err).__name__}{kind}: {err}"
+
+
+def _plan_record(plan: Any) -> dict[str, Any] | None:
+    try:
+        return jsonable(plan)
+    except Exception:  # noqa: BLE001 - a plan that cannot be serialised is recorded as missing
+        return None
 
 
 def _plan_and_execute(
@@ -25,14 +38,13 @@ def _plan_and_execute(
     start = time.perf_counter()
     try:
         plan = planner.plan(obs, np.random.default_rng([seed, trial]))
-    except DexGraspError as err:  # an infeasible plan is a failed trial, not a crash
-        return result(False, error=f"{type(err).__name__}: {err}",
-                      plan_time=time.perf_counter() - start)
+    except Exception as err:  # noqa: BLE001 - any planner failure fails this trial, not the run
+        return result(False, error=_reason("plan", err), plan_time=time.perf_counter() - start)
     plan_time = time.perf_counter() - start
     try:
         info = env.step(plan.action())[4]
-    except SimulationError as err:  # a diverged simulation fails this trial only
-        return result(False, plan=jsonable(plan), error=f"SimulationError: {err}",
+    except Exception as err:  # noqa: BLE001 - a bad plan or a diverged simulation fails this trial only
+        return result(False, plan=_plan_record(plan), error=_reason("execute", err),
                       plan_time=plan_time)
     return result(bool(info["is_success"]), info=jsonable(info), plan=jsonable(plan),
                   plan_time=plan_time, exec_time=float(env.unwrapped.last_wall_time))

@@ -17,7 +17,6 @@ area from the object's mesh at its current world pose. All points are world fram
 
 from __future__ import annotations
 
-import contextlib
 import os
 
 import mujoco
@@ -193,12 +192,6 @@ class DepthCameraRig:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-    def __del__(self) -> None:
-        with contextlib.suppress(
-            Exception
-        ):  # interpreter shutdown may have torn down GL already
-            self.close()
 
 
 __all__ = [

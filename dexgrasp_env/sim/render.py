@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 
 import mujoco
 import numpy as np
@@ -98,12 +97,6 @@ class FrameRenderer:
         renderer, self._renderer = getattr(self, "_renderer", None), None
         if renderer is not None:
             renderer.close()
-
-    def __del__(self) -> None:
-        with contextlib.suppress(
-            Exception
-        ):  # GL may already be gone at interpreter shutdown
-            self.close()
 
 
 __all__ = ["OVERVIEW_CAMERA", "FrameRenderer"]
