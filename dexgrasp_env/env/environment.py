@@ -15,21 +15,16 @@ from dexgrasp_env.env.episode import deterministic_info, park_q, reward_terms, s
 from dexgrasp_env.env.placement import (
     DEFAULT_XY_RANGE,
     DEFAULT_YAW_RANGE,
-    Placement,
     base_orientation,
     sample_placement,
 )
 from dexgrasp_env.sim.render import FrameRenderer
-from dexgrasp_env.env.spaces import (
-    action_space,
-    clip_points,
-    observation_space,
-    parse_action,
-)
+from dexgrasp_env.env.observation import observe, reset_info
+from dexgrasp_env.env.spaces import action_space, observation_space, parse_action
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.execution import ExecutionConfig, execute_plan
 from dexgrasp_env.hand import joint_limits
-from dexgrasp_env.sim.perception import DepthCameraRig, add_noise, surface_points
+from dexgrasp_env.sim.perception import DepthCameraRig
 from dexgrasp_env.sim.physics import Physics
 
 RESET_OPTIONS = ("object_name", "rest_pose")
@@ -209,7 +204,7 @@ class DexGraspEnv(gym.Env):
         mujoco.mj_resetData(self.model, self.data)
         settle(self.physics, self._park, self._placement, self.config.settle_time)
         self._ready = True
-        return self._observe(), self._reset_info(self._placement)
+        return self._observe(), reset_info(self.object_name, self._placement, self.physics)
 
     def step(
         self, action: dict[str, np.ndarray]
@@ -282,25 +277,8 @@ class DexGraspEnv(gym.Env):
 
     # --- helpers ----------------------------------------------------------------------------
     def _observe(self) -> dict[str, np.ndarray]:
-        n, noise = int(self.config.n_points), self.config.point_noise
-        if self._rig is not None:
-            points = self._rig.point_cloud(self.data, n, self.np_random, noise)
-        else:
-            pos, quat = self.physics.object_pose()
-            points = surface_points(self.asset.mesh, pos, quat, n, self.np_random)
-            points = add_noise(points, self.np_random, noise)
-        lo, hi = self._hand_limits[:, 0], self._hand_limits[:, 1]
-        hand_q = np.clip(self.physics.hand_q(), lo, hi).astype(np.float32)
-        return {"point_cloud": clip_points(points), "hand_q": hand_q}
-
-    def _reset_info(self, placement: Placement) -> dict[str, Any]:
-        return {
-            "object": self.object_name,
-            "rest_pose": placement.rest_pose,
-            "yaw": placement.yaw,
-            "offset": placement.offset.copy(),
-            "object_pose": np.concatenate(self.physics.object_pose()),
-        }
+        return observe(self.physics, self.asset, self._rig, self._hand_limits,
+                       int(self.config.n_points), self.config.point_noise, self.np_random)
 
     def _callback_every(self) -> int:
         return max(
