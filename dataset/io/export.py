@@ -1,4 +1,4 @@
-"""Export to DexGraspBench's per-grasp ``.npy`` layout (design notes sections 4 and 9).
+"""Export to DexGraspBench's per-grasp ``.npy`` layout (docs/dataset.md).
 
 One file per grasp, ``OUT/<object>/<object>-<pose:02d>-<row:05d>.npy``: a pickled dict
 (``np.save(..., allow_pickle=True)``) with

@@ -1,4 +1,4 @@
-"""The dataset's Parquet schema (design notes section 5): one row per verified grasp."""
+"""The dataset's Parquet schema (docs/dataset.md): one row per verified grasp."""
 
 from __future__ import annotations
 

@@ -3,13 +3,14 @@
 Pad targets sit ``pad_depth`` inside the surface along the normal, ``target_i = p_i - d n_i``
 (d = 5 mm, the middle of the pad band). For each assignment the wrist seeds of
 :mod:`dexgrasp_dataset.pipeline.wrist_seeds` are tried in rank order: one batched IK per seed round over the
-assignments still unsolved, then (cheapest first) IK residual, joint limits, pad signed distance in
-the band, and the MuJoCo collision check. An assignment takes the first seed that passes all.
+assignments still unsolved, then the per-record checks, cheapest first: IK residual and joint
+limits (vectorised), the MuJoCo collision check (~20 us a configuration), then the pad signed
+distance in the band (exact mesh distance, on the survivors). An assignment takes the first seed
+that passes all.
 A seed whose palm, finger bases or proximal links already penetrate the object or the table by
 more than ``seed_clearance`` is not tried (the IK moves the palm ~1 cm; such seeds gave 2 of 37
 successes in a measurement while costing 58% of the IK time).
-Every check runs on ``q`` rounded to float32, the stored precision. cheapest first (residual and
-limits, then MuJoCo collision, then the exact signed distance).
+Every check runs on ``q`` rounded to float32, the stored precision.
 """
 
 from __future__ import annotations
@@ -26,7 +27,6 @@ from dexgrasp_dataset.pipeline.wrist_seeds import wrist_seeds
 from dexgrasp_env.grasp import signed_distance
 from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX, GRASP_FINGERS
 from dexgrasp_env.kinematics import HandKinematics
-
 
 
 @dataclass
@@ -99,8 +99,8 @@ class KinematicFilter:
               centre: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Feasible mask (B,) and float32 ``q`` (B, 22) for pad targets (B, 3, 3) (m, world).
 
-        Checks run cheapest first: residual and limits (vectorised), MuJoCo collision (~20 us a
-        configuration), then the exact signed distance (ray parity, the slowest) on survivors.
+        Checks run in the order of the module docstring (the exact signed distance, with
+        pseudo-normal signs, last).
         """
         b = len(targets)
         cfg = self.cfg

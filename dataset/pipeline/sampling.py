@@ -2,7 +2,7 @@
 
 The Poisson-disk sample is drawn once per (seed, object) in the object frame, so every rest pose
 of an object uses the same surface points (and the same object-fixed friction tangents, which
-makes wrench feasibility independent of the pose, design notes section 8); the points touching
+makes wrench feasibility independent of the pose, docs/dataset.md); the points touching
 the table at that pose are then removed.
 """
 

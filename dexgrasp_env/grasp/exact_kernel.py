@@ -47,6 +47,19 @@ ZERO_TOL = 1e-9  # kernel entries below ZERO_TOL * max entry count as 0 (the tol
 CUT_TOL = 1e-12  # relative slack of the "pyramid meets the plane" test
 PAIR_SIZE = 32  # pair frame: e1, u, v, |p_j - p_i|, valid, 2 contacts x 3 vectors x 3, p_i
 
+# The unrolled indices, by name (numba keeps tuples and scalars in registers, so the kernel indexes
+# them by number; this is the map):
+# - pair frame ``f`` / ``pf`` (PAIR_SIZE,): f[0:3] e1, f[3:6] u, f[6:9] v, f[9] |p_j - p_i|,
+#   f[10] valid (0 when p_i == p_j), f[11 + 9 s + 3 q + r] = X . (e1, u, v)[r] for the vector
+#   X = (n, t1, t2)[q] of contact s = 0 (i) or 1 (j), f[29:32] p_i.
+#   So f[12], f[13] are n_i . (u, v); f[15], f[16] t1_i . (u, v); f[18], f[19] t2_i . (u, v);
+#   f[21], f[22], f[24], f[25], f[27], f[28] the same for contact j.
+# - contact tuple ``kc`` (12,): kc[0:3] p_k, kc[3:6] n_k, kc[6:9] t1_k, kc[9:12] t2_k.
+# - wedge ``w`` (4,): (alpha1, beta1, alpha2, beta2), the square coordinates of the two edge rays.
+# - minors ``m`` (20,): m[t] is the 3x3 minor of A's columns _TRIPLES[t] (a < b < c, columns 2s and
+#   2s + 1 are contact s's two edge rays); cover_label's 15 subset_bits calls are the 15 rows of
+#   _SUBSETS with the cofactor indices of _COFACTOR and the contact bits (1, 2, 4) of each column.
+
 _JIT = {"cache": True, "error_model": "numpy"}  # numpy error model: x / 0 gives inf, no branch
 _INLINE = {**_JIT, "inline": "always"}
 

@@ -2,7 +2,7 @@
 
 For each sample, minimise ``E(q) = |s (t - p(q))|^2 + rest_weight |q - q0|^2`` over the free joints,
 where ``p`` are the requested pads (m), ``t`` their targets and ``s = 1000`` measures the position
-residual in millimetres (the scaling the design notes found essential). Because the residual term
+residual in millimetres (metres would make the position rows a thousand times too small next to the rest term). Because the residual term
 is in mm^2 and the rest term in rad^2 (m^2 for the slides), ``rest_weight = 1e-4`` selects, among the
 configurations reaching the targets, one near ``q0`` (a pull in the task's null space) while moving
 the pads by well under a micrometre. Each iteration solves ``(J^T J + (lam + rest_weight) I) dq =

@@ -3,7 +3,7 @@
 The copies share the mesh assets and do not collide with each other (contype/conaffinity bits),
 so one ``mj_step`` advances every drop. Contact is stiff (MuJoCo defaults softened far less):
 timestep 2 ms, implicitfast, elliptic cones, condim 4 (torsional friction stops spinning),
-solref 0.005 1, as in design section 9.
+solref 0.005 1, as in the default physics preset (docs/physics.md).
 """
 
 from __future__ import annotations

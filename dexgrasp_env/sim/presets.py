@@ -1,7 +1,7 @@
 """Named physics presets: simulator options and contact parameters applied to a scene ``MjSpec``.
 
 ``default`` is the project's own setting, measured to lift real masses with realistic pad friction
-(design notes, section 9): 2 ms step, ``implicitfast``, elliptic cones, impratio 10, condim 4,
+(docs/physics.md): 2 ms step, ``implicitfast``, elliptic cones, impratio 10, condim 4,
 friction 1 / 0.01 / 1e-4, stiff contacts (solref 0.005 1, solimp 0.95 0.99 0.001 0.5 2), margin 0,
 and compliant fingertip pads (solref -300 -400, solimp 0.9 0.95 0.001 0.5 2, priority 1; they sink
 3-7 mm under a squeeze, as the paper's pad band).

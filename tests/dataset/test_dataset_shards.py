@@ -1,4 +1,4 @@
-"""Shard files: schema exactly as the design notes, atomic publish, stale cleanup, info.json."""
+"""Shard files: schema exactly as docs/dataset.md, atomic publish, stale cleanup, info.json."""
 
 from __future__ import annotations
 

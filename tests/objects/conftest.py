@@ -10,7 +10,7 @@ from dexgrasp_env.objects.mjcf import add_object
 
 
 def _table_model(asset, name="object"):
-    """A plane at z = 0 and the object, with the stiff contact of design section 9."""
+    """A plane at z = 0 and the object, with the stiff contact of the default preset (docs/physics.md)."""
     spec = mujoco.MjSpec()
     spec.option.timestep = TIMESTEP
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
