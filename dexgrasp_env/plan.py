@@ -22,21 +22,53 @@ def _array(name: str, value: object, shape: tuple[int, ...]) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Certificate:
-    """How well a plan satisfies the paper's physical constraints.
+    """Whether a plan should hold when executed, with every term it rests on.
+
+    A certificate is computed by :func:`dexgrasp_env.certificate.certify` from the plan, the
+    object model and its pose; ``certified`` is true only when every check passed (``failed``
+    names the others). Terms that were not computed are NaN (or None).
 
     Attributes:
-        residual: the wrench-closure QP objective (moment rows scaled as documented in
-            :mod:`dexgrasp_env.grasp.forces`); 0 for an exactly balanced grasp. NaN if unknown.
+        certified: every check below passed.
+        failed: names of the checks that failed (empty when certified).
+        residual: the wrench-closure QP objective at the plan's forces (N^2, moment rows divided
+            by the object size); 0 for an exactly balanced grasp.
         force_ratio: ``|sum f_i| / mean |f_i| * 100`` (percent), as in the paper's Table 2.
         torque_ratio: ``|sum p_i x f_i| / mean |p_i x f_i| * 100`` (percent).
-        signed_distances: (3,) signed distance of each planned pad point to the object (m,
-            negative inside), thumb, index, middle; the paper's band is [-6.8, -3.2] mm.
+        signed_distances: (3,) signed distance of each pad site to the object (m, negative
+            inside), thumb, index, middle; the paper's band is [-6.8, -3.2] mm.
+        pad_depths: (3,) deepest penetration (m, positive inside) of each grasping pad geom.
+        pad_offsets: (3,) distance (m) from each pad geom's deepest point to its planned contact.
+        hand_clearance: smallest signed distance (m) of any non-pad hand geom to the object or
+            the table, and of any pad geom to the table, at the grasp.
+        approach_clearance: smallest signed distance (m) of the hand to the object and the table
+            along the approach path (pads excluded from the object over the last part of the
+            close segment, where they are meant to touch).
+        mu: friction coefficient the wrench and load checks used (an inscribed pyramid of the
+            simulator's elliptic cone).
+        critical_mu: the smallest mu at which the three contacts are still wrench-feasible.
+        load: the load cases the forces were certified against (e.g. ``("lift",)``).
+        assumed_mass: object mass (kg) the load cases used.
+        max_normal_force: largest planned normal force (N).
+        max_joint_torque: largest finger joint torque ``|J^T f|`` (N m) over the load cases.
     """
 
+    certified: bool = False
+    failed: tuple[str, ...] = ()
     residual: float = float("nan")
     force_ratio: float = float("nan")
     torque_ratio: float = float("nan")
     signed_distances: tuple[float, float, float] = (float("nan"),) * 3
+    pad_depths: tuple[float, float, float] = (float("nan"),) * 3
+    pad_offsets: tuple[float, float, float] = (float("nan"),) * 3
+    hand_clearance: float = float("nan")
+    approach_clearance: float = float("nan")
+    mu: float = float("nan")
+    critical_mu: float = float("nan")
+    load: tuple[str, ...] = ()
+    assumed_mass: float = float("nan")
+    max_normal_force: float = float("nan")
+    max_joint_torque: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -53,6 +85,9 @@ class GraspPlan:
         fingers: which hand finger takes each contact (default ``("th", "ff", "mf")``).
         certificate: constraint satisfaction of the plan.
         planner: name of the planner that produced it.
+        pregrasp: (22,) where the executor starts (see :mod:`dexgrasp_env.hand.approach`); None
+            = the executor's default (wrist backed off along the palm normal, hand open).
+        metadata: free-form facts about how the plan was made (JSON-ready values).
     """
 
     q: np.ndarray
@@ -62,9 +97,13 @@ class GraspPlan:
     fingers: tuple[str, str, str] = GRASP_FINGERS
     certificate: Certificate = field(default_factory=Certificate)
     planner: str = "unknown"
+    pregrasp: np.ndarray | None = None
+    metadata: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "q", _array("q", self.q, (NQ,)))
+        if self.pregrasp is not None:
+            object.__setattr__(self, "pregrasp", _array("pregrasp", self.pregrasp, (NQ,)))
         for name in ("contacts", "normals"):
             arr = np.array(getattr(self, name), dtype=np.float64)
             if arr.shape != (3, 3):
@@ -78,15 +117,19 @@ class GraspPlan:
             )
 
     def action(self) -> dict[str, np.ndarray]:
-        """The env action: ``{"q": (22,) float32, "contact_forces": (3, 3) float32}``.
+        """The env action: ``{"q": (22,) float32, "contact_forces": (3, 3) float32}``, plus
+        ``"pregrasp_q"`` (22,) float32 when the plan carries its pre-grasp.
 
         ``contact_forces`` rows are reordered to the env's fixed (thumb, index, middle) order.
         """
         order = [self.fingers.index(f) for f in GRASP_FINGERS]
-        return {
+        out = {
             "q": self.q.astype(np.float32),
             "contact_forces": self.forces[order].astype(np.float32),
         }
+        if self.pregrasp is not None:
+            out["pregrasp_q"] = self.pregrasp.astype(np.float32)
+        return out
 
 
 __all__ = ["Certificate", "GraspPlan"]
