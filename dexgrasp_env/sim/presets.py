@@ -1,14 +1,23 @@
-"""Named physics presets: simulator options and contact parameters applied to a scene ``MjSpec``.
+"""Named physics presets: simulator options, contact parameters and finger servos of a scene.
 
 ``default`` is the project's own setting, measured to lift real masses with realistic pad friction
 (docs/physics.md): 2 ms step, ``implicitfast``, elliptic cones, impratio 10, condim 4,
 friction 1 / 0.01 / 1e-4, stiff contacts (solref 0.005 1, solimp 0.95 0.99 0.001 0.5 2), margin 0,
 and compliant fingertip pads (solref -300 -400, solimp 0.9 0.95 0.001 0.5 2, priority 1; they sink
-3-7 mm under a squeeze, as the paper's pad band).
+3-7 mm under a squeeze, as the paper's pad band). Finger servos as in the hand model (kp 10,
+damping 0.3).
 
-``dexgraspbench`` reproduces DexGraspBench's evaluator options so the same grasps can be compared
-with its numbers: 4 ms step, ``implicitfast``, elliptic cones, impratio 10, friction 0.6 tangential
-and 0.02 torsional on every geom (pads included). Contact softness stays as in ``default``.
+``dexgraspbench`` reproduces DexGraspBench's evaluator (main 1e7a5a6, ``src/util/hand_util.py``)
+so the same grasps can be compared with its numbers: 4 ms step, ``implicitfast``, elliptic cones,
+impratio 10, ``noslip_iterations`` 2, friction 0.6 / 0.02 with condim 4 on every geom; every
+hand geom (pads included, no priority) solimp (0.5, 0.99, 1e-4, 0.5, 2) and solref (0.005, 1),
+every other geom MuJoCo's defaults (solref 0.02 1, solimp 0.9 0.95 0.001 0.5 2); finger position
+servos kp 5 N m / rad and finger joint damping 0.1 N m s / rad. Kept from our hand: the
++-0.7 N m finger force range, armature 0.001 and the wrist's joint servos (DexGraspBench welds a
+free root to a mocap body).
+
+The preset's name is stored in the compiled model (custom text ``dexgrasp_physics``) and read
+back with :func:`model_preset`, so execution can follow the preset's protocol conventions.
 """
 
 from __future__ import annotations
@@ -18,34 +27,49 @@ from dataclasses import dataclass
 import mujoco
 
 from dexgrasp_env.errors import unknown_name
-from dexgrasp_env.hand.layout import TIP_GEOMS
+from dexgrasp_env.hand.layout import FINGER_JOINTS, TIP_GEOMS
 
 PHYSICS_PRESETS = ("default", "dexgraspbench")
+PRESET_TEXT = "dexgrasp_physics"
+"""Name of the custom text element that records the preset in the compiled model."""
+
+STIFF_SOLREF = (0.005, 1.0)
+STIFF_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+PAD_SOLREF = (-300.0, -400.0)
+PAD_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
+MUJOCO_SOLREF = (0.02, 1.0)
+MUJOCO_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
+DGB_HAND_SOLREF = (0.005, 1.0)
+DGB_HAND_SOLIMP = (0.5, 0.99, 1e-4, 0.5, 2.0)
+HAND_ROOT = "wrist_mount"
 
 
 @dataclass(frozen=True)
 class _Preset:
     timestep: float  # s
     friction: tuple[float, float, float]  # tangential, torsional (m), rolling (m)
+    noslip_iterations: int
+    compliant_pads: bool  # pads get PAD_* and priority 1 (else the hand's parameters)
+    hand_contact: tuple[tuple[float, ...], tuple[float, ...]]  # solref, solimp of hand geoms
+    other_contact: tuple[tuple[float, ...], tuple[float, ...]]  # object, table, floor
+    finger_kp: float | None = None  # N m / rad; None = the hand model's
+    finger_damping: float | None = None  # N m s / rad; None = the hand model's
 
 
 _PRESETS = {
-    "default": _Preset(timestep=0.002, friction=(1.0, 0.01, 1e-4)),
-    "dexgraspbench": _Preset(timestep=0.004, friction=(0.6, 0.02, 1e-4)),
+    "default": _Preset(0.002, (1.0, 0.01, 1e-4), 0, True, (STIFF_SOLREF, STIFF_SOLIMP),
+                       (STIFF_SOLREF, STIFF_SOLIMP)),
+    "dexgraspbench": _Preset(0.004, (0.6, 0.02, 1e-4), 2, False,
+                             (DGB_HAND_SOLREF, DGB_HAND_SOLIMP), (MUJOCO_SOLREF, MUJOCO_SOLIMP),
+                             finger_kp=5.0, finger_damping=0.1),
 }
-
-STIFF_SOLREF = (0.005, 1.0)
-STIFF_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
-PAD_SOLREF = (-300.0, -400.0)
-PAD_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
 
 
 def apply_physics_preset(spec: mujoco.MjSpec, name: str) -> None:
-    """Set the options and the contact parameters of every geom of ``spec`` for preset ``name``.
+    """Set the options, every geom's contact parameters and the finger servos of ``spec`` for
+    preset ``name`` (see the module docstring), and record ``name`` in the model.
 
     Must be called after the hand, arena and object are in the spec (it visits all geoms).
-    Pads (``TIP_GEOMS``) get the compliant parameters and priority 1 so that their friction
-    and softness govern pad contacts; every other geom gets the stiff parameters.
 
     Raises:
         UnknownNameError: ``name`` is not in :data:`PHYSICS_PRESETS`.
@@ -58,18 +82,46 @@ def apply_physics_preset(spec: mujoco.MjSpec, name: str) -> None:
     opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     opt.impratio = 10.0
+    opt.noslip_iterations = preset.noslip_iterations
+    hand = {id(g) for g in spec.body(HAND_ROOT).find_all(mujoco.mjtObj.mjOBJ_GEOM)}
     for geom in spec.geoms:
-        _set_contact(geom, preset, is_pad=geom.name in TIP_GEOMS)
+        _set_contact(geom, preset, in_hand=id(geom) in hand, is_pad=geom.name in TIP_GEOMS)
+    _set_finger_servos(spec, preset)
+    spec.add_text(name=PRESET_TEXT, data=name)
 
 
-def _set_contact(geom: mujoco.MjsGeom, preset: _Preset, *, is_pad: bool) -> None:
+def _set_contact(geom: mujoco.MjsGeom, preset: _Preset, *, in_hand: bool, is_pad: bool) -> None:
     geom.condim = 4
     geom.friction = preset.friction
     geom.margin = 0.0
     geom.gap = 0.0
-    geom.solref = PAD_SOLREF if is_pad else STIFF_SOLREF
-    geom.solimp = PAD_SOLIMP if is_pad else STIFF_SOLIMP
-    geom.priority = 1 if is_pad else 0
+    compliant = is_pad and preset.compliant_pads
+    if compliant:
+        solref, solimp = PAD_SOLREF, PAD_SOLIMP
+    else:
+        solref, solimp = preset.hand_contact if in_hand else preset.other_contact
+    geom.solref, geom.solimp = solref, solimp
+    geom.priority = 1 if compliant else 0
 
 
-__all__ = ["PHYSICS_PRESETS", "apply_physics_preset"]
+def _set_finger_servos(spec: mujoco.MjSpec, preset: _Preset) -> None:
+    if preset.finger_damping is not None:
+        for joint in FINGER_JOINTS:
+            spec.joint(joint).damping = [preset.finger_damping, 0.0, 0.0]
+    if preset.finger_kp is not None:
+        for act in spec.actuators:
+            if act.target in FINGER_JOINTS:
+                act.gainprm[0] = preset.finger_kp
+                act.biasprm[1] = -preset.finger_kp
+
+
+def model_preset(model: mujoco.MjModel) -> str:
+    """The physics preset a scene was built with (``"default"`` if the model does not say)."""
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, PRESET_TEXT)
+    if i < 0:
+        return "default"
+    start, size = int(model.text_adr[i]), int(model.text_size[i])
+    return bytes(model.text_data[start:start + size]).rstrip(b"\x00").decode()
+
+
+__all__ = ["PHYSICS_PRESETS", "PRESET_TEXT", "apply_physics_preset", "model_preset"]
