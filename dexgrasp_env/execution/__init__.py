@@ -1,4 +1,5 @@
-"""Scripted grasp execution: approach, close, squeeze, then a protocol (lift or six_direction).
+"""Scripted grasp execution: approach, close, squeeze, then a protocol (lift, six_direction or
+tabletop).
 
 See :func:`execute_plan`; settings in :class:`ExecutionConfig`.
 """

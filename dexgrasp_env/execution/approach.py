@@ -1,4 +1,11 @@
-"""Forming the grasp: pre-grasp, approach, close, squeeze, settle (shared by every protocol)."""
+"""Forming the grasp: pre-grasp, approach, close, squeeze, settle (shared by every protocol).
+
+The pre-grasp is the plan's own (``GraspPlan.pregrasp``, the env action's ``pregrasp_q``) when
+given, else the default :func:`dexgrasp_env.hand.approach.pregrasp_configuration` of ``q`` with
+``config.pregrasp_backoff`` (wrist backed off along the palm normal, fingers open). The two
+segments are those of :func:`dexgrasp_env.hand.approach.approach_path`: the wrist moves with the
+fingers held at the pre-grasp's pre-shape, then the fingers close with the wrist at ``q``'s.
+"""
 
 from __future__ import annotations
 
@@ -9,15 +16,18 @@ import numpy as np
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, squeeze_targets
-from dexgrasp_env.hand.layout import JOINT_NAMES, OPEN_FINGERS
-from dexgrasp_env.hand.pose import palm_rotation_from_q
-from dexgrasp_env.sim.physics import Physics
+from dexgrasp_env.hand.approach import approach_path, pregrasp_configuration
+from dexgrasp_env.hand.layout import JOINT_NAMES
+from dexgrasp_env.sim.physics import Physics, validate_q
 
 
 @dataclass
 class GraspRecord:
-    """What happened while the grasp was formed (filled in by :func:`form_grasp`)."""
+    """What happened while the grasp was formed (filled in by :func:`form_grasp`).
 
+    ``pregrasp_source`` is ``"plan"`` (the plan's pre-grasp) or ``"default"``; depths in m."""
+
+    pregrasp_source: str = "default"
     approach_collision: bool = False
     max_penetration: float = 0.0
     planned_penetration: float = 0.0
@@ -35,19 +45,35 @@ def clip_to_limits(physics: Physics, q: np.ndarray) -> tuple[np.ndarray, list[st
 
 def pregrasp_q(q: np.ndarray, backoff: float) -> np.ndarray:
     """Open hand backed off by ``backoff`` m against the approach direction (palm normal, the
-    palm frame's +x axis in the world)."""
-    pre = np.array(q, float)
-    pre[0:3] -= backoff * palm_rotation_from_q(q)[:, 0]
-    pre[6:] = OPEN_FINGERS
-    return pre
+    palm frame's +x axis in the world): ``pregrasp_configuration(q, backoff)``."""
+    return pregrasp_configuration(q, backoff)
+
+
+def start_configuration(physics: Physics, q: np.ndarray, pregrasp: np.ndarray | None,
+                        config: ExecutionConfig, record: GraspRecord) -> np.ndarray:
+    """The pre-grasp (22,) the execution starts from, clipped to the joint limits: the plan's
+    ``pregrasp`` when given (``record.pregrasp_source = "plan"``), else the default of ``q``.
+
+    Raises:
+        InvalidArgumentError: ``pregrasp`` is not a finite (22,) array.
+    """
+    if pregrasp is None:
+        record.pregrasp_source = "default"
+        pre = pregrasp_configuration(q, config.pregrasp_backoff)
+    else:
+        record.pregrasp_source = "plan"
+        pre = validate_q(pregrasp)
+    return clip_to_limits(physics, pre)[0]
 
 
 def form_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray, config: ExecutionConfig,
-               runner: PhaseRunner, record: GraspRecord) -> np.ndarray:
-    """Run approach, close, squeeze and settle; returns the final actuator targets (22,)."""
+               runner: PhaseRunner, record: GraspRecord,
+               pregrasp: np.ndarray | None = None) -> np.ndarray:
+    """Run approach, close, squeeze and settle from the pre-grasp (the plan's ``pregrasp`` (22,)
+    or the default, see the module docstring); returns the final actuator targets (22,)."""
     q, record.clipped_joints = clip_to_limits(physics, q)
-    record.planned_penetration = _static_penetration(physics, q)
-    pre, _ = clip_to_limits(physics, pregrasp_q(q, config.pregrasp_backoff))
+    record.planned_penetration = static_penetration(physics, q)
+    pre = start_configuration(physics, q, pregrasp, config, record)
     physics.set_hand_q(pre)
 
     def watch_approach() -> None:
@@ -57,8 +83,7 @@ def form_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray, config: Exec
         record.max_penetration = max(record.max_penetration, physics.hand_object_penetration())
 
     watch_approach()
-    approach_end = pre.copy()
-    approach_end[:6] = q[:6]
+    approach_end = approach_path(pre, q, n_approach=1, n_close=1)[1]  # wrist at q, pre-shape
     runner.ramp("approach", pre, approach_end, config.approach_time, watch_approach)
     runner.ramp("close", approach_end, q, config.close_time, watch_contact)
     if not np.any(forces):
@@ -70,7 +95,7 @@ def form_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray, config: Exec
     return squeezed
 
 
-def _static_penetration(physics: Physics, q: np.ndarray) -> float:
+def static_penetration(physics: Physics, q: np.ndarray) -> float:
     """Hand-object penetration (m) with the hand teleported to ``q``; the state is restored."""
     saved_q, saved_ctrl = physics.hand_q(), physics.hand_ctrl()
     physics.set_hand_q(q)
@@ -80,4 +105,5 @@ def _static_penetration(physics: Physics, q: np.ndarray) -> float:
     return depth
 
 
-__all__ = ["GraspRecord", "clip_to_limits", "form_grasp", "pregrasp_q"]
+__all__ = ["GraspRecord", "clip_to_limits", "form_grasp", "pregrasp_q", "start_configuration",
+           "static_penetration"]

@@ -2,9 +2,19 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+
+PRESET_DEFAULTS: dict[str, dict[str, float | None]] = {
+    "default": {"squeeze_gain_kp": 1.5, "push_mass": None},
+    "dexgraspbench": {"squeeze_gain_kp": 1.0, "push_mass": 0.1},
+}
+"""What ``None`` means for :class:`ExecutionConfig` fields, per physics preset: DexGraspBench's
+squeeze target is ``grasp + J^T f / kp`` (gain 1) and its object weighs 0.1 kg; under
+``default`` the squeeze gain is 1.5 (calibrated, see :class:`ExecutionConfig`) and the push uses
+the object's real mass (None)."""
+
 
 @dataclass(frozen=True)
 class ExecutionConfig:
@@ -20,19 +30,36 @@ class ExecutionConfig:
         squeeze_gain_kp: k x kp (unitless) of the squeeze ``theta <- theta + k J^T f``, with kp
             each finger servo's stiffness read from the model (10 N m / rad for the built-in
             hand). 1 would exactly produce f against a rigid contact; the compliant pads absorb
-            part of the motion, so the default is 3.5 (3-4 delivered the planned force in a
-            pinch; see docs/physics.md).
+            part of the motion. None = the physics preset's (:data:`PRESET_DEFAULTS`): 1.5 under
+            ``default``, 1.0 under ``dexgraspbench``. Calibrated by measurement
+            (``tests/sim/test_sim_squeeze_forces.py``; 2026-12): a top-down pinch of the floating
+            sugar box, pads on its faces, planned normal forces thumb / index / middle of
+            2/1/1, 4/2/2, 6/3/3 and 8/4/4 N, the pads' contact normal forces summed with
+            ``mj_contactForce`` after squeeze + settle. Under ``default`` the thumb received
+            1.22 / 1.06 / 1.01 / 0.98 x its planned force at gain 1.5 (fingers within 0.03 of
+            it), against 2.43 / 1.96 / 0.60 (torque-limited) at the former 3.5 and 0.91 / 0.76 /
+            - / 0.68 at 1; under ``dexgraspbench`` (kp 5, stiff pads) gain 1 gave 1.19 / 1.06 /
+            - / 0.99. Pads planned 4 mm inside the object add their preload on top (about 2 N).
         default_force: magnitude (N) of each pad's push towards the pads' centroid when the plan
             carries no forces.
         lift_height: wrist (palm origin) height above the table at the end of the lift (m).
         lift_ratio: success needs the object to rise by this fraction of the wrist's rise.
         control_period: interval (s) between controller updates (mj_step runs in between).
         push_accel: push force = mass x push_accel (m/s^2) in six_direction.
-        push_time: duration (s) of each push; push_mass: mass (kg) override during the
-            push test (DexGraspBench uses 0.1 kg, so 1 N); None = the object's real mass.
-        max_push_displacement (m), max_push_rotation (rad): six_direction thresholds.
-        max_pregrasp_penetration: DexGraspBench fails a plan whose planned configuration
-            penetrates the object by more than this (m) (checked in six_direction only).
+        push_time: duration (s) of each push; push_mass: mass (kg) of the object during
+            six_direction and tabletop (force = push_mass x push_accel); None = the preset's
+            (the object's real mass under ``default``, DexGraspBench's 0.1 kg, i.e. 1 N, under
+            ``dexgraspbench``).
+        push_checks: the pose is checked this many times during each push (every
+            push_time / push_checks s); the first failed check ends the test (DexGraspBench: 10).
+        max_push_displacement (m), max_push_rotation (rad): six_direction and tabletop
+            thresholds against the initial object pose (tabletop: raised by tabletop_lift).
+        max_pregrasp_penetration: six_direction and tabletop fail a plan whose pre-grasp
+            penetrates the object (tabletop: or the table), or the hand itself, by more than
+            this (m), before simulating (DexGraspBench's rule).
+        stage_time: duration (s) of each DexGraspBench interpolation stage (pre-grasp -> grasp,
+            grasp -> squeeze, the tabletop lift), 10 piecewise-linear steps.
+        tabletop_lift: rise (m) of the wrist in tabletop.
     """
 
     approach_time: float = 0.8
@@ -42,7 +69,7 @@ class ExecutionConfig:
     lift_time: float = 2.0
     hold_time: float = 1.0
     pregrasp_backoff: float = 0.1
-    squeeze_gain_kp: float = 3.5
+    squeeze_gain_kp: float | None = None
     default_force: float = 4.0
     lift_height: float = 0.43
     lift_ratio: float = 0.8
@@ -50,9 +77,12 @@ class ExecutionConfig:
     push_accel: float = 10.0
     push_time: float = 2.0
     push_mass: float | None = None
+    push_checks: int = 10
     max_push_displacement: float = 0.05
     max_push_rotation: float = 0.2617993877991494  # 15 degrees
     max_pregrasp_penetration: float = 0.01
+    stage_time: float = 0.4
+    tabletop_lift: float = 0.1
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
@@ -64,6 +94,21 @@ class ExecutionConfig:
             raise InvalidArgumentError(f"control_period must be > 0 s, got {self.control_period}")
         if self.push_mass is not None and self.push_mass <= 0:
             raise InvalidArgumentError(f"push_mass must be > 0 kg or None, got {self.push_mass}")
+        if int(self.push_checks) != self.push_checks or self.push_checks < 1:
+            raise InvalidArgumentError(f"push_checks must be an integer >= 1, got "
+                                       f"{self.push_checks!r}")
+
+    def for_preset(self, preset: str) -> ExecutionConfig:
+        """A copy with every ``None`` field of :data:`PRESET_DEFAULTS` set to the preset's value
+        (``push_mass`` stays None under ``default``: the object's real mass).
+
+        Raises:
+            UnknownNameError: ``preset`` is not a key of :data:`PRESET_DEFAULTS`.
+        """
+        if preset not in PRESET_DEFAULTS:
+            raise unknown_name("physics preset", preset, PRESET_DEFAULTS)
+        fill = {k: v for k, v in PRESET_DEFAULTS[preset].items() if getattr(self, k) is None}
+        return replace(self, **fill)
 
 
-__all__ = ["ExecutionConfig"]
+__all__ = ["PRESET_DEFAULTS", "ExecutionConfig"]

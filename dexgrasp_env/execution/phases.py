@@ -2,7 +2,10 @@
 
 The controller touches Python only once per ``control_period`` (20 ms = 10 steps by default):
 it writes the ramp's next target into ``data.ctrl`` and advances MuJoCo with one
-``mj_step(model, data, nstep)`` call, so per-step Python overhead is avoided.
+``mj_step(model, data, nstep)`` call, so per-step Python overhead is avoided. After every such
+call MuJoCo's divergence warnings are read (:mod:`dexgrasp_env.execution.divergence`); one that
+fired raises :class:`~dexgrasp_env.execution.divergence.Diverged`, which ``execute_plan`` turns
+into ``info["diverged"] = True``.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from dexgrasp_env.errors import SimulationError
+from dexgrasp_env.execution.divergence import Diverged, fired_warnings
 from dexgrasp_env.sim.physics import Physics
 
 FrameCallback = Callable[[Physics, str], None]
@@ -49,6 +52,17 @@ class PhaseRunner:
             if monitor is not None:
                 monitor()
 
+    def stages(self, name: str, start: np.ndarray, end: np.ndarray, duration: float,
+               n_stages: int = 10) -> None:
+        """DexGraspBench's interpolation: ``n_stages`` equal stages over ``duration`` s, the
+        targets (22,) jumping at the start of stage i (1..n) to ``start + i / n (end - start)``
+        (piecewise constant, linear in i) and held for the stage."""
+        start, end = np.asarray(start, float), np.asarray(end, float)
+        steps = max(1, round(duration / n_stages / self.physics.model.opt.timestep))
+        for i in range(1, n_stages + 1):
+            self.physics.set_hand_ctrl(start + i / n_stages * (end - start))
+            self._advance(name, steps)
+
     def hold(self, name: str, duration: float, monitor: Callable[[], None] | None = None) -> None:
         """Keep the current targets for ``duration`` s (one mj_step call when unobserved)."""
         n_steps = max(1, round(duration / self.physics.model.opt.timestep))
@@ -67,9 +81,9 @@ class PhaseRunner:
         mujoco.mj_step(model, data, nstep=n)
         self.steps += n
         self.phase_times[name] = self.phase_times.get(name, 0.0) + n * model.opt.timestep
-        if not np.all(np.isfinite(data.qpos)):
-            raise SimulationError(f"simulation diverged (NaN state) in phase {name!r} at "
-                                  f"step {self.steps}")
+        fired = fired_warnings(data)
+        if fired:
+            raise Diverged(name, fired, self.steps)
         if self.callback is not None and before // self.callback_every != self.steps // self.callback_every:
             self.callback(self.physics, name)
 

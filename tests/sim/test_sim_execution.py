@@ -80,9 +80,9 @@ def test_bad_forces_and_protocol_raise(make_physics):
     q = np.zeros(22)
     with pytest.raises(InvalidArgumentError, match=r"contact_forces.*\(3, 3\)"):
         execute_plan(phys, q, np.zeros(9))
-    with pytest.raises(UnknownNameError, match="valid choices: lift, six_direction"):
+    with pytest.raises(UnknownNameError, match="valid choices: lift, six_direction, tabletop"):
         execute_plan(phys, q, NO_FORCE, protocol="shake")
-    assert PROTOCOLS == ("lift", "six_direction")
+    assert PROTOCOLS == ("lift", "six_direction", "tabletop")
 
 
 def test_six_direction_reports_every_push_and_restores_the_model(pinched_box):
@@ -91,7 +91,7 @@ def test_six_direction_reports_every_push_and_restores_the_model(pinched_box):
     mass = phys.model.body_mass[phys.index.object_body]
     info = execute_plan(phys, q, NO_FORCE, protocol="six_direction",
                         config=ExecutionConfig(push_mass=0.1))
-    assert set(info["directions"]) == {"+x", "-x", "+y", "-y", "+z", "-z"}
+    assert list(info["directions"]) == ["-x", "+x", "-y", "+y", "-z", "+z"]
     assert info["push_mass"] == pytest.approx(0.1)
     assert info["is_success"] == all(d["success"] for d in info["directions"].values())
     assert np.array_equal(phys.model.opt.gravity, gravity)

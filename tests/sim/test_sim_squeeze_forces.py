@@ -1,0 +1,81 @@
+"""The squeeze delivers the planned forces: contact forces measured with ``mj_contactForce``.
+
+Setting (the calibration of ``ExecutionConfig.squeeze_gain_kp``): the sugar box turned so its
+4.4 cm side lies along world x, floating (gravity and table off, as in six_direction), a
+top-down pinch with the pads on its faces (``inset=0``: thumb on -x, index and middle on +x),
+planned forces thumb +F x, index and middle -F/2 x each (balanced). After the approach, close,
+squeeze and settle, each pad's contacts with the object are summed in the world frame; their
+component along the planned direction (the face normal) must be within 30% of the plan.
+Measured (2026-12): default preset, gain 1.5: 1.22 / 1.06 / 0.98 x the plan at F = 2 / 4 / 8 N;
+dexgraspbench preset, gain 1 (its ``grasp + J^T f / kp``): 1.19 / 1.06 / 0.99. The former
+default gain 3.5 gave 2.43 / 1.96 / 0.60 and fails this test.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+from sim_support import place
+
+from dexgrasp_env.execution import ExecutionConfig
+from dexgrasp_env.execution.approach import GraspRecord, form_grasp
+from dexgrasp_env.execution.bench import floating_object
+from dexgrasp_env.execution.phases import PhaseRunner
+from dexgrasp_env.hand.layout import GRASP_FINGERS
+from dexgrasp_env.sim.presets import model_preset
+
+TOLERANCE = 0.30
+
+
+def pad_forces(phys) -> np.ndarray:
+    """(3, 3) N: the force each grasp pad (th, ff, mf) applies on the object, world frame, summed
+    over its contacts with the object (``mj_contactForce`` gives geom1's force on geom2 in the
+    contact frame, whose rows are the frame's axes in the world)."""
+    m, d = phys.model, phys.data
+    obj = phys.index.masks["object"]
+    out = np.zeros((3, 3))
+    for row, finger in enumerate(GRASP_FINGERS):
+        pad = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{finger}_tip")
+        for i in range(d.ncon):
+            g1, g2 = d.contact.geom1[i], d.contact.geom2[i]
+            if not ((g1 == pad and obj[g2]) or (g2 == pad and obj[g1])):
+                continue
+            local = np.zeros(6)
+            mujoco.mj_contactForce(m, d, i, local)
+            world = d.contact.frame[i].reshape(3, 3).T @ local[:3]
+            out[row] += world if g1 == pad else -world
+    return out
+
+
+def squeeze_and_measure(phys, q, forces, config):
+    config = config.for_preset(model_preset(phys.model))
+    with floating_object(phys, None, table=False):
+        form_grasp(phys, q, forces, config, PhaseRunner(phys, config.control_period),
+                   GraspRecord())
+        return pad_forces(phys)
+
+
+@pytest.mark.parametrize("preset", ["default", "dexgraspbench"])
+@pytest.mark.parametrize("thumb_force", [2.0, 8.0])
+def test_squeeze_delivers_the_planned_normal_forces(make_physics, box_pinch, preset,
+                                                    thumb_force):
+    asset, phys = make_physics("sugar_box", preset)
+    place(phys, asset, yaw=np.pi / 2)
+    q = box_pinch(phys, asset, inset=0.0)
+    planned = np.array([[thumb_force, 0, 0], [-thumb_force / 2, 0, 0], [-thumb_force / 2, 0, 0]])
+    measured = squeeze_and_measure(phys, q, planned, ExecutionConfig())
+    direction = planned / np.linalg.norm(planned, axis=1, keepdims=True)
+    normal = np.einsum("ij,ij->i", measured, direction)
+    ratio = normal / np.linalg.norm(planned, axis=1)
+    assert np.all(np.abs(ratio - 1.0) < TOLERANCE), (preset, thumb_force, ratio, measured)
+
+
+def test_the_former_gain_over_squeezes(make_physics, box_pinch):
+    """Guards the calibration: gain 3.5 delivers about 2.4x a 2 N plan."""
+    asset, phys = make_physics("sugar_box")
+    place(phys, asset, yaw=np.pi / 2)
+    q = box_pinch(phys, asset, inset=0.0)
+    planned = np.array([[2.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0]])
+    measured = squeeze_and_measure(phys, q, planned, ExecutionConfig(squeeze_gain_kp=3.5))
+    assert measured[0, 0] > (1 + TOLERANCE) * planned[0, 0]
