@@ -1,0 +1,100 @@
+"""The one source of an object's rest poses, shared by the env and the dataset.
+
+:func:`rest_poses` drops the object ``n_drops`` times with a seed derived from its name alone
+(:func:`rest_pose_seed`, ``zlib.crc32`` of the UTF-8 name: stable across processes and
+machines, unlike Python's ``hash``), so the env's ``reset(options={"rest_pose": k})`` and the
+dataset's pose ``k`` are the same pose. The catalog evaluation pose (``asset.eval_quat``) is
+always one of them: when no drop ends in it (the mustard bottle never ends upright), it is
+checked to be stable by settling it on the table in simulation and appended with frequency 0
+(yaw canonicalised like the others). :func:`eval_rest_index` says which index it is.
+"""
+
+from __future__ import annotations
+
+import os
+import zlib
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from dexgrasp_env.errors import SimulationError
+from dexgrasp_env.objects.asset import ObjectAsset
+from dexgrasp_env.objects.dropsim import simulate_drops
+from dexgrasp_env.objects.rest import (
+    DROP_HEIGHT,
+    MAX_TIME,
+    RestPose,
+    _surface_samples,
+    find_rest_poses,
+)
+from dexgrasp_env.objects.rest_cluster import ANGLE_TOL, SHAPE_TOL, height_radius, same_pose
+from dexgrasp_env.rotations import canonical_yaw, mat_to_quat, quat_to_mat
+
+DEFAULT_DROPS = 24
+"""Drops per object (the env's and the dataset's default)."""
+
+
+def rest_pose_seed(name: str) -> int:
+    """The drop seed of an object: ``zlib.crc32(name.encode("utf-8"))`` (an int < 2**32)."""
+    return zlib.crc32(name.encode("utf-8"))
+
+
+def rest_poses(asset: ObjectAsset, n_drops: int = DEFAULT_DROPS,
+               cache_dir: str | os.PathLike[str] | None = None) -> list[RestPose]:
+    """The rest poses of ``asset`` (world frame, table top z = 0), most frequent first, the
+    evaluation pose appended (frequency 0) if no drop found it; see the module docstring.
+
+    Raises:
+        InvalidArgumentError: ``n_drops`` is not an integer >= 1.
+        SimulationError: the evaluation pose was not found by the drops and topples when
+            settled alone (the catalog entry is wrong).
+    """
+    poses = find_rest_poses(asset, n_drops=n_drops, seed=rest_pose_seed(asset.name),
+                            cache_dir=cache_dir)
+    if _match(asset, poses) is None:
+        poses.append(_settled_eval_pose(asset))
+    return poses
+
+
+def eval_rest_index(asset: ObjectAsset, n_drops: int = DEFAULT_DROPS,
+                    cache_dir: str | os.PathLike[str] | None = None) -> int:
+    """Index of the catalog evaluation pose in ``rest_poses(asset, n_drops)``."""
+    index = _match(asset, rest_poses(asset, n_drops, cache_dir))
+    assert index is not None  # rest_poses appends it when the drops miss it
+    return index
+
+
+def _describe(samples: np.ndarray, quat: np.ndarray) -> dict:
+    down = quat_to_mat(quat).T @ np.array([0.0, 0.0, -1.0])
+    return {"down": down, "tree": cKDTree(height_radius(samples, quat))}
+
+
+def _match(asset: ObjectAsset, poses: list[RestPose]) -> int | None:
+    """Index of the first pose that is the evaluation pose (same test as the drop clustering:
+    the same down direction within ANGLE_TOL, or the same look up to a turn about z)."""
+    samples = _surface_samples(asset, rest_pose_seed(asset.name))
+    target = _describe(samples, np.asarray(asset.eval_quat, float))
+    tol = SHAPE_TOL * float(np.linalg.norm(asset.extents))
+    for i, pose in enumerate(poses):
+        if same_pose(_describe(samples, pose.quat), target, tol):
+            return i
+    return None
+
+
+def _settled_eval_pose(asset: ObjectAsset) -> RestPose:
+    """The evaluation pose after settling it alone on the table (frequency 0); it must keep its
+    down direction within ANGLE_TOL."""
+    quat0 = np.asarray(asset.eval_quat, float)
+    final, settled = simulate_drops(asset, quat0[None], DROP_HEIGHT, MAX_TIME)
+    down0 = quat_to_mat(quat0).T @ np.array([0.0, 0.0, -1.0])
+    down1 = quat_to_mat(final[0]).T @ np.array([0.0, 0.0, -1.0])
+    angle = float(np.arccos(np.clip(down0 @ down1, -1.0, 1.0)))
+    if not settled[0] or angle > ANGLE_TOL:
+        raise SimulationError(f"the evaluation pose of {asset.name!r} is not stable: settled "
+                              f"alone it tilted {np.degrees(angle):.1f} deg (settled="
+                              f"{bool(settled[0])})")
+    quat = mat_to_quat(canonical_yaw(quat_to_mat(final[0])))
+    return RestPose(quat=quat, position=asset.rest_position(quat), frequency=0.0)
+
+
+__all__ = ["DEFAULT_DROPS", "eval_rest_index", "rest_pose_seed", "rest_poses"]
