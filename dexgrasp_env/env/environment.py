@@ -12,12 +12,8 @@ import numpy as np
 from dexgrasp_env.env.assets import load_env_asset
 from dexgrasp_env.env.config import EnvConfig
 from dexgrasp_env.env.episode import deterministic_info, park_q, reward_terms, settle
-from dexgrasp_env.env.placement import (
-    DEFAULT_XY_RANGE,
-    DEFAULT_YAW_RANGE,
-    base_orientation,
-    sample_placement,
-)
+from dexgrasp_env.env.placement import DEFAULT_XY_RANGE, DEFAULT_YAW_RANGE
+from dexgrasp_env.env.reset_options import RESET_OPTIONS, check_options, placement_for
 from dexgrasp_env.sim.render import FrameRenderer
 from dexgrasp_env.env.observation import observe, reset_info
 from dexgrasp_env.env.spaces import action_space, observation_space, parse_action
@@ -27,18 +23,20 @@ from dexgrasp_env.hand import joint_limits
 from dexgrasp_env.sim.perception import DepthCameraRig
 from dexgrasp_env.sim.physics import Physics
 
-RESET_OPTIONS = ("object_name", "rest_pose")
-
 
 class DexGraspEnv(gym.Env):
     """One grasp trial per episode: the paper's evaluation (Sec. 4, supplement "Scene observation").
 
     **Episode.** ``reset`` builds (or reuses) the scene of table + Allegro hand + object, places
     the object in its base orientation (the catalog evaluation pose ``eval_quat``, or with
-    ``options={"rest_pose": k}`` the k-th most frequent pose found by dropping it, cached per
-    object), turned by a seeded yaw ``U(-30, 30) deg`` about world z and shifted by
-    ``U(-2, 2) cm`` in x and y (the paper's trials re-placed the object by hand), lets it settle
-    for ``settle_time`` (0.5 s) with the hand parked 0.6 m above the table, open, and observes.
+    ``options={"rest_pose": k}`` pose k of :func:`dexgrasp_env.objects.rest_poses`, the list the
+    dataset uses, cached per object; the evaluation pose is index
+    :func:`~dexgrasp_env.objects.eval_rest_index`), turned by a seeded yaw ``U(-30, 30) deg``
+    about world z and shifted by ``U(-2, 2) cm`` in x and y (the paper's trials re-placed the
+    object by hand); ``options={"object_pose": (7,)}`` instead places it exactly at that pose
+    (COM position m, quaternion w, x, y, z; world), with no yaw or offset. It then lets the
+    object settle for ``settle_time`` (0.5 s) with the hand parked 0.6 m above the table, open,
+    and observes.
     ``step(action)`` executes the whole plan with :func:`dexgrasp_env.execution.execute_plan`
     under ``protocol`` and ends the episode: ``terminated=True``, ``truncated=False``.
 
@@ -63,9 +61,17 @@ class DexGraspEnv(gym.Env):
                               in ``info["clipped_joints"]``
     contact_forces (3, 3)     planned forces on the object (N, world), rows thumb, index, middle;
                               components clipped to [-50, 50] (``info["forces_clipped"]``)
+    pregrasp_q     (22,)      optional: where the hand starts (m, rad; the plan's certified
+                              pre-grasp, ``GraspPlan.pregrasp``); the Box is the joint limits,
+                              values outside are clipped. Left out: the default pre-grasp (wrist
+                              backed off 0.1 m along the palm normal, fingers open);
+                              ``info["pregrasp_source"]`` says which ("plan" or "default")
     ============== ========== ===================================================================
 
-    A NaN/inf entry, a wrong shape or a missing key raises ``InvalidArgumentError``.
+    A NaN/inf entry, a wrong shape or a missing ``q`` / ``contact_forces`` raises
+    ``InvalidArgumentError``. ``protocol`` is ``"lift"``, ``"six_direction"`` or ``"tabletop"``
+    (docs/protocols.md). An episode in which MuJoCo raised a divergence warning ends early with
+    ``info["diverged"] = True``, ``is_success = False`` and the names in ``info["warnings"]``.
 
     **Reward**: ``info["reward_terms"] = {"success": 1.0 if info["is_success"] else 0.0}``; the
     reward is the sum of the terms. **Info** after ``step``: every deterministic term
@@ -80,7 +86,11 @@ class DexGraspEnv(gym.Env):
     with ``record_video=True`` the frames of the last executed episode are kept in ``frames``
     and :meth:`save_video` writes them. ``model``, ``data`` and ``physics`` expose the simulation.
 
-    Version history: v0 (2026-12) initial version.
+    Version history: v0 (2026-12) initial version; v0 (2026-12, issue 8) adds the optional
+    ``pregrasp_q`` action key, the ``tabletop`` protocol, the ``object_pose`` reset option,
+    ``info["diverged"]`` / ``info["warnings"]`` / ``info["pregrasp_source"]``, rest poses from
+    ``rest_poses`` (seeded by the object's name: indices differ from the earlier seed-0 list),
+    and ``six_direction`` following DexGraspBench's fc test (gravity and table off throughout).
     """
 
     metadata: ClassVar[dict[str, Any]] = {
@@ -167,40 +177,18 @@ class DexGraspEnv(gym.Env):
             )
         self.object_name = self.asset.name
 
-    def _rest_quats(self) -> list[np.ndarray]:
-        from dexgrasp_env.objects import find_rest_poses
-
-        if self.asset.name not in self._rest_cache:
-            poses = find_rest_poses(self.asset, n_drops=24, seed=0)
-            self._rest_cache[self.asset.name] = [
-                np.asarray(p.quat, float) for p in poses
-            ]
-        return self._rest_cache[self.asset.name]
-
     # --- gymnasium API ----------------------------------------------------------------------
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """Place and settle the object, park the hand, observe. See the class docstring."""
         super().reset(seed=seed)
-        options = dict(options or {})
-        unknown = sorted(set(options) - set(RESET_OPTIONS))
-        if unknown:
-            raise unknown_name("reset option", unknown[0], RESET_OPTIONS)
+        options = check_options(options)
         name = options.get("object_name")
         if name is not None and name != self.object_name:
             self._load(name)
-        rest_pose = options.get("rest_pose")
-        rest_quats = self._rest_quats() if rest_pose is not None else []
-        base = base_orientation(self.asset, rest_quats, rest_pose)
-        self._placement = sample_placement(
-            self.asset,
-            base,
-            self.np_random,
-            self.config.yaw_range,
-            self.config.xy_range,
-            rest_pose,
-        )
+        self._placement = placement_for(self.asset, options, self._rest_cache, self.np_random,
+                                        self.config.yaw_range, self.config.xy_range)
         mujoco.mj_resetData(self.model, self.data)
         settle(self.physics, self._park, self._placement, self.config.settle_time)
         self._ready = True
@@ -214,7 +202,7 @@ class DexGraspEnv(gym.Env):
             raise InvalidArgumentError(
                 "call reset() before step() (once per episode: step() ends it)"
             )
-        q, forces, forces_clipped = parse_action(action)
+        q, forces, forces_clipped, pregrasp = parse_action(action)
         initial_pose = np.concatenate(self.physics.object_pose())
         self.frames = []
         callback = self._record_frame if self.config.record_video else None
@@ -227,6 +215,7 @@ class DexGraspEnv(gym.Env):
             config=self.config.execution_config,
             frame_callback=callback,
             callback_every=self._callback_every(),
+            pregrasp=pregrasp,
         )
         self.last_wall_time = time.perf_counter() - start
         self._ready = False
@@ -239,7 +228,7 @@ class DexGraspEnv(gym.Env):
             rest_pose=self._placement.rest_pose,
             initial_object_pose=initial_pose,
         )
-        return self._observe(), float(sum(terms.values())), True, False, info
+        return self._observe(terminal=True), float(sum(terms.values())), True, False, info
 
     def render(self) -> np.ndarray | None:
         """(H, W, 3) uint8 RGB frame of the ``overview`` camera (``render_mode="rgb_array"``)."""
@@ -272,13 +261,14 @@ class DexGraspEnv(gym.Env):
 
     @property
     def protocol(self) -> str:
-        """The evaluation protocol of every step (``lift`` or ``six_direction``)."""
+        """The evaluation protocol of every step (``lift``, ``six_direction`` or ``tabletop``)."""
         return self.config.protocol
 
     # --- helpers ----------------------------------------------------------------------------
-    def _observe(self) -> dict[str, np.ndarray]:
+    def _observe(self, terminal: bool = False) -> dict[str, np.ndarray]:
         return observe(self.physics, self.asset, self._rig, self._hand_limits,
-                       int(self.config.n_points), self.config.point_noise, self.np_random)
+                       int(self.config.n_points), self.config.point_noise, self.np_random,
+                       terminal)
 
     def _callback_every(self) -> int:
         return max(
@@ -294,4 +284,4 @@ class DexGraspEnv(gym.Env):
         self.frames.append(self._frame_renderer().render(physics.data, fast=True))
 
 
-__all__ = ["DexGraspEnv"]
+__all__ = ["RESET_OPTIONS", "DexGraspEnv"]

@@ -8,19 +8,30 @@ import numpy as np
 
 from dexgrasp_env.env.placement import Placement
 from dexgrasp_env.env.spaces import clip_points
+from dexgrasp_env.errors import SimulationError
 from dexgrasp_env.objects import ObjectAsset
 from dexgrasp_env.sim.perception import DepthCameraRig, add_noise, surface_points
 from dexgrasp_env.sim.physics import Physics
 
 
 def observe(physics: Physics, asset: ObjectAsset, rig: DepthCameraRig | None, limits: np.ndarray,
-            n_points: int, noise: float, rng: np.random.Generator) -> dict[str, np.ndarray]:
+            n_points: int, noise: float, rng: np.random.Generator,
+            terminal: bool = False) -> dict[str, np.ndarray]:
     """The observation dict: ``point_cloud`` (n_points, 3) world frame (m), from the depth
     cameras when ``rig`` is given, else sampled on the object's mesh, plus Gaussian ``noise``
-    (std, m); ``hand_q`` (22,) clipped into ``limits`` (22, 2). Both float32."""
+    (std, m); ``hand_q`` (22,) clipped into ``limits`` (22, 2). Both float32.
+
+    ``terminal`` (the observation ``step`` returns after the episode): when no camera sees the
+    object any more (the hand threw it off the table), the cloud is sampled on its mesh instead
+    of raising SimulationError."""
+    points = None
     if rig is not None:
-        points = rig.point_cloud(physics.data, n_points, rng, noise)
-    else:
+        try:
+            points = rig.point_cloud(physics.data, n_points, rng, noise)
+        except SimulationError:
+            if not terminal:
+                raise
+    if points is None:
         pos, quat = physics.object_pose()
         points = add_noise(surface_points(asset.mesh, pos, quat, n_points, rng), rng, noise)
     hand_q = np.clip(physics.hand_q(), limits[:, 0], limits[:, 1]).astype(np.float32)

@@ -34,17 +34,20 @@ def observation_space(n_points: int, limits: np.ndarray) -> spaces.Dict:
 
 
 def action_space(limits: np.ndarray) -> spaces.Dict:
-    """``{"q": (22,) within the joint limits, "contact_forces": (3, 3) N in [-50, 50]}``, float32."""
+    """``{"q": (22,) and "pregrasp_q": (22,) within the joint limits, "contact_forces": (3, 3)
+    N in [-50, 50]}``, float32. ``pregrasp_q`` may be left out of an action (the default
+    pre-grasp is used)."""
+    def joints() -> spaces.Box:
+        return spaces.Box(limits[:, 0].astype(np.float32), limits[:, 1].astype(np.float32),
+                          dtype=np.float32)
+
     return spaces.Dict(
         {
-            "q": spaces.Box(
-                limits[:, 0].astype(np.float32),
-                limits[:, 1].astype(np.float32),
-                dtype=np.float32,
-            ),
+            "q": joints(),
             "contact_forces": spaces.Box(
                 -MAX_CONTACT_FORCE, MAX_CONTACT_FORCE, shape=(3, 3), dtype=np.float32
             ),
+            "pregrasp_q": joints(),
         }
     )
 
@@ -54,7 +57,8 @@ def _field(
 ) -> np.ndarray:
     if key not in action:
         raise InvalidArgumentError(
-            f"action is missing {key!r}; expected keys 'q' (22,) and 'contact_forces' (3, 3)"
+            f"action is missing {key!r}; expected keys 'q' (22,), 'contact_forces' (3, 3) "
+            f"and optionally 'pregrasp_q' (22,)"
         )
     arr = np.array(action[key], dtype=np.float64)
     if arr.shape != shape:
@@ -68,11 +72,12 @@ def _field(
     return arr
 
 
-def parse_action(action: object) -> tuple[np.ndarray, np.ndarray, bool]:
-    """Validate an env action; returns ``q`` (22,), forces (3, 3) N, and whether forces were clipped.
+def parse_action(action: object) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray | None]:
+    """Validate an env action; returns ``q`` (22,), forces (3, 3) N, whether forces were
+    clipped, and ``pregrasp_q`` (22,) or None when the action has no such key.
 
-    Values outside the joint limits are accepted here (execution clips and reports them); the
-    contact forces are clipped to +-``MAX_CONTACT_FORCE`` per component.
+    Values outside the joint limits are accepted here for ``q`` and ``pregrasp_q`` (execution
+    clips them); the contact forces are clipped to +-``MAX_CONTACT_FORCE`` per component.
 
     Raises:
         InvalidArgumentError: not a mapping, missing key, wrong shape, or a non-finite value.
@@ -83,8 +88,9 @@ def parse_action(action: object) -> tuple[np.ndarray, np.ndarray, bool]:
         )
     q = _field(action, "q", (NQ,))
     forces = _field(action, "contact_forces", (3, 3))
+    pregrasp = _field(action, "pregrasp_q", (NQ,)) if "pregrasp_q" in action else None
     clipped = np.clip(forces, -MAX_CONTACT_FORCE, MAX_CONTACT_FORCE)
-    return q, clipped, bool(np.any(clipped != forces))
+    return q, clipped, bool(np.any(clipped != forces)), pregrasp
 
 
 def clip_points(points: np.ndarray) -> np.ndarray:

@@ -78,9 +78,31 @@ def test_bad_reset_options(env):
     with pytest.raises(InvalidArgumentError, match="rest_pose 99 out of range"):
         env.reset(seed=0, options={"rest_pose": 99})
     with pytest.raises(
-        UnknownNameError, match=r"reset option 'colour'.*object_name, rest_pose"
+        UnknownNameError, match=r"reset option 'colour'.*object_name, object_pose, rest_pose"
     ):
         env.reset(seed=0, options={"colour": "red"})
+
+
+@pytest.mark.parametrize("pose, match", [
+    (np.zeros(6), r"object_pose must have shape \(7,\)"),
+    (np.r_[0.0, 0.0, np.nan, 1.0, 0.0, 0.0, 0.0], "object_pose must be finite"),
+    (np.r_[0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0], "zero quaternion"),
+])
+def test_bad_object_pose_names_the_value(env, pose, match):
+    with pytest.raises(InvalidArgumentError, match=match):
+        env.reset(seed=0, options={"object_pose": pose})
+    with pytest.raises(InvalidArgumentError, match="exclude each other"):
+        env.reset(seed=0, options={"object_pose": np.r_[0, 0, 0.1, 1, 0, 0, 0],
+                                   "rest_pose": 0})
+
+
+def test_bad_pregrasp_q_names_the_key(env):
+    env.reset(seed=0)
+    good = env.action_space.sample()
+    with pytest.raises(InvalidArgumentError, match=r"action\['pregrasp_q'\] must have shape"):
+        env.step({**good, "pregrasp_q": np.zeros(21)})
+    with pytest.raises(InvalidArgumentError, match=r"action\['pregrasp_q'\] must be finite"):
+        env.step({**good, "pregrasp_q": np.full(22, np.inf)})
 
 
 def test_unknown_hand_and_physics_preset():
