@@ -30,9 +30,9 @@ def run_tabletop(physics: Physics, q: np.ndarray, forces: np.ndarray,
                  pregrasp: np.ndarray | None, config: ExecutionConfig,
                  runner: PhaseRunner, record: GraspRecord, preset: str) -> dict:
     """The whole test from the current object pose (see the module docstring); returns the info
-    terms (``object_displacement`` m and ``rotation`` rad against the raised initial pose)."""
+    terms (``object_displacement`` m and ``rotation`` rad against the raised initial pose; for a
+    rejected pre-grasp, of the untouched object: about ``tabletop_lift`` and 0)."""
     body = physics.index.object_body
-    moved = turned = float("nan")
     with floating_object(physics, config.push_mass, table=True) as mass:
         pos0, quat0 = physics.object_pose()
         target_pos = pos0 + np.array([0.0, 0.0, config.tabletop_lift])
@@ -48,7 +48,7 @@ def run_tabletop(physics: Physics, q: np.ndarray, forces: np.ndarray,
             lifted[2] += config.tabletop_lift
             lifted = clip_to_limits(physics, lifted)[0]
             runner.stages("lift", targets, lifted, config.stage_time)
-            moved, turned = pose_error(target_pos, quat0, *physics.object_pose())
+    moved, turned = pose_error(target_pos, quat0, *physics.object_pose())
     contacts = physics.finger_object_contacts()
     success = (not rejected and moved < config.max_push_displacement
                and turned < config.max_push_rotation)

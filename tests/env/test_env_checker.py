@@ -22,7 +22,7 @@ def test_check_env_every_object(name):
         env.close()
 
 
-@pytest.mark.parametrize("protocol", ["lift", "six_direction"])
+@pytest.mark.parametrize("protocol", ["lift", "six_direction", "tabletop"])
 def test_check_env_cameras(protocol):
     env = DexGraspEnv(
         object_name="tomato_soup_can",
