@@ -51,6 +51,11 @@ def test_six_direction_holds_a_pinch_and_fails_a_miss(pinch, preset):
     assert all(d["displacement"] < 0.05 and d["rotation"] < np.radians(15)
                for d in info["directions"].values())
     assert np.array_equal(phys.model.opt.gravity, gravity)  # the model is restored
+    formed = {"default": {"approach", "close", "squeeze", "settle"},
+              "dexgraspbench": {"grasp", "squeeze"}}[preset]  # how each preset forms it
+    assert set(info["phase_times"]) == formed | {f"push{d}" for d in DIRECTIONS}
+    if preset == "dexgraspbench":
+        assert info["phase_times"]["grasp"] == pytest.approx(0.4)
     phys, q = pinch(preset)
     info = execute_plan(phys, _missed(q), NO_FORCE, protocol="six_direction", config=DGB_MASS)
     assert not info["is_success"]
