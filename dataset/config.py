@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from dexgrasp_env.certificate import CertificateConfig
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand.layout import PAD_BAND
 
@@ -44,6 +45,12 @@ class GenerateConfig:
             (see :mod:`dexgrasp_dataset.pipeline.wrist_seeds`).
         check_margin: safety margin (m) inside the IK tolerance and the pad band, so that a
             record still verifies after its float32 round trip.
+        certify: keep only records whose :class:`~dexgrasp_env.certificate.Certifier`
+            certificate holds (their forces become the load QP's squeeze and they carry a
+            certified pre-grasp); False keeps every kinematically feasible record (the paper's
+            dataset, with its internal-force QP forces).
+        certificate: the certificate's thresholds (also accepted as a dict, as stored in
+            ``meta/info.json``).
     """
 
     rest_poses: int = 4
@@ -73,8 +80,16 @@ class GenerateConfig:
     seed_curl: tuple[float, ...] = (1.0, 0.7, 1.25)
     seed_direction_weight: float = 0.3
     check_margin: float = 1e-5
+    certify: bool = True
+    certificate: CertificateConfig = field(default_factory=CertificateConfig)
 
     def __post_init__(self) -> None:
+        if isinstance(self.certificate, dict):
+            fields = {k: tuple(v) if isinstance(v, list) else v for k, v in self.certificate.items()}
+            object.__setattr__(self, "certificate", CertificateConfig(**fields))
+        if not isinstance(self.certificate, CertificateConfig):
+            raise InvalidArgumentError(
+                f"certificate must be a CertificateConfig or its dict, got {type(self.certificate).__name__}")
         for name in ("rest_poses", "n_drops", "ik_iters", "seeds_per_grasp", "batch"):
             if int(getattr(self, name)) < 1:
                 raise InvalidArgumentError(f"{name} must be >= 1, got {getattr(self, name)}")
@@ -98,6 +113,7 @@ class GenerateConfig:
         out = asdict(self)
         for name in ("pad_band", "seed_swing_deg", "seed_curl"):
             out[name] = list(getattr(self, name))
+        out["certificate"] = self.certificate.parameters()
         return out
 
 

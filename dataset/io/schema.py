@@ -7,7 +7,24 @@ from typing import Final
 import numpy as np
 import pyarrow as pa
 
-SCHEMA_VERSION: Final = 1
+SCHEMA_VERSION: Final = 2
+
+CERTIFICATE_COLUMNS: Final = {
+    "certified": (pa.bool_(), None),
+    "pregrasp_q": (pa.float32(), 22),
+    "pad_contacts": (pa.float32(), 9),
+    "pad_normals": (pa.float32(), 9),
+    "pad_depths": (pa.float32(), 3),
+    "critical_mu": (pa.float32(), None),
+    "max_normal_force": (pa.float32(), None),
+    "max_joint_torque": (pa.float32(), None),
+    "approach_clearance": (pa.float32(), None),
+}
+"""The certificate's columns (schema version 2): whether the record's certificate holds; the
+certified pre-grasp (22,); each grasping pad geom's real contact point (3 x 3, m, world) and the
+object's outward normal there; the pads' penetration depths (3,) m; the smallest friction
+coefficient at which the real contacts are wrench-feasible; the largest normal force (N) and joint
+torque (N m) over the load cases; the approach path's worst clearance margin (m)."""
 
 SCHEMA: Final = pa.schema(
     [
@@ -21,6 +38,7 @@ SCHEMA: Final = pa.schema(
         ("forces", pa.list_(pa.float32(), 9)),
         ("assignment", pa.list_(pa.int16(), 3)),
         ("residual", pa.float32()),
+        *[(name, pa.list_(t, w) if w else t) for name, (t, w) in CERTIFICATE_COLUMNS.items()],
     ]
 )
 """Columns: object name; rest pose (position m, quaternion w x y z); its index; the stored point
@@ -44,11 +62,13 @@ def records_table(
     forces: np.ndarray,
     assignment: np.ndarray,
     residual: np.ndarray,
+    certificate: dict[str, np.ndarray] | None = None,
 ) -> pa.Table:
     """Build the table for one shard: ``B`` rows of one (object, rest pose).
 
     Shapes: rest_pose (7,), point_cloud (n, 3), q (B, 22), contacts/normals/forces (B, 3, 3),
-    assignment (B, 3), residual (B,).
+    assignment (B, 3), residual (B,); ``certificate`` maps the names of
+    :data:`CERTIFICATE_COLUMNS` to (B, ...) arrays (missing ones: False / NaN).
     """
     b = len(q)
     cloud = _fixed(np.asarray(point_cloud), 3, pa.float32())
@@ -65,8 +85,21 @@ def records_table(
         _fixed(forces, 9, pa.float32()),
         _fixed(assignment, 3, pa.int16()),
         pa.array(np.asarray(residual, np.float32)),
+        *_certificate_columns(certificate or {}, b),
     ]
     return pa.Table.from_arrays(columns, schema=SCHEMA)
 
 
-__all__ = ["SCHEMA", "SCHEMA_VERSION", "records_table"]
+def _certificate_columns(values: dict[str, np.ndarray], rows: int) -> list[pa.Array]:
+    out = []
+    for name, (dtype, width) in CERTIFICATE_COLUMNS.items():
+        if dtype == pa.bool_():
+            out.append(pa.array(np.asarray(values.get(name, np.zeros(rows, bool)), bool)))
+            continue
+        shape = (rows, width) if width else (rows,)
+        data = np.asarray(values.get(name, np.full(shape, np.nan)), np.float32).reshape(shape)
+        out.append(_fixed(data, width, dtype) if width else pa.array(data))
+    return out
+
+
+__all__ = ["CERTIFICATE_COLUMNS", "SCHEMA", "SCHEMA_VERSION", "records_table"]

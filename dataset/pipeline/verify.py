@@ -25,7 +25,7 @@ from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter
 from dexgrasp_env.grasp import friction_tangents
 from dexgrasp_env.rotations import quat_to_mat
 
-CHECKS = ("wrench", "cone", "ik", "band", "limits", "collision")
+CHECKS = ("wrench", "cone", "ik", "band", "limits", "collision", "approach")
 
 
 def _as(rows: dict[str, Any], key: str, shape: tuple[int, ...]) -> np.ndarray:
@@ -48,6 +48,15 @@ def verify_shard(rows: dict[str, Any], spec: str, config: GenerateConfig,
     p, n, f = (_as(rows, k, (3, 3)) for k in ("contacts", "normals", "forces"))
     n = n / np.linalg.norm(n, axis=2, keepdims=True)
     out = mechanics(p, n, f, rot, config, float(np.linalg.norm(asset.extents)), rel)
+    certified = np.asarray(rows.get("certified", [False] * len(q)), bool)
+    if certified.any():  # certified forces balance at the pads' real contacts (world tangents)
+        pc, nc = _as(rows, "pad_contacts", (3, 3)), _as(rows, "pad_normals", (3, 3))
+        nc = nc / np.linalg.norm(nc, axis=2, keepdims=True)
+        cert = mechanics(pc, nc, f, None, config, float(np.linalg.norm(asset.extents)) / 2.0, 1e-4,
+                         mu=config.certificate.mu, f_min=config.certificate.f_min)
+        for key in ("wrench", "cone"):
+            out[key] = np.where(certified, cert[key], out[key])
+    out["approach"] = _approach_ok(rows, q, certified, asset, pose, config)
     checker = CollisionChecker(cached_model(spec, config.mesh_density, config.hand, config.physics))
     checker.set_object(pose[:3], pose[3:])
     kf = KinematicFilter(cached_kinematics(config.hand), checker, asset.sdf_mesh, rot, pose[:3], config)
@@ -60,10 +69,31 @@ def verify_shard(rows: dict[str, Any], spec: str, config: GenerateConfig,
     return out
 
 
-def mechanics(p: np.ndarray, n: np.ndarray, f: np.ndarray, rot: np.ndarray, cfg: GenerateConfig,
-              length: float, rel: float = 1e-5) -> dict[str, np.ndarray]:
+def _approach_ok(rows: dict[str, Any], q: np.ndarray, certified: np.ndarray, asset, pose: np.ndarray,
+                 config: GenerateConfig) -> np.ndarray:
+    """(B,) bool: the stored pre-grasp's approach path is clear (swept again with MuJoCo);
+    records without a certificate pass (their approach was never claimed)."""
+    out = np.ones(len(q), bool)
+    if not certified.any():
+        return out
+    from dexgrasp_env.certificate.approach import path_clearance
+    from dexgrasp_env.certificate.probe import SceneProbe
+
+    probe = SceneProbe(asset, config.hand)
+    probe.set_object_pose(pose)
+    pre = _as(rows, "pregrasp_q", (22,))
+    for k in np.flatnonzero(certified):
+        out[k] = path_clearance(probe, pre[k], q[k], config.certificate) >= 0
+    return out
+
+
+def mechanics(p: np.ndarray, n: np.ndarray, f: np.ndarray, rot: np.ndarray | None,
+              cfg: GenerateConfig, length: float, rel: float = 1e-5, *, mu: float | None = None,
+              f_min: float | None = None) -> dict[str, np.ndarray]:
     """``{"wrench", "cone"}`` (B,) bool for contacts, unit normals, forces (B, 3, 3) (m, N) at an
-    object rotation ``rot`` (3, 3); ``length`` scales the moments (m).
+    object rotation ``rot`` (3, 3) (the tangents are object-fixed; None = tangents of the world
+    normals, as the certificate uses); ``length`` scales the moments (m); ``mu`` and ``f_min``
+    default to the run's.
 
     Tolerances are relative to the grasp's force scale ``F = sum |f_i|`` (float32 storage rounds
     forces by ~6e-8 relative): ``|sum f| <= rel F``, ``|sum (p - c) x f| / L <= rel F``,
@@ -73,12 +103,17 @@ def mechanics(p: np.ndarray, n: np.ndarray, f: np.ndarray, rot: np.ndarray, cfg:
     scale = np.linalg.norm(f, axis=2).sum(1)  # (B,) N
     f_ok = np.linalg.norm(f.sum(1), axis=1) <= rel * scale
     m_ok = np.linalg.norm(np.cross(p - c, f).sum(1), axis=1) / length <= rel * scale
-    local = n.reshape(-1, 3) @ rot  # object-frame normals; tangents are object-fixed
-    t = (friction_tangents(local) @ rot.T).reshape(*n.shape[:-1], 2, 3)
+    mu = cfg.mu if mu is None else mu
+    f_min = cfg.f_min if f_min is None else f_min
+    if rot is None:
+        t = friction_tangents(n.reshape(-1, 3)).reshape(*n.shape[:-1], 2, 3)
+    else:
+        local = n.reshape(-1, 3) @ rot  # object-frame normals; tangents are object-fixed
+        t = (friction_tangents(local) @ rot.T).reshape(*n.shape[:-1], 2, 3)
     normal = -(f * n).sum(2)  # (B, 3)
     tang = np.abs(np.einsum("bkd,bkjd->bkj", f, t))  # (B, 3, 2)
-    cone = (normal >= cfg.f_min * (1 - rel)).all(1)
-    cone &= (tang <= cfg.mu * normal[..., None] + rel * scale[:, None, None]).all((1, 2))
+    cone = (normal >= f_min * (1 - rel)).all(1)
+    cone &= (tang <= mu * normal[..., None] + rel * scale[:, None, None]).all((1, 2))
     return {"wrench": f_ok & m_ok, "cone": cone}
 
 

@@ -146,7 +146,7 @@ def _publish(res: PoseResult, out: Path, summary: RunSummary) -> None:
     c = res.columns
     table = records_table(str(c["object"]), c["rest_pose"], int(c["rest_pose_index"]),
                           c["point_cloud"], c["q"], c["contacts"], c["normals"], c["forces"],
-                          c["assignment"], c["residual"])
+                          c["assignment"], c["residual"], c.get("certificate"))
     path = shard_path(out, res.name, res.pose_index)
     publish_shard(table, path)
     meta.failure_path(out, key, res.pose_index).unlink(missing_ok=True)

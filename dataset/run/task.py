@@ -20,8 +20,8 @@ from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter, pad_targets
 from dexgrasp_dataset.pipeline.sampling import PoseCloud, pose_cloud
 from dexgrasp_dataset.seeding import stream_int, stream_rng
-from dexgrasp_dataset.pipeline.verify import mechanics_ok
-from dexgrasp_env.grasp import friction_tangents, solve_contact_forces, wrench_objective
+from dexgrasp_dataset.pipeline.certify import RecordStage
+from dexgrasp_env.certificate import Certifier
 
 
 @dataclass
@@ -86,81 +86,47 @@ def _run_pose(result: PoseResult, pose: dict, cfg: GenerateConfig) -> None:
     checker.set_object(position, quat)
     kf = KinematicFilter(cached_kinematics(cfg.hand), checker, asset.sdf_mesh, cloud.rotation,
                          position, cfg)
-    kept, qs = _solve_in_batches(kf, cloud, asg, cfg)
+    length = float(np.linalg.norm(asset.extents))
+    certifier = (Certifier(asset, np.r_[position, quat], cfg.certificate, hand=cfg.hand)
+                 if cfg.certify else None)
+    stage = RecordStage(cloud, cfg, length, certifier)
+    kinematic = _solve_in_batches(kf, cloud, asg, cfg, stage)
     t3 = time.perf_counter()
-    forces, residual, good = _forces(cloud, asg[kept], cfg, float(np.linalg.norm(asset.extents)))
-    kept, qs, forces, residual = kept[good], qs[good], forces[good], residual[good]
-    t4 = time.perf_counter()
-    result.columns = _columns(asset.name, quat, position, result.pose_index, cloud, asg[kept], qs,
-                              forces, residual)
+    result.columns = {"object": np.array(asset.name), "rest_pose": np.r_[position, quat],
+                      "rest_pose_index": np.array(result.pose_index), "point_cloud": cloud.points,
+                      **stage.columns()}
+    kin_time = kf.times.ik + kf.times.checks + kf.times.collision
     result.times = {"sampling": t1 - t0, "triplets": t2 - t1, "ik": kf.times.ik,
                     "checks": kf.times.checks, "collision": kf.times.collision,
-                    "forces": t4 - t3, "task": time.perf_counter() - t0}
+                    "forces_and_certificate": t3 - t2 - kin_time, "task": time.perf_counter() - t0}
     result.counts = {"points": len(cloud.points), "feasible_triplets": n_tri,
                      "candidates": len(asg), "ik_attempts": kf.times.attempts,
-                     "dropped_by_force_check": int((~good).sum()), "records": int(len(qs))}
+                     "kinematic_records": kinematic, "dropped_by_force_check": stage.force_rejects,
+                     "dropped_by_certificate": dict(stage.failed), "records": len(stage.rows)}
 
 
 def _solve_in_batches(kf: KinematicFilter, cloud: PoseCloud, asg: np.ndarray,
-                      cfg: GenerateConfig) -> tuple[np.ndarray, np.ndarray]:
-    """Indices into ``asg`` of the feasible assignments (candidate order) and their q (K, 22).
+                      cfg: GenerateConfig, stage: RecordStage) -> int:
+    """Run the candidates through IK and the record stage until the cap; returns how many were
+    kinematically feasible (the kept records are in ``stage.rows``, in candidate order).
 
     Candidates go in blocks of ``cfg.batch`` (smaller while a cap is close: 16 per missing
     record, at least 64); block sizes depend only on the task's own progress, so the result
     does not depend on the worker count."""
     cap = cfg.max_grasps_per_pose
-    kept, qs = [], []
-    start = 0
-    while start < len(asg):
-        size = cfg.batch if cap is None else min(cfg.batch, max(64, 16 * (cap - len(kept))))
+    feasible, start = 0, 0
+    while start < len(asg) and (cap is None or len(stage.rows) < cap):
+        size = cfg.batch if cap is None else min(cfg.batch, max(64, 16 * (cap - len(stage.rows))))
         block = asg[start:start + size]
         p, n = cloud.points[block], cloud.normals[block]
         ok, q = kf.solve(pad_targets(p, n, cfg.pad_depth), n, cloud.position)
-        kept.extend((start + np.flatnonzero(ok)).tolist())
-        qs.append(q[ok])
+        feasible += int(ok.sum())
+        for k in np.flatnonzero(ok):  # one at a time, so the cap stops at exactly cap records
+            if cap is not None and len(stage.rows) >= cap:
+                break
+            stage.keep(block[k:k + 1], q[k:k + 1])
         start += size
-        if cap is not None and len(kept) >= cap:
-            break
-    q_all = np.concatenate(qs) if qs else np.zeros((0, 22), np.float32)
-    if cap is not None:
-        kept, q_all = kept[:cap], q_all[:cap]
-    return np.asarray(kept, dtype=np.int64), q_all
-
-
-def stored_tangents(normals: np.ndarray, rotation: np.ndarray) -> np.ndarray:
-    """Friction tangents (..., 3, 2, 3) of world normals (..., 3, 3): the object-fixed tangents of
-    the normals brought back into the object frame, rotated into the world (what the verifier
-    recomputes from a stored row)."""
-    local = normals.reshape(-1, 3) @ rotation
-    return (friction_tangents(local) @ rotation.T).reshape(*normals.shape[:-1], 2, 3)
-
-
-def _forces(cloud: PoseCloud, asg: np.ndarray, cfg: GenerateConfig,
-            length: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Forces (K, 3, 3), residuals (K,) and the (K,) mask of records whose forces verify."""
-    if len(asg) == 0:
-        return np.zeros((0, 3, 3)), np.zeros(0), np.zeros(0, bool)
-    p = cloud.points[asg].astype(np.float32).astype(float)
-    n = cloud.normals[asg].astype(np.float32).astype(float)
-    n /= np.linalg.norm(n, axis=2, keepdims=True)
-    sol = solve_contact_forces(p, n, cfg.mu, f_min=cfg.f_min,
-                               tangents=stored_tangents(n, cloud.rotation), length_scale=length)
-    ok = np.asarray(sol.feasible, bool)
-    forces = np.where(ok[:, None, None], np.asarray(sol.forces, float), 0.0)
-    f32 = forces.astype(np.float32).astype(float)
-    ok &= mechanics_ok(p, n, f32, cloud.rotation, cfg, length)
-    return forces, wrench_objective(p, f32, np.full(len(p), float(length))), ok
-
-
-def _columns(name: str, quat: np.ndarray, position: np.ndarray, pose_index: int, cloud: PoseCloud,
-             asg: np.ndarray, qs: np.ndarray, forces: np.ndarray,
-             residual: np.ndarray) -> dict[str, np.ndarray]:
-    b = len(asg)
-    return {"object": np.array(name), "rest_pose": np.r_[position, quat],
-            "rest_pose_index": np.array(pose_index), "point_cloud": cloud.points,
-            "q": qs, "contacts": cloud.points[asg].reshape(b, 3, 3),
-            "normals": cloud.normals[asg].reshape(b, 3, 3), "forces": forces,
-            "assignment": asg.astype(np.int16), "residual": residual}
+    return feasible
 
 
 __all__ = ["ObjectPlan", "PoseResult", "plan_object", "run_pose"]

@@ -13,7 +13,8 @@ import pyarrow.parquet as pq
 import pytest
 
 ARGS = ["--objects", "sugar_box,gelatin_box,potted_meat_can", "--rest-poses", "2", "--points",
-        "40", "--max-grasps-per-pose", "8", "--seed", "11", "--no-progress"]
+        "40", "--max-grasps-per-pose", "8", "--seed", "11", "--no-progress",
+        "--no-certify"]
 
 
 def _cli(out: Path, workers: int) -> list[str]:
@@ -38,8 +39,9 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> dict[str, object]:
 
 def _assert_same(got: dict[str, object], want: dict[str, object]) -> None:
     assert sorted(got) == sorted(want)
-    for name, table in want.items():
-        assert got[name].equals(table), f"{name} differs"
+    for name, table in want.items():  # repr compares floats exactly and NaN (not computed) as equal
+        assert got[name].schema == table.schema, f"{name}: schema differs"
+        assert repr(got[name].to_pylist()) == repr(table.to_pylist()), f"{name} differs"
 
 
 def test_two_workers_give_the_same_records(reference, tmp_path: Path) -> None:
@@ -60,7 +62,7 @@ def test_sigkill_then_resume_gives_the_uninterrupted_records(reference, tmp_path
     partial = _shards(out)  # every visible shard is complete and readable
     assert 1 <= len(partial) < len(reference), "the kill came too late to test anything"
     for name, table in partial.items():
-        assert table.equals(reference[name])
+        assert repr(table.to_pylist()) == repr(reference[name].to_pylist()), f"{name} differs"
     done = subprocess.run(_cli(out, 2), capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert f"skipped {len(partial)} finished" in done.stdout

@@ -57,7 +57,7 @@ def test_records_are_consistent_with_the_cloud(tiny_dataset) -> None:
 def test_info_and_resume(tiny_dataset) -> None:
     out, summary = tiny_dataset
     info = meta.read_info(out)
-    assert info["schema_version"] == 1
+    assert info["schema_version"] == 2
     assert info["parameters"] == TINY.parameters()
     assert info["parameters"]["mu"] == TINY.mu and info["parameters"]["pad_band"] == list(TINY.pad_band)
     again = generate("sugar_box", out, TINY, workers=1, progress=False)
@@ -69,7 +69,7 @@ def test_broken_object_is_reported_and_others_continue(tmp_path: Path) -> None:
     broken.write_text("this is not a mesh\nf 1 2 3\n")
     good = tmp_path / "brick.obj"  # a user mesh path works like a catalog name
     trimesh.creation.box((0.05, 0.08, 0.06)).export(good)
-    cfg = GenerateConfig(rest_poses=1, points=32, max_grasps_per_pose=3, seed=1)
+    cfg = GenerateConfig(rest_poses=1, points=32, max_grasps_per_pose=3, seed=1, certify=False)
     s = generate(f"{broken},{good}", tmp_path / "out", cfg, workers=1, progress=False)
     assert [f["object"] for f in s.failures] == [str(broken)]
     assert (tmp_path / "out" / "meta" / "failed-broken.json").exists()

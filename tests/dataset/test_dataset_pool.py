@@ -26,4 +26,4 @@ def test_ray_backend_same_records(tiny_dataset, tmp_path: Path) -> None:
     s = generate("sugar_box", tmp_path / "ray", TINY, workers=2, backend="ray", progress=False)
     assert not s.failures
     for shard in sorted(out.glob("shard-*.parquet")):
-        assert pq.read_table(tmp_path / "ray" / shard.name).equals(pq.read_table(shard))
+        assert repr(pq.read_table(tmp_path / "ray" / shard.name).to_pylist()) == repr(pq.read_table(shard).to_pylist())

@@ -11,7 +11,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from dexgrasp_dataset.io import meta
-from dexgrasp_dataset.io.schema import SCHEMA, records_table
+from dexgrasp_dataset.io.schema import CERTIFICATE_COLUMNS, SCHEMA, records_table
 from dexgrasp_dataset.io.shards import list_shards, publish_shard, remove_stale_temporaries, shard_path
 from dexgrasp_env.errors import InvalidArgumentError
 
@@ -27,7 +27,7 @@ def _table(rows: int) -> pa.Table:
 
 
 def test_schema_is_the_design_table() -> None:
-    assert SCHEMA.names == DESIGN_COLUMNS
+    assert SCHEMA.names == DESIGN_COLUMNS + list(CERTIFICATE_COLUMNS)
     assert SCHEMA.field("q").type == pa.list_(pa.float32(), 22)
     assert SCHEMA.field("assignment").type == pa.list_(pa.int16(), 3)
     assert SCHEMA.field("point_cloud").type == pa.list_(pa.list_(pa.float32(), 3))
