@@ -83,3 +83,20 @@ def test_a_blown_up_simulation_is_diverged_not_measured(pinch, protocol):
     normal = execute_plan(phys, q, NO_FORCE, protocol=protocol, config=SHORT)
     assert not normal["diverged"] and normal["warnings"] == []
     assert info["sim_steps"] < normal["sim_steps"]  # it ended early
+
+
+def test_warning_counters_and_nonfinite_states_are_read(make_physics):
+    import mujoco
+
+    from dexgrasp_env.execution.divergence import clear_warnings, fired_warnings
+
+    _, phys = make_physics("sugar_box")
+    data = phys.data
+    clear_warnings(data)
+    assert fired_warnings(data) == []
+    data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number = 1
+    data.warning[int(mujoco.mjtWarning.mjWARN_CONTACTFULL)].number = 3  # not a divergence
+    assert fired_warnings(data) == ["BADQACC"]
+    clear_warnings(data)
+    data.qvel[0] = np.inf
+    assert fired_warnings(data) == ["NONFINITE_STATE"]
