@@ -4,6 +4,7 @@
         --seed 0 --out data/grasps
     dexgrasp-dataset stats data/grasps            # counts + data/grasps/stats.png
     dexgrasp-dataset export-dexgraspbench data/grasps data/dexgraspbench
+    dexgrasp-dataset validate data/grasps --protocol lift --out data/grasps-lift.parquet
 """
 
 from __future__ import annotations
@@ -33,6 +34,9 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--out", default="data/grasps", help="dataset folder (default data/grasps)")
     g.add_argument("--max-grasps-per-pose", type=int, default=None)
     g.add_argument("--mu", type=float, default=d.mu)
+    g.add_argument("--no-certify", action="store_true",
+                   help="keep every kinematically feasible record (the paper's dataset) instead "
+                        "of only those whose grasp certificate holds")
     g.add_argument("--backend", choices=BACKENDS, default="process")
     g.add_argument("--no-progress", action="store_true")
     s = sub.add_parser("stats", help="print record counts and write a summary PNG")
@@ -42,14 +46,39 @@ def _parser() -> argparse.ArgumentParser:
     e = sub.add_parser("export-dexgraspbench", help="write DexGraspBench per-grasp .npy files")
     e.add_argument("dir")
     e.add_argument("out")
+    e.add_argument("--objects-dir", default=None,
+                   help="where the object folders go (default: OUT's sibling <OUT>_objects)")
+    e.add_argument("--squeeze-force", type=float, default=4.0,
+                   help="mean normal force (N) of the squeeze target; default 4")
+    v = sub.add_parser("validate", help="replay every record in DexGrasp-v0 at its rest pose")
+    v.add_argument("dir")
+    v.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")
+    v.add_argument("--physics", default="default", help="default or dexgraspbench")
+    v.add_argument("--workers", type=int, default=1)
+    v.add_argument("--out", required=True, help="output Parquet file, one row per record")
+    v.add_argument("--no-progress", action="store_true")
     return p
+
+
+def _validate(a: argparse.Namespace) -> int:
+    from dexgrasp_dataset.run.validate import validate
+
+    t = validate(a.dir, a.out, protocol=a.protocol, physics=a.physics, workers=a.workers,
+                 progress=not a.no_progress)
+    ok = t.column("is_success").to_pylist() if t.num_rows else []
+    cert = t.column("certified").to_pylist() if t.num_rows else []
+    div = sum(bool(d) for d in t.column("diverged").to_pylist()) if "diverged" in t.column_names else 0
+    n_cert = sum(cert)
+    print(f"{a.protocol} ({a.physics}): {sum(ok)}/{len(ok)} records succeeded; certified "
+          f"{sum(o for o, c in zip(ok, cert) if c)}/{n_cert}; diverged {div}; wrote {a.out}")
+    return 0
 
 
 def _generate(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.run.generation import generate
 
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu,
-                         max_grasps_per_pose=a.max_grasps_per_pose)
+                         max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify)
     s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend,
                  progress=not a.no_progress)
     print(f"wrote {len(s.written)} shards ({s.records} grasps), skipped {len(s.skipped)} finished "
@@ -76,8 +105,9 @@ def _stats(a: argparse.Namespace) -> int:
 def _export(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.io.export import export_dexgraspbench
 
-    n = export_dexgraspbench(a.dir, a.out)
-    print(f"wrote {n} DexGraspBench grasp files under {Path(a.out).resolve()}")
+    s = export_dexgraspbench(a.dir, a.out, objects_dir=a.objects_dir, squeeze_force=a.squeeze_force)
+    print(s.report())
+    print(f"wrote {s.files} DexGraspBench grasp files under {Path(a.out).resolve()}")
     return 0
 
 
@@ -85,7 +115,9 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``dexgrasp-dataset`` console script; returns the exit code."""
     a = _parser().parse_args(argv)
     try:
-        return {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export}[a.command](a)
+        commands = {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export,
+                    "validate": _validate}
+        return commands[a.command](a)
     except DexGraspError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

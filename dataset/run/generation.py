@@ -128,7 +128,8 @@ def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path,
                summary: RunSummary) -> list[tuple[str, int, dict, GenerateConfig]]:
     jobs = []
     for plan in plans:
-        for i, pose in enumerate(plan.poses):
+        for k, pose in enumerate(plan.poses):
+            i = int(pose.get("index", k))  # the pose's index in the object's shared rest-pose list
             path = shard_path(out, plan.name, i)
             if path.exists():
                 summary.skipped.append(path)

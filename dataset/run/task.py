@@ -19,7 +19,7 @@ from dexgrasp_dataset.pipeline.collision import CollisionChecker
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter, pad_targets
 from dexgrasp_dataset.pipeline.sampling import PoseCloud, pose_cloud
-from dexgrasp_dataset.seeding import stream_int, stream_rng
+from dexgrasp_dataset.seeding import stream_rng
 from dexgrasp_dataset.pipeline.certify import RecordStage
 from dexgrasp_env.certificate import Certifier
 
@@ -48,14 +48,20 @@ class PoseResult:
 
 
 def plan_object(spec: str, config: GenerateConfig) -> ObjectPlan:
-    """Load ``spec`` and find its ``config.rest_poses`` most frequent rest poses (drop simulation)."""
-    from dexgrasp_env.objects import find_rest_poses
+    """Load ``spec`` and take its ``config.rest_poses`` most frequent rest poses, plus the catalog
+    evaluation pose when it is not among them, from the rest-pose list the env shares
+    (:func:`dexgrasp_env.objects.rest_poses`); each keeps its index in that list."""
+    from dexgrasp_env.objects import eval_rest_index, rest_poses
 
     try:
         asset = cached_asset(spec, config.mesh_density)
-        poses = find_rest_poses(asset, n_drops=config.n_drops, seed=stream_int(config.seed, asset.name))
-        out = [{"quat": p.quat.tolist(), "position": p.position.tolist(), "frequency": p.frequency}
-               for p in poses[: config.rest_poses]]
+        poses = rest_poses(asset, n_drops=config.n_drops)
+        chosen = list(range(min(config.rest_poses, len(poses))))
+        evaluated = eval_rest_index(asset, n_drops=config.n_drops)
+        if evaluated is not None and evaluated not in chosen:
+            chosen.append(int(evaluated))
+        out = [{"index": k, "quat": poses[k].quat.tolist(), "position": poses[k].position.tolist(),
+                "frequency": poses[k].frequency} for k in chosen]
         return ObjectPlan(spec=spec, name=asset.name, poses=out)
     except Exception:  # noqa: BLE001 - reported per object, the run continues
         return ObjectPlan(spec=spec, error=traceback.format_exc())

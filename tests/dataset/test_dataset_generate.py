@@ -73,5 +73,6 @@ def test_broken_object_is_reported_and_others_continue(tmp_path: Path) -> None:
     s = generate(f"{broken},{good}", tmp_path / "out", cfg, workers=1, progress=False)
     assert [f["object"] for f in s.failures] == [str(broken)]
     assert (tmp_path / "out" / "meta" / "failed-broken.json").exists()
-    assert [p.name for p in s.written] == ["shard-brick-00.parquet"]
-    assert pq.read_table(s.written[0]).num_rows == 3
+    names = [p.name for p in s.written]  # its first rest pose, plus its evaluation pose if another
+    assert names[0] == "shard-brick-00.parquet" and all(n.startswith("shard-brick-") for n in names)
+    assert len(names) <= 2 and all(pq.read_table(p).num_rows == 3 for p in s.written)

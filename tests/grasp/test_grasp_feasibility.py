@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import zlib
+
 import numpy as np
 import pytest
 from grasp_samplers import SAMPLERS, random_triplets, reference_lp_margin
@@ -10,7 +12,16 @@ from scipy.spatial.transform import Rotation
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp import friction_tangents, is_wrench_feasible
 
-BAND = 1e-5  # the reference LP (HiGHS, 1e-7 feasibility tolerance) cannot resolve labels closer
+BAND = 1e-5
+"""Tolerance band of the comparison (relative, on mu): a label that differs from the reference LP
+counts as a disagreement only when the LP gives the same answer at mu (1 - BAND) and mu (1 + BAND);
+the reference LP (HiGHS, 1e-7 feasibility tolerance) cannot resolve labels closer than that. The
+exact test's own band is about 1e-8 mu (``ZERO_TOL`` of the kernel)."""
+
+
+def _seed(shape: str, mu: float) -> int:
+    """A stable seed per case (``hash`` of a string differs between processes)."""
+    return zlib.crc32(f"{shape}-{mu}".encode()) % 1000
 
 
 def _disagreements_outside_band(p, n, mu):
@@ -36,14 +47,14 @@ def _check(shape: str, mu: float, count: int, seed: int) -> None:
 @pytest.mark.parametrize("shape", sorted(SAMPLERS))
 @pytest.mark.parametrize("mu", [0.5, 1.0])
 def test_matches_independent_lp(shape: str, mu: float) -> None:
-    _check(shape, mu, 400, seed=hash((shape, mu)) % 1000)
+    _check(shape, mu, 400, seed=_seed(shape, mu))
 
 
 @pytest.mark.benchmark
 @pytest.mark.parametrize("shape", sorted(SAMPLERS))
 @pytest.mark.parametrize("mu", [0.5, 1.0])
 def test_matches_independent_lp_30k(shape: str, mu: float) -> None:
-    _check(shape, mu, 3750, seed=1000 + hash((shape, mu)) % 1000)  # 8 x 3750 = 30,000 triplets
+    _check(shape, mu, 3750, seed=1000 + _seed(shape, mu))  # 8 x 3750 = 30,000 triplets
 
 
 def tilted_tripod(theta: float, radius: float = 0.04):

@@ -115,9 +115,14 @@ def test_residual_of_q_with_hand_kinematics() -> None:
     j = residual_of_q(kin, q, n, mu=MU)
     j.sum().backward()
     assert torch.isfinite(q.grad).all() and j.shape == (2,)
+    # J is invariant to the wrist's translation (sum f = 0 makes the moment origin irrelevant),
+    # so check the coordinates it does depend on: the three wrist rotations and finger joints of
+    # thumb, index and middle; J must actually change along them.
     h = 1e-6
-    e = torch.zeros_like(q)
-    e[:, 0] = h
-    with torch.no_grad():
-        fd = (residual_of_q(kin, q + e, n, mu=MU) - residual_of_q(kin, q - e, n, mu=MU)) / (2 * h)
-    assert torch.allclose(q.grad[:, 0], fd, rtol=1e-4, atol=1e-8)
+    for col in (3, 4, 5, 7, 8, 11, 12, 19, 20):
+        e = torch.zeros_like(q)
+        e[:, col] = h
+        with torch.no_grad():
+            fd = (residual_of_q(kin, q + e, n, mu=MU) - residual_of_q(kin, q - e, n, mu=MU)) / (2 * h)
+        assert torch.allclose(q.grad[:, col], fd, rtol=1e-4, atol=1e-9), col
+    assert q.grad[:, [3, 4, 5, 7, 8, 11, 12, 19, 20]].abs().max() > 1e-3  # not a vacuous check

@@ -1,0 +1,103 @@
+"""``validate``: replay every stored record in ``DexGrasp-v0`` at its own rest pose.
+
+Each record runs as one episode: ``reset(options={"object_pose": rest_pose})`` places the object
+exactly where the record was planned, and ``step`` executes the record's ``q``, forces and (when the
+dataset stores one) its certified pre-grasp under the chosen protocol and physics preset. One
+output row per record: ``object``, ``rest_pose_index``, ``row`` (the record's index in its shard),
+``certified`` and every scalar ``info`` term (``is_success``, ``diverged``, ``lift_height`` ...;
+nested terms as JSON text). Shards are the unit of work, so any worker count gives the same rows.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+from tqdm import tqdm
+
+from dexgrasp_dataset.io.meta import read_json
+from dexgrasp_dataset.io.shards import atomic_write_bytes, list_shards
+from dexgrasp_dataset.run.pool import make_pool
+from dexgrasp_env.errors import InvalidArgumentError
+
+
+def _object_specs(root: Path) -> dict[str, str]:
+    return {d["name"]: d["spec"] for d in map(read_json, sorted((root / "meta").glob("object-*.json")))}
+
+
+def _scalar(value: Any) -> Any:
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, float, np.integer, np.floating, str)) or value is None:
+        return value.item() if isinstance(value, np.generic) else value
+    return json.dumps(value, default=lambda v: np.asarray(v).tolist())
+
+
+def replay_shard(shard: str, spec: str, protocol: str, physics: str) -> list[dict[str, Any]]:
+    """Rows of :mod:`this module <dexgrasp_dataset.run.validate>` for one shard file."""
+    import gymnasium as gym
+
+    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
+
+    t = pq.read_table(shard).to_pydict()
+    kwargs = {"object_name": spec} if not Path(spec).suffix else {"object_path": spec}
+    env = gym.make("DexGrasp-v0", protocol=protocol, physics=physics, point_cloud_mode="surface",
+                   n_points=64, **kwargs)
+    rows = []
+    try:
+        for k in range(len(t["q"])):
+            env.reset(seed=k, options={"object_pose": np.asarray(t["rest_pose"][k], float)})
+            action = {"q": np.asarray(t["q"][k], np.float32),
+                      "contact_forces": np.asarray(t["forces"][k], np.float32).reshape(3, 3)}
+            if "pregrasp_q" in t and np.isfinite(t["pregrasp_q"][k]).all():
+                action["pregrasp_q"] = np.asarray(t["pregrasp_q"][k], np.float32)
+            info = env.step(action)[4]
+            row = {"object": t["object"][k], "rest_pose_index": int(t["rest_pose_index"][k]),
+                   "row": k, "certified": bool(t.get("certified", [False] * (k + 1))[k])}
+            row.update({key: _scalar(v) for key, v in info.items() if key not in row})
+            rows.append(row)
+    finally:
+        env.close()
+    return rows
+
+
+def _task(args: tuple[str, str, str, str]) -> list[dict[str, Any]]:
+    return replay_shard(*args)
+
+
+def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift",
+             physics: str = "default", workers: int = 1, progress: bool = True) -> pa.Table:
+    """Replay every record of ``dataset_dir``; writes and returns the table (see module docstring).
+
+    Raises:
+        InvalidArgumentError: the folder holds no shards.
+    """
+    root = Path(dataset_dir)
+    shards = list_shards(root)
+    if not shards:
+        raise InvalidArgumentError(f"no shard-*.parquet in {root}; expected a dataset folder")
+    specs = _object_specs(root)
+    names = [pq.read_table(s, columns=["object"]).column(0)[0].as_py() for s in shards]
+    jobs = [(str(s), specs.get(n, n), protocol, physics) for s, n in zip(shards, names)]
+    pool = make_pool("process", workers)
+    rows: list[dict[str, Any]] = []
+    try:
+        for part in tqdm(pool.imap_unordered(_task, jobs), total=len(jobs), desc="replay",
+                         unit="shard", disable=not progress):
+            rows.extend(part)
+    finally:
+        pool.close()
+        pool.join()
+    rows.sort(key=lambda r: (r["object"], r["rest_pose_index"], r["row"]))
+    table = pa.Table.from_pylist(rows)
+    sink = pa.BufferOutputStream()
+    pq.write_table(table, sink)
+    atomic_write_bytes(Path(out), sink.getvalue().to_pybytes())
+    return table
+
+
+__all__ = ["replay_shard", "validate"]
