@@ -18,8 +18,10 @@ class TrialResult:
         trial: index within the object; seed: the env reset seed (planner rng: [seed, trial]).
         success: the env's ``is_success``; info: every (JSON-ready) info term of the step.
         plan: the executed plan (q, contacts, normals, forces, fingers, certificate) or None.
-        error: message when planning failed (counted as a failure), else None.
+        error: message when planning or execution failed (counted as a failure), else None.
         plan_time, exec_time: wall-clock seconds of planning and of execution.
+        diverged: MuJoCo reported a warning (the simulation blew up): the trial is no
+            measurement, so :meth:`BenchmarkResult.counts` leaves it out (and reports it).
     """
 
     object: str
@@ -32,6 +34,7 @@ class TrialResult:
     error: str | None = None
     plan_time: float = float("nan")
     exec_time: float = float("nan")
+    diverged: bool = False
 
 
 @dataclass
@@ -52,14 +55,20 @@ class BenchmarkResult:
     def counts(
         self, object_name: str | None = None, category: str | None = None
     ) -> tuple[int, int]:
-        """(successes, trials) for one object, one category, or everything (both None)."""
+        """(successes, trials) for one object, one category, or everything (both None);
+        diverged trials are not measurements and count in neither."""
         sel = [
             t
             for t in self.trials
             if (object_name is None or t.object == object_name)
             and (category is None or t.category == category)
+            and not t.diverged
         ]
         return sum(t.success for t in sel), len(sel)
+
+    def diverged(self) -> list[TrialResult]:
+        """The trials whose simulation diverged (left out of every count)."""
+        return [t for t in self.trials if t.diverged]
 
     def categories(self) -> list[str]:
         """Categories present, the paper's order first (seen, familiar, novel)."""

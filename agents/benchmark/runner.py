@@ -46,8 +46,11 @@ def _plan_and_execute(
     except Exception as err:  # noqa: BLE001 - a bad plan or a diverged simulation fails this trial only
         return result(False, plan=_plan_record(plan), error=_reason("execute", err),
                       plan_time=plan_time)
-    return result(bool(info["is_success"]), info=jsonable(info), plan=jsonable(plan),
-                  plan_time=plan_time, exec_time=float(env.unwrapped.last_wall_time))
+    diverged = bool(info.get("diverged", False))
+    return result(bool(info["is_success"]) and not diverged, info=jsonable(info), plan=jsonable(plan),
+                  plan_time=plan_time, exec_time=float(env.unwrapped.last_wall_time),
+                  error=f"execute: diverged ({', '.join(info.get('warnings', []))})" if diverged else None,
+                  diverged=diverged)
 
 
 def run_benchmark(

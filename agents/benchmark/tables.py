@@ -71,7 +71,12 @@ def summary_table(result: BenchmarkResult) -> str:
 def format_report(result: BenchmarkResult) -> str:
     """Every category table followed by the summary, as printed by ``dexgrasp-bench``."""
     parts = [category_table(result, c) for c in result.categories()]
-    return "\n\n".join([*parts, summary_table(result)])
+    out = "\n\n".join([*parts, summary_table(result)])
+    bad = result.diverged()
+    if bad:
+        listed = ", ".join(f"{t.object}#{t.trial}" for t in bad)
+        out += f"\n\n{len(bad)} diverged trial(s) left out of every count: {listed}"
+    return out
 
 
 __all__ = ["category_table", "format_report", "summary_table"]

@@ -75,3 +75,13 @@ def test_chart_legend_has_one_colour_per_category(tmp_path, monkeypatch):
     legend = seen["legend"]
     assert set(legend) == {"seen", "familiar", "novel"} and len(set(legend.values())) == 3
     assert seen["bars"][:3] == [legend["seen"], legend["familiar"], legend["novel"]]
+
+
+def test_diverged_trials_are_no_measurement():
+    from dexgrasp_agents.benchmark.tables import format_report
+
+    trials = [TrialResult("sugar_box", "seen", 0, 0, True), TrialResult("sugar_box", "seen", 1, 1, False),
+              TrialResult("sugar_box", "seen", 2, 2, False, diverged=True)]
+    result = BenchmarkResult("p", "lift", 0, trials)
+    assert result.counts() == (1, 2) and result.counts("sugar_box") == (1, 2)
+    assert "1 diverged trial(s) left out of every count: sugar_box#2" in format_report(result)
