@@ -1,102 +1,190 @@
-"""Export to DexGraspBench's per-grasp ``.npy`` layout (docs/dataset.md).
+"""Export to DexGraspBench's per-grasp ``.npy`` layout (docs/dataset.md), as its evaluator reads it.
 
-One file per grasp, ``OUT/<object>/<object>-<pose:02d>-<row:05d>.npy``: a pickled dict
-(``np.save(..., allow_pickle=True)``) with
-- ``obj_path``: the object's surface mesh, written once to ``OUT/meshes/<object>.obj`` (m);
-- ``obj_scale``: 1.0; ``obj_pose`` (7,): the rest pose, position (m) + quaternion (w, x, y, z);
-- ``grasp_qpos``, ``pregrasp_qpos``, ``squeeze_qpos`` (23,): the palm pose (position m +
-  quaternion w, x, y, z, world frame; the palm frame is menagerie's palm body frame) then the 16
-  finger joints ffj0..thj3 (rad).
-``pregrasp``: the palm backed off ``PREGRASP_BACKOFF`` along its grasping-side normal, fingers
-open (thumb keeps its opposition joint). ``squeeze``: each grasping pad pushed ``SQUEEZE_DEPTH``
-further into the object along its inward contact normal (finger-only IK), a target inside the
-object, as DexGraspBench expects.
+One file per record, ``OUT/<object>/<object>-<pose:02d>-<row:05d>.npy`` (``row``: the record's
+index within its shard): a pickled dict (``np.save(path, dict)``) with
+- ``obj_path``: the absolute path of the object's FOLDER (:mod:`.dexgraspbench_object`), written
+  once per object under ``objects_dir`` (default: ``OUT``'s sibling ``<OUT name>_objects``, outside
+  the grasp tree, since the evaluator loads every ``**/*.npy`` under it as a grasp);
+- ``obj_scale``: 1.0; ``obj_pose`` (7,): the record's rest pose, position (m) + quaternion
+  (w, x, y, z), raised or lowered (with the hand) so that the object's lowest collision vertex
+  lies on the tabletop floor z = 0;
+- ``grasp_qpos``, ``squeeze_qpos``, ``pregrasp_qpos`` (23,): the hand ROOT frame pose + 16 finger
+  joints (:mod:`.dexgraspbench_hand`): the contact pose with the pads on the surface, the squeeze
+  target ``grasp + J^T f / kp`` with the record's forces scaled to ``squeeze_force`` N mean normal
+  force, and the pre-grasp: the record's ``pregrasp_q`` where the dataset has one and the
+  straight path from it to the grasp (how DexGraspBench moves) stays within ``PATH_CLEARANCE``
+  of object and table; otherwise the fingers opened and the wrist backed off away from the
+  object, chosen so that this path is clear.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import torch
+import pyarrow.parquet as pq
 
-from dexgrasp_dataset.caches import cached_asset, cached_kinematics
-from dexgrasp_dataset.io.meta import read_json
-from dexgrasp_dataset.io.reader import load
-from dexgrasp_dataset.io.shards import safe_name
-from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS, OPEN_FINGERS
-from dexgrasp_env.hand.pose import palm_pose_from_q, palm_rotation_from_q
+from dexgrasp_dataset.caches import cached_asset, cached_kinematics, cached_model
+from dexgrasp_dataset.io.dexgraspbench_hand import (FINGER_KP, HandObjectScene, approach_depth,
+                                                    pregrasp_q, root_qpos, scaled_forces, squeeze_q,
+                                                    surface_contact_q)
+from dexgrasp_dataset.io.dexgraspbench_object import lowest_point, write_object_folder
+from dexgrasp_dataset.io.meta import read_info, read_json
+from dexgrasp_dataset.io.shards import list_shards, safe_name
+from dexgrasp_env.errors import InvalidArgumentError
 
-PREGRASP_BACKOFF = 0.05
-SQUEEZE_DEPTH = 0.01
-
-
-def qpos23(q: np.ndarray) -> np.ndarray:
-    """(23,) palm position + quaternion (w, x, y, z) + 16 finger joints of a hand ``q`` (22,)."""
-    pos, quat = palm_pose_from_q(q)
-    return np.concatenate([pos, quat, q[6:]])
-
-
-def pregrasp_q(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """``q`` with the palm backed off along its grasping-side normal and the fingers opened."""
-    out = np.asarray(q, float).copy()
-    out[:3] -= PREGRASP_BACKOFF * palm_rotation_from_q(q)[:, 0]
-    th0 = out[FINGER_SLICES["th"].start]
-    out[6:] = OPEN_FINGERS
-    out[FINGER_SLICES["th"].start] = th0
-    return np.clip(out, lower, upper)
+SQUEEZE_FORCE = 4.0
+"""Default mean normal force (N) of the squeeze: a few newtons per fingertip."""
+PATH_CLEARANCE = 1e-3
+"""Deepest penetration (m) allowed along the straight path from a record's own pre-grasp to the
+grasp for it to be used (DexGraspBench moves the root pose and the finger targets together)."""
+COLUMNS = ["object", "rest_pose", "rest_pose_index", "q", "normals", "forces"]
 
 
-def squeeze_q(kin, q: np.ndarray, normals: np.ndarray) -> np.ndarray:
-    """``q`` with the thumb, index and middle pads pushed ``SQUEEZE_DEPTH`` into the object along
-    the inward contact normals ``-normals`` (3, 3): finger-only IK (wrist fixed, joint limits
-    kept) onto the pushed pad targets. (Pushing along the planned forces instead would slide
-    pads tangentially by up to mu times the depth, past an edge near the contact.)"""
-    qt = torch.as_tensor(np.asarray(q, float)[None])
-    pads = kin.fingertips(qt)[0, [FINGERS.index(f) for f in GRASP_FINGERS]].numpy()
-    dirs = -normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-9)
-    res = kin.solve_ik(torch.as_tensor(pads + SQUEEZE_DEPTH * dirs)[None], GRASP_FINGERS, qt,
-                       max_iters=50, fixed_wrist=True)
-    return res.q[0].numpy()
+@dataclass
+class ExportSummary:
+    """What an export wrote: file count, object folders, and per-record diagnostics: residual pad
+    capsule gaps at ``grasp_qpos`` (m, (N, 3)), clipped squeeze joints, the deepest penetration
+    of object and table (m) along the straight path from the pre-grasp to the grasp in our scene,
+    and the floor shift applied to each record (m)."""
+
+    files: int = 0
+    object_folders: dict[str, Path] = field(default_factory=dict)
+    gaps: list[np.ndarray] = field(default_factory=list)
+    clipped_joints: list[int] = field(default_factory=list)
+    pregrasp_depth: list[tuple[float, float]] = field(default_factory=list)
+    floor_shift: list[float] = field(default_factory=list)
+    pregrasp_in_record: int = 0
+    pregrasp_from_record: int = 0
+
+    def report(self) -> str:
+        """A few lines: counts and the residual gap / clipping / penetration statistics."""
+        if not self.files:
+            return "0 grasp files"
+        g = np.abs(np.array(self.gaps))
+        pre = np.array(self.pregrasp_depth)
+        return "\n".join([
+            f"{self.files} grasp files, {len(self.object_folders)} object folder(s)",
+            f"pad capsule gap at grasp_qpos: |gap| median {np.median(g) * 1e3:.2f} mm, "
+            f"max {g.max() * 1e3:.2f} mm",
+            f"squeeze: {sum(c > 0 for c in self.clipped_joints)} records with joints clipped "
+            f"at limits ({sum(self.clipped_joints)} joints)",
+            f"pre-grasp: {self.pregrasp_in_record} records have one, {self.pregrasp_from_record} "
+            f"used (the others' straight path hit object or table); approach path max "
+            f"penetration object "
+            f"{pre[:, 0].max() * 1e3:.2f} mm, table {pre[:, 1].max() * 1e3:.2f} mm; "
+            f"{int(np.sum(pre.max(axis=1) > 0))} not clear",
+            f"floor shift: max |dz| {np.abs(self.floor_shift).max() * 1e3:.2f} mm"])
 
 
-def _object_specs(root: Path) -> dict[str, str]:
-    """Object name -> the spec it was generated from (from meta/object-*.json)."""
-    return {d["name"]: d["spec"] for d in map(read_json, sorted((root / "meta").glob("object-*.json")))}
+def grasp_file_name(name: str, pose_index: int, row: int) -> Path:
+    """``<object>/<object>-<pose:02d>-<row:05d>.npy`` (object names made file-name safe)."""
+    s = safe_name(name)
+    return Path(s) / f"{s}-{int(pose_index):02d}-{int(row):05d}.npy"
 
 
-def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path) -> int:
-    """Write every grasp of a dataset folder as DexGraspBench ``.npy`` files; returns the count."""
-    reader, out = load(dataset_dir), Path(out_dir)
-    specs, params = _object_specs(Path(dataset_dir)), reader.info["parameters"]
-    kin = cached_kinematics(params["hand"])
+def _rows(path: Path) -> dict[str, np.ndarray | list]:
+    """One shard's columns as arrays (float64), ``pregrasp_q`` included when present."""
+    names = pq.read_schema(path).names
+    cols = COLUMNS + (["pregrasp_q"] if "pregrasp_q" in names else [])
+    t = pq.read_table(path, columns=cols)
+    out: dict[str, np.ndarray | list] = {"object": t.column("object").to_pylist()}
+    for c in cols[1:]:
+        width = getattr(t.schema.field(c).type, "list_size", 1)
+        a = np.array([np.full(width, np.nan) if v is None else v for v in t.column(c).to_pylist()],
+                     float)
+        out[c] = a.reshape(len(a), 3, 3) if c in ("normals", "forces") else a
+    return out
+
+
+def record_pregrasp(rec: dict) -> np.ndarray | None:
+    """The record's own pre-grasp ``pregrasp_q`` (22,), or None where the dataset has no such
+    column or the record has none (NaN, as uncertified records store it)."""
+    pre = rec.get("pregrasp_q")
+    if pre is None or not np.all(np.isfinite(pre)):
+        return None
+    return np.asarray(pre, float)
+
+
+def grasp_dict(kin, scene: HandObjectScene, rec: dict, obj_path: Path, floor_z: float,
+               squeeze_force: float, kp: float) -> tuple[dict, dict]:
+    """The DexGraspBench dict of one record ``rec`` (``q`` (22,), ``rest_pose`` (7,), ``normals``
+    and ``forces`` (3, 3), optional ``pregrasp_q`` (22,): see :func:`record_pregrasp`);
+    ``floor_z`` (m) the object's lowest point at its rest pose, removed from every height.
+    Returns the dict and its diagnostics."""
     lo, hi = kin.lower.numpy(), kin.upper.numpy()
-    t = reader.table(["object", "rest_pose", "rest_pose_index", "q", "normals"])
-    names = t.column("object").to_pylist()
-    poses = np.array(t.column("rest_pose").to_pylist(), float)
-    idx = np.array(t.column("rest_pose_index").to_pylist())
-    qs = np.array(t.column("q").to_pylist(), float)
-    normals = np.array(t.column("normals").to_pylist(), float).reshape(-1, 3, 3)
-    meshes, counter = {}, {}
-    for i, name in enumerate(names):
-        if name not in meshes:
-            meshes[name] = _write_mesh(specs.get(name, name), out, name, params["mesh_density"])
-        row = counter.setdefault((name, idx[i]), 0)
-        counter[(name, idx[i])] += 1
-        grasp = {"obj_path": str(meshes[name]), "obj_scale": 1.0, "obj_pose": poses[i],
-                 "grasp_qpos": qpos23(qs[i]), "pregrasp_qpos": qpos23(pregrasp_q(qs[i], lo, hi)),
-                 "squeeze_qpos": qpos23(squeeze_q(kin, qs[i], normals[i]))}
-        path = out / safe_name(name) / f"{safe_name(name)}-{idx[i]:02d}-{row:05d}.npy"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        np.save(path, grasp, allow_pickle=True)
-    return len(names)
+    q_grasp, gaps = surface_contact_q(kin, scene, rec["q"], rec["normals"])
+    q_squeeze, clipped = squeeze_q(kin, q_grasp, scaled_forces(rec["forces"], rec["normals"],
+                                                               squeeze_force), lo, hi, kp)
+    q_pre, own = record_pregrasp(rec), False
+    if q_pre is not None:
+        depth = approach_depth(scene, q_pre, q_grasp)
+        own = max(depth) <= PATH_CLEARANCE
+    if not own:
+        pre = pregrasp_q(scene, q_grasp, rec["normals"], lo, hi)
+        q_pre, depth = pre.q, (pre.object_depth, pre.table_depth)
+    pose = np.asarray(rec["rest_pose"], float).copy()
+    pose[3:7] /= np.linalg.norm(pose[3:7])
+    pose[2] -= floor_z
+    grasp = {"obj_path": str(obj_path), "obj_scale": 1.0, "obj_pose": pose}
+    for key, qq in (("pregrasp_qpos", q_pre), ("grasp_qpos", q_grasp), ("squeeze_qpos", q_squeeze)):
+        qpos = root_qpos(qq)
+        qpos[2] -= floor_z
+        grasp[key] = qpos
+    return grasp, {"gaps": gaps, "clipped": clipped, "pregrasp_depth": depth, "own_pregrasp": own}
 
 
-def _write_mesh(spec: str, out: Path, name: str, density: float) -> Path:
-    path = out / "meshes" / f"{safe_name(name)}.obj"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    cached_asset(spec, density).mesh.export(path)
-    return path.resolve()
+def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path, *,
+                         objects_dir: str | Path | None = None,
+                         squeeze_force: float = SQUEEZE_FORCE, kp: float = FINGER_KP,
+                         use_record_pregrasp: bool = True) -> ExportSummary:
+    """Write every record of a dataset folder as a DexGraspBench grasp file (module docstring).
+
+    Args:
+        dataset_dir: a folder written by ``dexgrasp-dataset generate``.
+        out_dir: the grasp directory to give DexGraspBench (``grasp_dir``).
+        objects_dir: where the object folders go (default ``<out_dir>_objects``).
+        squeeze_force: mean normal force (N) the squeeze target commands per grasping pad.
+        kp: the evaluator's finger servo gain (N m / rad).
+        use_record_pregrasp: take each record's ``pregrasp_q`` where it has one and its path is
+            clear (False: always compute the pre-grasp, :func:`~.dexgraspbench_hand.pregrasp_q`).
+    """
+    if not (np.isfinite(squeeze_force) and squeeze_force > 0):
+        raise InvalidArgumentError(f"squeeze_force must be > 0 N, got {squeeze_force!r}")
+    root, out = Path(dataset_dir), Path(out_dir).resolve()
+    objects = Path(objects_dir).resolve() if objects_dir else out.parent / f"{out.name}_objects"
+    params = read_info(root)["parameters"]
+    specs = {d["name"]: d["spec"] for d in map(read_json, sorted((root / "meta").glob("object-*.json")))}
+    kin = cached_kinematics(params["hand"])
+    summary = ExportSummary()
+    for shard in list_shards(root):
+        cols = _rows(shard)
+        for row, name in enumerate(cols["object"]):
+            spec = specs.get(name, name)
+            asset = cached_asset(spec, params["mesh_density"])
+            if name not in summary.object_folders:
+                summary.object_folders[name] = write_object_folder(asset, objects / safe_name(name)).path
+            rec = {k: v[row] for k, v in cols.items()
+                   if k != "object" and (use_record_pregrasp or k != "pregrasp_q")}
+            if row == 0:  # one rest pose per shard
+                scene = HandObjectScene(cached_model(spec, params["mesh_density"], params["hand"],
+                                                     params.get("physics", "default")), rec["rest_pose"])
+                floor_z = lowest_point(asset, rec["rest_pose"])
+            grasp, diag = grasp_dict(kin, scene, rec, summary.object_folders[name], floor_z,
+                                     squeeze_force, kp)
+            path = out / grasp_file_name(name, int(rec["rest_pose_index"]), row)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            np.save(path, grasp, allow_pickle=True)
+            summary.files += 1
+            summary.gaps.append(diag["gaps"])
+            summary.clipped_joints.append(diag["clipped"])
+            summary.pregrasp_depth.append(diag["pregrasp_depth"])
+            summary.floor_shift.append(-floor_z)
+            summary.pregrasp_from_record += int(diag["own_pregrasp"])
+            summary.pregrasp_in_record += int(record_pregrasp(rec) is not None)
+    return summary
 
 
-__all__ = ["export_dexgraspbench", "pregrasp_q", "qpos23", "squeeze_q"]
+__all__ = ["COLUMNS", "ExportSummary", "PATH_CLEARANCE", "SQUEEZE_FORCE", "export_dexgraspbench", "grasp_dict",
+           "grasp_file_name", "record_pregrasp"]

@@ -1,47 +1,290 @@
-"""DexGraspBench export: one pickled dict per grasp with the expected keys and meaning."""
+"""DexGraspBench export: file names, object folders, and the meaning of the three hand poses.
+
+The hand poses are checked through an independent forward kinematics of a DexGraspBench-style
+chain: the exported root pose, then the palm mounted with ``quat="0 1 0 1"`` (written here, not
+taken from the exporter), then the palm-to-pad transforms of our MJCF evaluated by MuJoCo.
+"""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
+import mujoco
 import numpy as np
+import pyarrow.parquet as pq
+import pytest
 import torch
+import trimesh
 
 from conftest import TINY
-from dexgrasp_dataset import load
-from dexgrasp_dataset.caches import cached_asset
+from dexgrasp_dataset.caches import cached_asset, cached_model
 from dexgrasp_dataset.io.export import export_dexgraspbench
+from dexgrasp_dataset.io.shards import list_shards
 from dexgrasp_env.grasp import signed_distance
-from dexgrasp_env.rotations import quat_to_mat
+from dexgrasp_env.hand.layout import GRASP_FINGERS
+from dexgrasp_env.hand.model import hand_spec
+from dexgrasp_env.hand.pose import palm_rotation_from_q, q_wrist_from_palm_pose
 from dexgrasp_env.kinematics import HandKinematics
+from dexgrasp_env.rotations import mat_to_quat, quat_to_mat
+from dexgrasp_env.sim.physics import Physics
+
+KEYS = {"obj_path", "obj_scale", "obj_pose", "pregrasp_qpos", "grasp_qpos", "squeeze_qpos"}
+SURFACE_TOL = 1.0e-3  # m: |signed distance| of each grasping pad capsule at grasp_qpos
+FORCE = 3.0  # N: the squeeze's mean normal force in these tests
 
 
-def _pads_from_qpos23(kin: HandKinematics, qpos: np.ndarray) -> np.ndarray:
-    from dexgrasp_env.hand.pose import q_wrist_from_palm_pose
+def _export(data: Path, root: Path, **kw):
+    summary = export_dexgraspbench(data, root / "grasps", squeeze_force=FORCE, **kw)
+    grasps = {str(p.relative_to(root / "grasps")): np.load(p, allow_pickle=True).item()
+              for p in sorted((root / "grasps").glob("**/*.npy"))}
+    return summary, grasps
 
-    q = np.concatenate([q_wrist_from_palm_pose(qpos[:3], quat_to_mat(qpos[3:7])), qpos[7:]])
-    return kin.fingertips(torch.as_tensor(q[None]))[0, [3, 0, 1]].numpy()
+
+@pytest.fixture(scope="module")
+def exported(tiny_dataset, tmp_path_factory):
+    """(dataset dir, grasp dir, objects dir, summary, {relative path: grasp dict}, records)."""
+    data, _ = tiny_dataset
+    root = tmp_path_factory.mktemp("dgb")
+    summary, grasps = _export(data, root)
+    records = {}
+    for shard in list_shards(data):
+        t = pq.read_table(shard).to_pylist()
+        for row, r in enumerate(t):
+            records[f"sugar_box/sugar_box-{r['rest_pose_index']:02d}-{row:05d}.npy"] = r
+    return data, root / "grasps", root / "grasps_objects", summary, grasps, records
 
 
-def test_export_layout_and_squeeze(tiny_dataset, tmp_path: Path) -> None:
-    out, summary = tiny_dataset
-    n = export_dexgraspbench(out, tmp_path / "dgb")
-    files = sorted((tmp_path / "dgb" / "sugar_box").glob("*.npy"))
-    assert n == summary.records == len(files)
-    grasp = np.load(files[0], allow_pickle=True).item()
-    assert set(grasp) == {"obj_path", "obj_scale", "obj_pose", "pregrasp_qpos", "grasp_qpos",
-                          "squeeze_qpos"}
-    assert Path(grasp["obj_path"]).is_file() and grasp["obj_scale"] == 1.0
-    for key in ("pregrasp_qpos", "grasp_qpos", "squeeze_qpos"):
-        assert grasp[key].shape == (23,)
-        np.testing.assert_allclose(np.linalg.norm(grasp[key][3:7]), 1.0, atol=1e-9)
-    first = next(load(out).batches(1, dtype=torch.float64))
-    np.testing.assert_allclose(grasp["grasp_qpos"][7:], first["q"][0, 6:].numpy())
-    np.testing.assert_allclose(grasp["obj_pose"], first["rest_pose"][0].numpy(), atol=1e-6)
-    kin = HandKinematics()
+@pytest.fixture(scope="module")
+def computed_pregrasps(tiny_dataset, tmp_path_factory):
+    """{relative path: grasp dict} of an export that ignores the records' own ``pregrasp_q``."""
+    return _export(tiny_dataset[0], tmp_path_factory.mktemp("dgb_pre"), use_record_pregrasp=False)[1]
+
+
+class MenagerieChain:
+    """FK of a DexGraspBench-style hand: root pose (7,) -> palm at ``quat="0 1 0 1"`` -> our
+    MJCF's palm-to-site and palm-to-geom transforms for the finger joints (16,)."""
+
+    def __init__(self) -> None:
+        self.model = hand_spec("builtin").compile()
+        self.data = mujoco.MjData(self.model)
+        r = np.zeros(9)
+        mujoco.mju_quat2Mat(r, np.array([0.0, 1.0, 0.0, 1.0]) / np.sqrt(2.0))
+        self.r_delta = r.reshape(3, 3)
+        self.palm = self.model.body("palm").id
+
+    def _frames(self, qpos: np.ndarray):
+        self.data.qpos[:] = 0.0
+        self.data.qpos[6:] = qpos[7:]
+        mujoco.mj_kinematics(self.model, self.data)
+        p0, r0 = self.data.xpos[self.palm], self.data.xmat[self.palm].reshape(3, 3)
+        r_palm = quat_to_mat(qpos[3:7]) @ self.r_delta
+        return lambda x: (np.asarray(x) - p0) @ r0 @ r_palm.T + qpos[:3], r_palm @ r0.T
+
+    def pads(self, qpos: np.ndarray) -> np.ndarray:
+        """(4, 3) world pad sites ff, mf, rf, th."""
+        to_world, _ = self._frames(qpos)
+        return to_world(self.data.site_xpos[[self.model.site(f"{f}_pad").id
+                                             for f in ("ff", "mf", "rf", "th")]])
+
+    def capsule_points(self, qpos: np.ndarray, finger: str, n: int = 81):
+        """(n, 3) world points along the tip capsule's axis, and its radius (m)."""
+        to_world, _ = self._frames(qpos)
+        g = self.model.geom(f"{finger}_tip")
+        c, axis = self.data.geom_xpos[g.id], self.data.geom_xmat[g.id].reshape(3, 3)[:, 2]
+        s = np.linspace(-1.0, 1.0, n)[:, None] * g.size[1]
+        return to_world(c + s * axis), float(g.size[0])
+
+    def palm_rotation(self, qpos: np.ndarray) -> np.ndarray:
+        return quat_to_mat(qpos[3:7]) @ self.r_delta
+
+
+def _object_frame(points: np.ndarray, pose: np.ndarray) -> np.ndarray:
+    return (points - pose[:3]) @ quat_to_mat(pose[3:7])
+
+
+def test_file_names_and_keys(exported) -> None:
+    _, grasp_dir, objects_dir, summary, grasps, records = exported
+    assert set(grasps) == set(records) and summary.files == len(records) >= 4
+    for g in grasps.values():
+        assert set(g) == KEYS and g["obj_scale"] == 1.0
+        assert Path(g["obj_path"]).is_absolute() and Path(g["obj_path"]).parent == objects_dir
+        for key in ("pregrasp_qpos", "grasp_qpos", "squeeze_qpos"):
+            assert g[key].shape == (23,) and g[key].dtype == np.float64
+            np.testing.assert_allclose(np.linalg.norm(g[key][3:7]), 1.0, atol=1e-9)
+    assert not list(objects_dir.glob("**/*.npy"))
+    assert grasp_dir not in objects_dir.parents
+
+
+def test_object_folder_mass_density_scale_rule(exported) -> None:
+    """m / (rho s^3) is the volume of the pieces, so DexGraspBench's density rescale gives a
+    MuJoCo body of exactly its 0.1 kg; the pieces are the asset's convex parts."""
+    _, _, objects_dir, _, grasps, _ = exported
+    folder = Path(next(iter(grasps.values()))["obj_path"])
+    info = json.loads((folder / "info" / "simplified.json").read_text())
     asset = cached_asset("sugar_box", TINY.mesh_density)
-    rot, pos = quat_to_mat(grasp["obj_pose"][3:]), grasp["obj_pose"][:3]
-    sd = {k: signed_distance((_pads_from_qpos23(kin, grasp[k]) - pos) @ rot, asset.sdf_mesh)
-          for k in ("pregrasp_qpos", "grasp_qpos", "squeeze_qpos")}
-    assert (sd["squeeze_qpos"] < sd["grasp_qpos"]).all()  # squeeze target deeper inside
-    assert (sd["pregrasp_qpos"] > 0).all()  # pre-grasp pads outside the object
+    assert info["mass"] == pytest.approx(asset.mass, rel=1e-12)
+    files = sorted((folder / "urdf" / "meshes").iterdir())
+    assert len(files) == len(asset.collision_parts) and all(f.suffix == ".obj" for f in files)
+    pieces = [trimesh.load(f, force="mesh") for f in files]
+    volume = sum(p.volume for p in pieces)
+    assert info["mass"] / (info["density"] * info["scale"] ** 3) == pytest.approx(volume, rel=1e-6)
+    assert volume == pytest.approx(asset.mesh.volume, rel=0.02)
+    for p in pieces:
+        assert p.volume == pytest.approx(p.convex_hull.volume, rel=1e-6)
+    spec = mujoco.MjSpec()  # what DexGraspBench builds: density = 0.1 / (m / (rho s^3))
+    body = spec.worldbody.add_body(name="object")
+    body.add_freejoint()
+    for f in files:
+        spec.add_mesh(name=f.stem, file=str(f))
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f.stem,
+                      density=0.1 * info["density"] * info["scale"] ** 3 / info["mass"])
+    assert spec.compile().body("object").mass[0] == pytest.approx(0.1, rel=1e-4)
+
+
+def test_root_pose_reproduces_our_pads(exported) -> None:
+    """Root pose + the palm mount + MuJoCo FK put the palm and the ring pad (which the export
+    leaves alone) exactly where our FK of the record's wrist puts them: with the palm pose
+    written as the root pose they land about 20 cm off."""
+    _, _, _, _, grasps, records = exported
+    kin, chain = HandKinematics(), MenagerieChain()
+    for rel, g in grasps.items():
+        q = np.asarray(records[rel]["q"], float)
+        for key in ("grasp_qpos", "squeeze_qpos", "pregrasp_qpos"):
+            if key != "pregrasp_qpos":  # the wrist stays at the record's
+                ours = kin.fingertips(torch.as_tensor(np.r_[q[:6], g[key][7:]])[None])[0].numpy()
+                np.testing.assert_allclose(chain.pads(g[key]), ours, atol=1e-6)
+                np.testing.assert_allclose(chain.palm_rotation(g[key]), palm_rotation_from_q(q),
+                                           atol=1e-9)
+        np.testing.assert_allclose(g["grasp_qpos"][7:][8:12], q[6:][8:12], atol=1e-9)  # ring
+
+
+def test_pads_touch_the_surface_at_grasp(exported) -> None:
+    """Each grasping pad CAPSULE (not its site) at grasp_qpos lies within SURFACE_TOL of the
+    object surface (exact mesh signed distance along the capsule axis minus its radius), where
+    the record's q buries it; and it touches near the record's planned contact."""
+    _, _, _, _, grasps, records = exported
+    asset, chain = cached_asset("sugar_box", TINY.mesh_density), MenagerieChain()
+    record_depths = []
+    for rel, g in grasps.items():
+        rec = records[rel]
+        q_rec = np.r_[g["grasp_qpos"][:7], np.asarray(rec["q"], float)[6:]]
+        contacts = np.asarray(rec["contacts"], float).reshape(3, 3)
+        for i, f in enumerate(GRASP_FINGERS):
+            for qpos, out in ((g["grasp_qpos"], None), (q_rec, record_depths)):
+                pts, radius = chain.capsule_points(qpos, f)
+                sd = signed_distance(_object_frame(pts, g["obj_pose"]), asset.sdf_mesh)
+                d = float(sd.min()) - radius
+                if out is None:
+                    assert abs(d) <= SURFACE_TOL, (rel, f, d)
+                    tip = pts[np.argmin(sd)]
+                    assert np.linalg.norm(tip - contacts[i]) < 0.02, (rel, f)
+                else:
+                    out.append(d)
+    assert np.median(record_depths) < -2 * SURFACE_TOL  # the move to the surface was needed
+
+
+def test_squeeze_is_grasp_plus_jt_f_over_kp(exported) -> None:
+    """squeeze - grasp = J^T f / kp (5) on every joint not clipped at a limit, with J a finite-
+    difference pad Jacobian and f the record's forces scaled to FORCE N mean normal force; and
+    the squeeze targets lie deeper inside the object along the normals than the grasp pads."""
+    _, _, _, _, grasps, records = exported
+    kin, chain = HandKinematics(), MenagerieChain()
+    lo, hi = kin.lower.numpy()[6:], kin.upper.numpy()[6:]
+    depth = []
+    for rel, g in grasps.items():
+        rec = records[rel]
+        q = np.r_[np.asarray(rec["q"], float)[:6], g["grasp_qpos"][7:]]
+        n = np.asarray(rec["normals"], float).reshape(3, 3)
+        f = np.asarray(rec["forces"], float).reshape(3, 3)
+        f = f * FORCE / np.mean(-np.sum(f * n, axis=1))
+        jac = np.zeros((3, 3, 16))
+        for j in range(16):
+            dq = np.zeros(22)
+            dq[6 + j] = 1e-6
+            hi_p, lo_p = (kin.fingertips(torch.as_tensor(q + s * dq)[None])[0, [3, 0, 1]].numpy()
+                          for s in (1.0, -1.0))
+            jac[:, :, j] = (hi_p - lo_p) / 2e-6
+        expect = g["grasp_qpos"][7:] + np.einsum("kij,ki->j", jac, f) / 5.0
+        free = (expect > lo) & (expect < hi)
+        np.testing.assert_allclose(g["squeeze_qpos"][7:][free], expect[free], atol=1e-6)
+        np.testing.assert_allclose(g["squeeze_qpos"][7:][~free], np.clip(expect, lo, hi)[~free])
+        push = chain.pads(g["squeeze_qpos"])[[3, 0, 1]] - chain.pads(g["grasp_qpos"])[[3, 0, 1]]
+        depth.append(-np.sum(push * n, axis=1))
+    depth = np.array(depth)
+    assert (depth.sum(axis=1) > 1e-3).all() and np.mean(depth > 0) > 0.9, depth
+
+
+def test_pregrasp_is_the_records_own_where_its_path_is_clear(exported, computed_pregrasps) -> None:
+    """A record's own ``pregrasp_q`` is exported as it is where the straight path from it to the
+    grasp stays within 1 mm of object and table; elsewhere the computed pre-grasp is."""
+    _, _, _, summary, grasps, records = exported
+    chain, kin, scene = MenagerieChain(), HandKinematics(), SceneCheck()
+    own = 0
+    for rel, g in grasps.items():
+        pre = records[rel].get("pregrasp_q")
+        clear = pre is not None and bool(np.all(np.isfinite(pre)))
+        if clear:
+            pre = np.asarray(pre, float)
+            qpos = np.r_[pre[:3], mat_to_quat(palm_rotation_from_q(pre) @ chain.r_delta.T), pre[6:]]
+            qpos[2] += g["grasp_qpos"][2] - np.asarray(records[rel]["q"])[2]  # the floor shift
+            path = [qpos + s * (g["grasp_qpos"] - qpos) for s in np.linspace(0.0, 0.95, 20)]
+            clear = all(max(scene.depths(p, g["obj_pose"])) <= 1e-3 for p in path)
+        if clear:
+            own += 1
+            np.testing.assert_allclose(chain.palm_rotation(g["pregrasp_qpos"]),
+                                       palm_rotation_from_q(pre), atol=1e-6)
+            np.testing.assert_allclose(chain.pads(g["pregrasp_qpos"]),
+                                       kin.fingertips(torch.as_tensor(pre)[None])[0].numpy(), atol=1e-5)
+        else:
+            np.testing.assert_array_equal(g["pregrasp_qpos"], computed_pregrasps[rel]["pregrasp_qpos"])
+    assert summary.pregrasp_from_record == own
+
+
+class SceneCheck:
+    """Penetration (m) of our hand (q from a DexGraspBench root pose via the palm mount) into the
+    object and the table, by MuJoCo's collision detection in our scene."""
+
+    def __init__(self) -> None:
+        self.physics = Physics(cached_model("sugar_box", TINY.mesh_density, "builtin", "default"))
+        self.chain = MenagerieChain()
+
+    def depths(self, qpos: np.ndarray, obj_pose: np.ndarray) -> tuple[float, float]:
+        m, d, idx = self.physics.model, self.physics.data, self.physics.index
+        hand, obj, table = idx.masks["hand"], idx.masks["object"], idx.masks["table"]
+        r_palm = self.chain.palm_rotation(qpos)
+        d.qpos[idx.hand_qpos] = np.r_[q_wrist_from_palm_pose(qpos[:3], r_palm), qpos[7:]]
+        d.qpos[idx.object_qpos] = obj_pose
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_collision(m, d)
+        c = d.contact[:d.ncon]
+        ho = (hand[c.geom1] & obj[c.geom2]) | (obj[c.geom1] & hand[c.geom2])
+        ht = (hand[c.geom1] & table[c.geom2]) | (table[c.geom1] & hand[c.geom2])
+        return float(-c.dist[ho].min(initial=0.0)), float(-c.dist[ht].min(initial=0.0))
+
+
+@pytest.mark.parametrize("source", ["record", "computed"])
+def test_pregrasp_clear_of_object_and_table(exported, computed_pregrasps, source) -> None:
+    """At pregrasp_qpos no hand geom penetrates the object deeper than 1 cm (DexGraspBench's
+    reject) or the table at all, every pad capsule is outside the object, the wrist stands backed
+    off from the grasp, and the straight path to the grasp (how DexGraspBench moves: root pose and
+    finger targets together) stays within 1 mm of object and table: for the export as written
+    (records' own pre-grasps where usable) and for the computed pre-grasps alone."""
+    _, _, _, _, grasps, _ = exported
+    grasps = grasps if source == "record" else computed_pregrasps
+    chain, scene = MenagerieChain(), SceneCheck()
+    asset = cached_asset("sugar_box", TINY.mesh_density)
+    for rel, g in grasps.items():
+        pre, grasp = g["pregrasp_qpos"], g["grasp_qpos"]
+        assert np.linalg.norm(pre[:3] - grasp[:3]) > 0.03
+        for f in GRASP_FINGERS:
+            pts, radius = chain.capsule_points(pre, f)
+            assert signed_distance(_object_frame(pts, g["obj_pose"]), asset.sdf_mesh).min() > radius
+        obj, table = scene.depths(pre, g["obj_pose"])
+        assert obj < 0.01 and table == 0.0, (rel, obj, table)
+        np.testing.assert_allclose(pre[3:7], grasp[3:7], atol=1e-6)  # a pure translation
+        for s in np.linspace(0.0, 0.95, 20):
+            depth = scene.depths(pre + s * (grasp - pre), g["obj_pose"])
+            assert max(depth) <= 1e-3, (rel, s, depth)
+        low = min((p @ quat_to_mat(g["obj_pose"][3:])[2]).min() for p in asset.collision_parts)
+        assert g["obj_pose"][2] + low == pytest.approx(0.0, abs=1e-9)  # on the floor z = 0
