@@ -22,7 +22,7 @@ import pyarrow.parquet as pq
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.generation import RunSummary, generate
 
-STAGES = ("sampling", "triplets", "ik", "checks", "collision", "forces", "write")
+STAGES = ("sampling", "triplets", "ik", "checks", "collision", "forces_and_certificate", "write")
 
 
 def _run(objects: str, cfg: GenerateConfig, workers: int, root: Path) -> RunSummary:

@@ -3,8 +3,8 @@
 The path is :func:`dexgrasp_env.hand.approach.approach_path` (what the executor drives). Along the
 approach segment (wrist moving, fingers pre-shaped) every hand geom keeps ``approach_clearance``
 from the object and the table; along the close segment the grasping pads may meet the object
-(they are meant to), every other hand geom keeps ``clearance`` from the object, and the whole hand
-``approach_clearance`` from the table; no two hand geoms interpenetrate anywhere.
+(they are meant to) and every other hand geom, and the whole hand from the table, keeps
+``clearance`` (as at the grasp itself); no two hand geoms interpenetrate anywhere.
 """
 
 from __future__ import annotations
@@ -26,8 +26,8 @@ def path_clearance(probe: SceneProbe, pregrasp: np.ndarray, q: np.ndarray,
     for k, qk in enumerate(approach_path(pregrasp, q, n, n)):
         r = probe.probe(qk)
         closing = k > n
-        margins = [r.table_clearance - config.approach_clearance,
-                   r.object_clearance - (config.clearance if closing else config.approach_clearance)]
+        need = config.clearance if closing else config.approach_clearance
+        margins = [r.table_clearance - need, r.object_clearance - need]
         if not closing:
             margins.append(r.pad_object_clearance - config.approach_clearance)
         worst = min(worst, *margins, -np.inf if r.self_penetration > 0 else np.inf)
