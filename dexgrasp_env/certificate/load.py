@@ -1,16 +1,18 @@
 """The load QP: the squeeze to command, and proof that it carries the object's loads.
 
 For contacts ``p_i`` with outward normals ``n_i`` (thumb, index, middle; world frame), find the
-commanded contact forces ``f`` (3, 3) (applied by the hand on the object) and, for every load case
-``c`` with external wrench ``w_c`` on the object, reaction forces ``d_c`` (3, 3) such that
+commanded contact forces ``f`` (3, 3) (applied by the hand on the object) such that
 
 - ``G f = 0``: the squeeze alone is in equilibrium (the paper's lower level, residual 0), each
   normal force ``-n_i . f_i`` in ``[f_min, f_max]`` and ``f_i`` inside the friction pyramid;
-- ``G d_c = -w_c``: the extra contact forces balance the load, and every total ``f + d_c`` is
-  inside the pyramids with normal forces in ``[0, f_max]``;
-- every finger joint torque ``|J_i^T (f_i + d_ci)|`` (and ``|J_i^T f_i|``) within its limit,
+- for every load case ``c`` with external wrench ``w_c`` on the object, the contacts' extra
+  forces are the smallest that balance it, ``d_c = -G^+ w_c`` (no internal part: the squeeze is
+  what the hand commands, the load adds only what equilibrium needs), and every total
+  ``f + d_c`` is inside that case's pyramids with normal forces in ``[0, f_max]``;
+- every finger joint torque ``|J_i^T f_i|`` and ``|J_i^T (f_i + d_ci)|`` within its limit,
 
-minimising ``|f|^2 + eps sum_c |d_c|^2`` (the smallest squeeze that carries the loads). ``G`` maps
+minimising ``|f|^2`` (the smallest squeeze that carries the loads; the classic internal-force
+criterion of multi-fingered grasping). ``G`` maps
 forces to the net force and the net moment about the centroid of the contacts divided by a length
 ``L`` (the object size), so both rows are in newtons. Solved exactly by daqp (a dense active-set
 QP); infeasible when no such forces exist.
@@ -27,7 +29,6 @@ from dexgrasp_env.grasp.lp import skew
 from dexgrasp_env.grasp.tangents import friction_tangents
 
 EQUALITY = 5  # daqp sense flags: active + immutable
-REACTION_WEIGHT = 1e-3
 PIN_TOL = 1e-5  # N: slack of a pinned squeeze (float32 storage rounds forces by ~1e-7 relative)
 
 
@@ -103,54 +104,45 @@ def solve_load(points: np.ndarray, normals: np.ndarray, wrenches: np.ndarray, *,
         finger_cols: per contact, the q indices of its finger's joints; torque_limits: per
             contact, the matching joint torque limits (N m).
         fixed_forces: (3, 3) to verify a given squeeze instead of choosing one: the squeeze is
-            pinned to it within ``PIN_TOL`` N per component (stored forces are float32) and only
-            the reactions are solved for; its own balance is the caller's check.
+            pinned to it within ``PIN_TOL`` N per component (stored forces are float32); its own
+            balance is the caller's check.
     """
-    c = len(wrenches)
-    nv = 9 * (1 + c)
     g = grasp_matrix(points, length)
+    reactions = -(np.linalg.pinv(g) @ np.asarray(wrenches, float).reshape(-1, 6).T).T  # (C, 9)
     pyr, nrm = _force_rows(normals, mu)
-    case_pyr = [_force_rows(normals, float(m))[0] for m in np.broadcast_to(case_mu, c)]
     tau = _torque_rows(jacobians, finger_cols)
     tau_lim = np.concatenate(torque_limits)
-    blocks, up, lo, sense = [], [], [], []
+    rows, up, lo, sense = [], [], [], []
 
-    def add(rows, upper, lower, kind=0):
-        blocks.append(rows)
-        up.append(np.broadcast_to(upper, len(rows)))
-        lo.append(np.broadcast_to(lower, len(rows)))
-        sense.append(np.full(len(rows), kind, np.int32))
-
-    def on(cols_of, rows):  # place (k, 9) rows on the variables of the listed blocks
-        out = np.zeros((len(rows), nv))
-        for b in cols_of:
-            out[:, 9 * b:9 * b + 9] += rows
-        return out
+    def add(a: np.ndarray, upper, lower, kind: int = 0) -> None:
+        rows.append(a)
+        up.append(np.broadcast_to(upper, len(a)).astype(float))
+        lo.append(np.broadcast_to(lower, len(a)).astype(float))
+        sense.append(np.full(len(a), kind, np.int32))
 
     if fixed_forces is None:
-        add(on([0], g), 0.0, 0.0, EQUALITY)
+        add(g, 0.0, 0.0, EQUALITY)
     else:
         pinned = np.asarray(fixed_forces, float).reshape(9)
-        add(on([0], np.eye(9)), pinned + PIN_TOL, pinned - PIN_TOL)
-    for k, w in enumerate(wrenches, start=1):
-        add(on([k], g), -w, -w, EQUALITY)
-    cases = [([0], f_min, pyr)] + [([0, k], 0.0, case_pyr[k - 1]) for k in range(1, c + 1)]
-    for blocks_of, n_lo, rows in cases:
-        add(on(blocks_of, rows), 0.0, -1e30)
-        add(on(blocks_of, nrm), f_max, n_lo)
-        add(on(blocks_of, tau), tau_lim, -tau_lim)
-    a = np.vstack(blocks)
-    h = np.diag(np.r_[np.full(9, 2.0), np.full(9 * c, 2.0 * REACTION_WEIGHT)])
-    x, _, flag, _ = daqp.solve(h, np.zeros(nv), a, np.concatenate(up), np.concatenate(lo),
-                               np.concatenate(sense))
+        add(np.eye(9), pinned + PIN_TOL, pinned - PIN_TOL)
+    add(pyr, 0.0, -1e30)  # the squeeze alone (object resting on the table)
+    add(nrm, f_max, f_min)
+    add(tau, tau_lim, -tau_lim)
+    for d, m in zip(reactions, np.broadcast_to(case_mu, len(reactions))):
+        case_pyr = _force_rows(normals, float(m))[0]  # totals f + d inside the case's pyramid
+        add(case_pyr, -case_pyr @ d, -1e30)
+        add(nrm, f_max - nrm @ d, -nrm @ d)
+        add(tau, tau_lim - tau @ d, -tau_lim - tau @ d)
+    x, _, flag, _ = daqp.solve(np.eye(9) * 2.0, np.zeros(9), np.vstack(rows), np.concatenate(up),
+                               np.concatenate(lo), np.concatenate(sense))
+    c = len(reactions)
     if flag < 1:
         return LoadSolution(False, np.zeros((3, 3)), np.zeros((c, 3, 3)), float("nan"), float("nan"))
-    f = x[:9]
-    totals = np.stack([f + x[9 * k:9 * k + 9] for k in range(1, c + 1)]) if c else np.zeros((0, 9))
-    every = np.vstack([f[None], totals])
+    totals = x[None] + reactions
+    every = np.vstack([x[None], totals])
     max_n = float((every @ nrm.T).max())
     max_t = float(np.abs(every @ tau.T).max()) if len(tau) else 0.0
-    return LoadSolution(True, f.reshape(3, 3), totals.reshape(c, 3, 3), max_n, max_t)
+    return LoadSolution(True, x.reshape(3, 3), totals.reshape(c, 3, 3), max_n, max_t)
 
 
 __all__ = ["LoadSolution", "grasp_matrix", "load_wrench", "solve_load"]
