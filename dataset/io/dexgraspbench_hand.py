@@ -37,8 +37,11 @@ FINGER_KP = 5.0
 """DexGraspBench's Allegro finger servo gain (N m / rad)."""
 PREGRASP_BACKOFFS = (0.04, 0.06, 0.08)
 """Wrist back-off distances (m) tried for the pre-grasp, in order."""
-PREGRASP_PRESHAPES = (1.0, 0.6, 0.3)
-"""Finger opening fractions (1 = fully open) tried for the pre-grasp, in order."""
+PREGRASP_PRESHAPES = (0.15, 0.3, 0.6, 1.0)
+"""Finger opening fractions (1 = fully open) tried for the pre-grasp, in order: opened only as
+far as needed. On 120 records at 4 N, DexGraspBench's fc passed 93 with this order, 86 starting
+at 0.3, 56 starting fully open (tabletop 101 / 101 / 100): fingers that close a long way reach
+the free object one after another and push it away."""
 
 
 def root_qpos(q: np.ndarray) -> np.ndarray:
