@@ -21,12 +21,15 @@ class GenerateConfig:
         table_tol: a point with world z <= this (m) touches the table and is removed.
         mu: friction coefficient of the wrench-closure test and force QP.
         f_min: minimum normal force (N).
-        pad_depth: IK target depth of the pad site below the contact, along -normal (m).
+        pad_depth: IK target depth of the pad site below the contact, along -normal (m); 4 mm
+            keeps the pad capsule itself (deeper than its site when tilted) in the band.
         pad_band: accepted pad signed distance [d_min, d_max] (m, negative inside).
         ik_tol: accepted distance from each pad to its target (m).
         ik_iters: Levenberg-Marquardt iterations of the batched IK.
         normal_weight: weight of the IK's soft pad-normal residual that turns each pad against
-            its contact normal (see ``HandKinematics.solve_ik``); 0 = positions only.
+            its contact normal (see ``HandKinematics.solve_ik``); 0 = positions only. With 1.0
+            (against 0.3) a gelatin-box task's kinematically feasible records were certified 22%
+            of the time instead of 7%: tilted pads dig their capsules in too deep.
         seeds_per_grasp: wrist seeds tried per (triplet, finger assignment).
         seed_clearance: seeds whose palm or proximal links penetrate the object or table deeper
             than this (m) are skipped before the IK.
@@ -59,11 +62,11 @@ class GenerateConfig:
     table_tol: float = 0.003
     mu: float = 0.5
     f_min: float = 1.0
-    pad_depth: float = 0.005
+    pad_depth: float = 0.004
     pad_band: tuple[float, float] = PAD_BAND
     ik_tol: float = 1e-3
     ik_iters: int = 20
-    normal_weight: float = 0.3
+    normal_weight: float = 1.0
     seeds_per_grasp: int = 4
     seed_clearance: float = 0.005
     batch: int = 1024

@@ -42,6 +42,15 @@ def prune_mask(points: np.ndarray, asg: np.ndarray, cfg: GenerateConfig) -> np.n
     return ok & (p[:, :, 2].min(1) > cfg.min_contact_height)
 
 
+def filter_mu(cfg: GenerateConfig) -> float:
+    """The friction coefficient of the exhaustive filter: the run's ``mu``, or the certificate's
+    (smaller) pyramid coefficient when records must be certified. The certificate tests the pads'
+    real contacts, which lie within millimetres of the planned ones, at that mu; filtering the
+    planned contacts with it first removed most records the certificate rejects as ``wrench``
+    before paying for their IK."""
+    return min(cfg.mu, cfg.certificate.mu) if cfg.certify else cfg.mu
+
+
 def candidate_assignments(points: np.ndarray, normals: np.ndarray, tangents: np.ndarray,
                           cfg: GenerateConfig, rng: np.random.Generator) -> tuple[np.ndarray, int]:
     """Pruned assignments (A, 3) in a seeded random order, and the number of feasible triplets.
@@ -52,10 +61,10 @@ def candidate_assignments(points: np.ndarray, normals: np.ndarray, tangents: np.
         cfg: the run's parameters (``mu`` and the pruning thresholds).
         rng: generator for the processing order.
     """
-    tri = feasible_triplets(points, normals, cfg.mu, tangents)
+    tri = feasible_triplets(points, normals, filter_mu(cfg), tangents)
     asg = assignments(tri)
     asg = asg[prune_mask(points, asg, cfg)]
     return asg[rng.permutation(len(asg))], len(tri)
 
 
-__all__ = ["assignments", "candidate_assignments", "prune_mask"]
+__all__ = ["assignments", "candidate_assignments", "filter_mu", "prune_mask"]

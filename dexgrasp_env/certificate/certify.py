@@ -73,7 +73,11 @@ class Certifier:
         probe = self.probe.probe(plan.q)
         points, normals = self._pad_frames(probe)
         failed = self._geometry_failures(plan, probe)
+        if not failed and not np.isfinite(points).all():
+            failed.append("wrench")
         load = self._load(plan.q, points, normals, None) if not failed else None
+        if load is not None and not load.feasible:
+            failed.append("load")
         forces = load.forces if load is not None and load.feasible else np.zeros((3, 3))
         pre, _ = choose_pregrasp(self.probe, plan.q, normals, self.config) if not failed else (None, 0)
         pre = pre if pre is not None else pregrasp_configuration(plan.q, self.config.backoffs[0])
@@ -82,7 +86,9 @@ class Certifier:
         return replace(draft, certificate=self.certify(draft, probe))
 
     def certify(self, plan: GraspPlan, probe: ProbeResult | None = None) -> Certificate:
-        """Every check of the module docstring on ``plan`` exactly as given."""
+        """Every check of the module docstring on ``plan`` exactly as given. The load QP runs
+        only when the geometry and wrench checks hold, the approach sweep only when everything
+        else does (their terms are NaN otherwise; ``failed`` names what failed first)."""
         probe = probe or self.probe.probe(plan.q)
         points, normals = self._pad_frames(probe)
         failed = self._geometry_failures(plan, probe)
@@ -92,10 +98,12 @@ class Certifier:
         load = None if failed else self._load(plan.q, points, normals, forces)
         if load is not None and not load.feasible:
             failed.append("load")
-        pre = plan.pregrasp if plan.pregrasp is not None else pregrasp_configuration(plan.q, 0.1)
-        approach = path_clearance(self.probe, pre, plan.q, self.config)
-        if approach < 0:
-            failed.append("approach")
+        approach = float("nan")  # the sweep is the costliest check: only run when all else holds
+        if not failed:
+            pre = plan.pregrasp if plan.pregrasp is not None else pregrasp_configuration(plan.q, 0.1)
+            approach = path_clearance(self.probe, pre, plan.q, self.config)
+            if approach < 0:
+                failed.append("approach")
         return Certificate(
             certified=not failed, failed=tuple(dict.fromkeys(failed)), **terms,
             signed_distances=(float("nan"),) * 3,
