@@ -50,6 +50,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="where the object folders go (default: OUT's sibling <OUT>_objects)")
     e.add_argument("--squeeze-force", type=float, default=4.0,
                    help="mean normal force (N) of the squeeze target; default 4")
+    e.add_argument("--pregrasp", choices=("record", "computed"), default="record",
+                   help="record: each record's pregrasp_q where its straight path to the grasp is "
+                        "clear, else computed; computed: always computed (fingers opened only as "
+                        "far as needed); default record")
     v = sub.add_parser("validate", help="replay every record in DexGrasp-v0 at its rest pose")
     v.add_argument("dir")
     v.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")
@@ -105,7 +109,8 @@ def _stats(a: argparse.Namespace) -> int:
 def _export(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.io.export import export_dexgraspbench
 
-    s = export_dexgraspbench(a.dir, a.out, objects_dir=a.objects_dir, squeeze_force=a.squeeze_force)
+    s = export_dexgraspbench(a.dir, a.out, objects_dir=a.objects_dir, squeeze_force=a.squeeze_force,
+                             use_record_pregrasp=a.pregrasp == "record")
     print(s.report())
     print(f"wrote {s.files} DexGraspBench grasp files under {Path(a.out).resolve()}")
     return 0

@@ -288,3 +288,20 @@ def test_pregrasp_clear_of_object_and_table(exported, computed_pregrasps, source
             assert max(depth) <= 1e-3, (rel, s, depth)
         low = min((p @ quat_to_mat(g["obj_pose"][3:])[2]).min() for p in asset.collision_parts)
         assert g["obj_pose"][2] + low == pytest.approx(0.0, abs=1e-9)  # on the floor z = 0
+
+
+def test_cli_writes_the_same_files(tiny_dataset, computed_pregrasps, tmp_path: Path) -> None:
+    """``dexgrasp-dataset export-dexgraspbench DIR OUT --squeeze-force N --pregrasp computed
+    --objects-dir D`` writes what the Python call does, with the object folders in D."""
+    from dexgrasp_dataset.run.cli import main
+
+    out, objects = tmp_path / "grasps", tmp_path / "objects"
+    assert main(["export-dexgraspbench", str(tiny_dataset[0]), str(out), "--squeeze-force",
+                 str(FORCE), "--pregrasp", "computed", "--objects-dir", str(objects)]) == 0
+    files = {str(p.relative_to(out)): p for p in out.glob("**/*.npy")}
+    assert set(files) == set(computed_pregrasps)
+    for rel, path in files.items():
+        g, ref = np.load(path, allow_pickle=True).item(), computed_pregrasps[rel]
+        assert Path(g["obj_path"]).parent == objects.resolve()
+        for key in ("obj_pose", "pregrasp_qpos", "grasp_qpos", "squeeze_qpos"):
+            np.testing.assert_array_equal(g[key], ref[key])
