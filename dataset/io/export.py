@@ -138,7 +138,7 @@ def grasp_dict(kin, scene: HandObjectScene, rec: dict, obj_path: Path, floor_z: 
 def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path, *,
                          objects_dir: str | Path | None = None,
                          squeeze_force: float = SQUEEZE_FORCE, kp: float = FINGER_KP,
-                         use_record_pregrasp: bool = True) -> ExportSummary:
+                         use_record_pregrasp: bool = False) -> ExportSummary:
     """Write every record of a dataset folder as a DexGraspBench grasp file (module docstring).
 
     Args:
@@ -148,7 +148,11 @@ def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path, *,
         squeeze_force: mean normal force (N) the squeeze target commands per grasping pad.
         kp: the evaluator's finger servo gain (N m / rad).
         use_record_pregrasp: take each record's ``pregrasp_q`` where it has one and its path is
-            clear (False: always compute the pre-grasp, :func:`~.dexgraspbench_hand.pregrasp_q`).
+            clear; False (default) always computes the pre-grasp for DexGraspBench's motion
+            (:func:`~.dexgraspbench_hand.pregrasp_q`): it moves the wrist and closes the fingers
+            together, so the record's pre-grasp (certified for our executor's wrist-then-fingers
+            approach) moved the free object in 63 of 200 of its fc runs (fc 97/200 against
+            176/200 computed, at 4 N).
     """
     if not (np.isfinite(squeeze_force) and squeeze_force > 0):
         raise InvalidArgumentError(f"squeeze_force must be > 0 N, got {squeeze_force!r}")

@@ -50,10 +50,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="where the object folders go (default: OUT's sibling <OUT>_objects)")
     e.add_argument("--squeeze-force", type=float, default=4.0,
                    help="mean normal force (N) of the squeeze target; default 4")
-    e.add_argument("--pregrasp", choices=("record", "computed"), default="record",
-                   help="record: each record's pregrasp_q where its straight path to the grasp is "
-                        "clear, else computed; computed: always computed (fingers opened only as "
-                        "far as needed); default record")
+    e.add_argument("--pregrasp", choices=("record", "computed"), default="computed",
+                   help="computed (default): opened only as far as needed for DexGraspBench's "
+                        "motion (wrist and fingers together); record: each record's pregrasp_q "
+                        "(certified for our two-stage approach) where its straight path is clear")
     v = sub.add_parser("validate", help="replay every record in DexGrasp-v0 at its rest pose")
     v.add_argument("dir")
     v.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")

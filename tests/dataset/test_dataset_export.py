@@ -46,7 +46,7 @@ def exported(tiny_dataset, tmp_path_factory):
     """(dataset dir, grasp dir, objects dir, summary, {relative path: grasp dict}, records)."""
     data, _ = tiny_dataset
     root = tmp_path_factory.mktemp("dgb")
-    summary, grasps = _export(data, root)
+    summary, grasps = _export(data, root, use_record_pregrasp=True)
     records = {}
     for shard in list_shards(data):
         t = pq.read_table(shard).to_pylist()
