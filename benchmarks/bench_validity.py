@@ -3,7 +3,7 @@
     python benchmarks/bench_validity.py                           # six training objects, every pose
     python benchmarks/bench_validity.py --objects gelatin_box --max-grasps 10
     python benchmarks/bench_validity.py --data DIR                # replay an existing dataset
-    python benchmarks/bench_validity.py --data DIR --dexgraspbench RESULTS.csv
+    python benchmarks/bench_validity.py --data DIR --dexgraspbench RESULTS.csv --export EXPORT_DIR
 
 Generates a certified dataset (unless ``--data``), then replays every record at its own rest pose
 with ``dexgrasp_dataset.run.validate`` under: ``lift`` (default physics), ``six_direction``
@@ -13,8 +13,10 @@ of certified records and the number that diverged; the generation's certificate 
 checks that rejected candidates, records per minute and the slowest task; the normal forces and
 pad depths of the records. With ``--dexgraspbench`` (the per-grasp CSV of DexGraspBench's own
 evaluator run on this dataset's export, columns ``object, pose, row, fc_succ_flag,
-tabletop_succ_flag``) it also prints the evaluator's pass rates and the agreement of our mirrored
-tests with its verdicts, record by record.
+tabletop_succ_flag``) it also prints the evaluator's pass rates and, with ``--export`` (the grasp
+files that evaluator read), the agreement of our mirrored tests with its verdicts, record by
+record, on exactly those grasps: each file's pre-grasp, contact pose and squeeze forces are run in
+``DexGrasp-v0`` with ``physics="dexgraspbench"``.
 """
 
 from __future__ import annotations
@@ -90,16 +92,60 @@ def _print_records(data: Path) -> None:
     print(f"pad geom penetration (mm): median {np.median(depth):.2f}, max {depth.max():.2f}")
 
 
-def _agreement(replays: dict, csv_path: Path) -> None:
+def _q_from_qpos(qpos: np.ndarray) -> np.ndarray:
+    """Our ``q`` (22,) of a DexGraspBench ``qpos`` (23,) (root pose, then the 16 finger joints)."""
+    from dexgrasp_dataset.io.dexgraspbench_hand import R_DELTA
+    from dexgrasp_env.hand.pose import q_wrist_from_palm_pose
+    from dexgrasp_env.rotations import quat_to_mat
+
+    return np.r_[q_wrist_from_palm_pose(qpos[:3], quat_to_mat(qpos[3:7]) @ R_DELTA), qpos[7:]]
+
+
+def _mirror_exported(export: Path, data: Path, force: float) -> dict[tuple, dict[str, bool]]:
+    """Our mirrored fc and tabletop verdicts of every exported grasp file, by (object, pose, row)."""
+    import gymnasium as gym
+
+    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
+    from dexgrasp_dataset.io.dexgraspbench_hand import scaled_forces
+
+    table = load(data).table(["object", "rest_pose_index", "forces", "normals"]).to_pylist()
+    rows, counter = {}, Counter()
+    for r in table:  # the row index within its shard, as the exporter names files
+        key = (r["object"], r["rest_pose_index"])
+        rows[(*key, counter[key])] = r
+        counter[key] += 1
+    out: dict[tuple, dict[str, bool]] = {}
+    for path in sorted(export.glob("*/*.npy")):
+        g = np.load(path, allow_pickle=True).item()
+        name, pose, row = path.stem.rsplit("-", 2)
+        rec = rows[(name, int(pose), int(row))]
+        forces = scaled_forces(np.reshape(rec["forces"], (3, 3)), np.reshape(rec["normals"], (3, 3)), force)
+        action = {"q": _q_from_qpos(g["grasp_qpos"]).astype(np.float32),
+                  "pregrasp_q": _q_from_qpos(g["pregrasp_qpos"]).astype(np.float32),
+                  "contact_forces": forces.astype(np.float32)}
+        verdicts = {}
+        for protocol in ("six_direction", "tabletop"):
+            env = gym.make("DexGrasp-v0", object_name=name, protocol=protocol, physics="dexgraspbench",
+                           point_cloud_mode="surface", n_points=64)
+            env.reset(seed=0, options={"object_pose": np.asarray(g["obj_pose"], float)})
+            verdicts[protocol] = bool(env.step(action)[4]["is_success"])
+            env.close()
+        out[(name, int(pose), int(row))] = verdicts
+    return out
+
+
+def _agreement(csv_path: Path, mirrored: dict | None) -> None:
     with open(csv_path) as fh:
         theirs = {(r["object"], int(r["pose"]), int(r["row"])): r for r in csv.DictReader(fh)}
-    for ours_key, col in ((("six_direction", "dexgraspbench"), "fc_succ_flag"),
-                          (("tabletop", "dexgraspbench"), "tabletop_succ_flag")):
-        pairs = [(bool(r["is_success"]), theirs[k][col] == "True") for r in replays[ours_key]
-                 if (k := (r["object"], r["rest_pose_index"], r["row"])) in theirs]
-        agree = sum(a == b for a, b in pairs)
-        print(f"DexGraspBench {col}: {_rate([b for _, b in pairs])}; our {ours_key[0]} "
-              f"({ours_key[1]}) agrees on {agree}/{len(pairs)}")
+    for ours, col in (("six_direction", "fc_succ_flag"), ("tabletop", "tabletop_succ_flag")):
+        verdicts = [theirs[k][col] == "True" for k in sorted(theirs)]
+        line = f"DexGraspBench {col}: {_rate(verdicts)}"
+        if mirrored:
+            pairs = [(mirrored[k][ours], theirs[k][col] == "True") for k in sorted(theirs) if k in mirrored]
+            agree = sum(a == b for a, b in pairs)
+            line += (f"; our {ours} (physics dexgraspbench) on the same files: "
+                     f"{_rate([a for a, _ in pairs])}, agreeing on {agree}/{len(pairs)}")
+        print(line)
 
 
 def main() -> None:
@@ -111,6 +157,8 @@ def main() -> None:
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--data", default=None, help="replay this dataset instead of generating one")
     p.add_argument("--dexgraspbench", default=None, help="DexGraspBench per-grasp results CSV")
+    p.add_argument("--export", default=None, help="the grasp files DexGraspBench evaluated")
+    p.add_argument("--squeeze-force", type=float, default=4.0, help="the export's mean normal force")
     args = p.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         data = Path(args.data) if args.data else Path(tmp) / "data"
@@ -127,7 +175,9 @@ def main() -> None:
         _print_replays(replays)
         _print_records(data)
         if args.dexgraspbench:
-            _agreement(replays, Path(args.dexgraspbench))
+            mirrored = (_mirror_exported(Path(args.export), data, args.squeeze_force)
+                        if args.export else None)
+            _agreement(Path(args.dexgraspbench), mirrored)
 
 
 if __name__ == "__main__":
