@@ -8,13 +8,14 @@ augmented sample is the same physical grasp of the same object placed elsewhere 
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pyarrow as pa
 import pyarrow.dataset as pads
+import pyarrow.parquet as pq
 import torch
 
 from dexgrasp_dataset.augment import augment_batch
@@ -34,6 +35,7 @@ def _column(table: pa.Table, name: str, shape: tuple[int, ...]) -> np.ndarray:
 def _clouds(table: pa.Table) -> list[np.ndarray]:
     col = table.column("point_cloud").combine_chunks()
     offsets = col.offsets.to_numpy()
+    offsets = offsets - offsets[0]  # a sliced array keeps its parent's offsets
     pts = col.flatten().flatten().to_numpy(zero_copy_only=False).reshape(-1, 3)
     return [pts[offsets[i]:offsets[i + 1]] for i in range(table.num_rows)]
 
@@ -60,29 +62,69 @@ class DatasetReader:
 
     def batches(self, batch_size: int = 64, *, shuffle: bool = False, augment: bool = False,
                 rng: np.random.Generator | None = None, max_translation: float = 0.1,
-                dtype: torch.dtype = torch.float32, drop_last: bool = False) -> Iterator[dict]:
+                dtype: torch.dtype = torch.float32, drop_last: bool = False,
+                shards: Sequence[str | Path] | None = None,
+                buffer_rows: int = 16384) -> Iterator[dict]:
         """Yield dicts of tensors: ``point_cloud`` (B, N, 3) (N = the batch's largest cloud, padded
         by repeating points; ``point_count`` (B,) has the true sizes), ``q`` (B, 22),
         ``contacts``/``normals``/``forces`` (B, 3, 3), ``assignment`` (B, 3) int64, ``rest_pose``
         (B, 7), ``residual`` (B,), and ``object`` (list of names).
 
+        Streams: record batches are read shard by shard, so at most about ``buffer_rows`` rows
+        (plus one record batch) are in memory. With ``shuffle`` the shard order is permuted and
+        rows are shuffled within each buffer of ``buffer_rows`` rows (an exact global shuffle
+        when the selection fits in one buffer); without it rows come in stored order.
+
         Args:
             batch_size: rows per batch; shuffle: random row order (needs ``rng``);
             augment: random translation (uniform in +-``max_translation`` m in x and y) and
                 yaw (uniform in [-pi, pi)) per sample (needs ``rng``);
-            dtype: float dtype of the tensors; drop_last: skip a final short batch.
+            dtype: float dtype of the tensors; drop_last: skip a final short batch;
+            shards: read only these shard files (default: all of ``self.shards``);
+            buffer_rows: rows held for shuffling (>= 1).
         """
         if batch_size < 1:
             raise InvalidArgumentError(f"batch_size must be >= 1, got {batch_size}")
+        if buffer_rows < 1:
+            raise InvalidArgumentError(f"buffer_rows must be >= 1, got {buffer_rows}")
         if (shuffle or augment) and rng is None:
             raise InvalidArgumentError("shuffle and augment need rng=np.random.Generator(...)")
-        table = self.table()
-        order = rng.permutation(table.num_rows) if shuffle else np.arange(table.num_rows)
-        for start in range(0, len(order), batch_size):
-            idx = order[start:start + batch_size]
-            if drop_last and len(idx) < batch_size:
-                return
-            yield self._batch(table.take(pa.array(idx)), augment, rng, max_translation, dtype)
+        for t in self._row_chunks(shards, batch_size, shuffle, rng, buffer_rows, drop_last):
+            yield self._batch(t, augment, rng, max_translation, dtype)
+
+    def _record_batches(self, shards: Sequence[str | Path] | None, shuffle: bool,
+                        rng: np.random.Generator | None) -> Iterator[pa.RecordBatch]:
+        files = [Path(s) for s in (self.shards if shards is None else shards)]
+        if shuffle:
+            files = [files[i] for i in rng.permutation(len(files))]
+        for f in files:
+            yield from pq.ParquetFile(f).iter_batches()
+
+    def _row_chunks(self, shards: Sequence[str | Path] | None, batch_size: int, shuffle: bool,
+                    rng: np.random.Generator | None, buffer_rows: int,
+                    drop_last: bool) -> Iterator[pa.Table]:
+        """Tables of exactly ``batch_size`` rows (the last one may be short unless drop_last)."""
+        held: list[pa.RecordBatch] = []
+        rows = 0
+        limit = max(buffer_rows, batch_size) if shuffle else batch_size
+        for rb in self._record_batches(shards, shuffle, rng):
+            held.append(rb)
+            rows += rb.num_rows
+            if rows >= limit:
+                table = pa.Table.from_batches(held)
+                if shuffle:
+                    table = table.take(pa.array(rng.permutation(table.num_rows)))
+                full = table.num_rows // batch_size * batch_size
+                for start in range(0, full, batch_size):
+                    yield table.slice(start, batch_size)
+                held, rows = table.slice(full).combine_chunks().to_batches(), table.num_rows - full
+        if rows and not (drop_last and rows < batch_size):
+            table = pa.Table.from_batches(held)
+            if shuffle:
+                table = table.take(pa.array(rng.permutation(table.num_rows)))
+            for start in range(0, rows, batch_size):
+                if not (drop_last and start + batch_size > rows):
+                    yield table.slice(start, batch_size)
 
     def _batch(self, t: pa.Table, augment: bool, rng: np.random.Generator | None,
                max_translation: float, dtype: torch.dtype) -> dict[str, Any]:
