@@ -76,9 +76,13 @@ def load_cvae(path: str | Path | None = None, *, config: CVAEConfig | None = Non
     ckpt = read_checkpoint(path)
     cfg = check_config(ckpt, config, str(path)) if config else CVAEConfig.from_dict(ckpt["config"])
     model = FingertipCVAE(cfg)
-    missing, unexpected = model.load_state_dict(ckpt["model"], strict=False)
+    try:
+        missing, unexpected = model.load_state_dict(ckpt["model"], strict=False)
+    except RuntimeError as e:  # shape mismatches
+        raise CheckpointMismatchError(f"{path}: weights do not fit its CVAEConfig {cfg}: "
+                                      f"{str(e).splitlines()[-1].strip()}") from None
     if missing or unexpected:
-        raise CheckpointMismatchError(f"{path}: weights do not fit CVAEConfig {cfg}: missing "
+        raise CheckpointMismatchError(f"{path}: weights do not fit its CVAEConfig {cfg}: missing "
                                       f"{sorted(missing)}, unexpected {sorted(unexpected)}")
     model.checkpoint_info = {k: ckpt.get(k) for k in ("epoch", "metrics", "split",
                                                       "data_fingerprint", "train")}

@@ -8,6 +8,7 @@ gives the same indices for the same start point.
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 from torch import nn
 
@@ -17,20 +18,41 @@ def farthest_point_sample(xyz: torch.Tensor, m: int, start: torch.Tensor | None 
     """Farthest-point sampling: (B, N, 3) -> (B, m) int64 indices, the first being ``start``
     (B,) (default index 0). When m > N the order repeats (points are taken again).
 
-    Small inputs (B N^2 <= 2^24) precompute all pairwise squared distances once, so each of the
-    m greedy steps is one row gather and a minimum; larger ones recompute a row per step."""
+    The greedy loop has m steps of a few tiny ops each, so per-op dispatch dominates: on CPU it
+    runs in NumPy (about 10x faster than torch here, same arithmetic, same indices); on other
+    devices in torch, with all pairwise squared distances precomputed when B N^2 <= 2^24."""
     b, n, _ = xyz.shape
-    idx = torch.empty(b, m, dtype=torch.long, device=xyz.device)
-    cur = torch.zeros(b, dtype=torch.long, device=xyz.device) if start is None else start.long()
-    dist = torch.full((b, n), float("inf"), dtype=xyz.dtype, device=xyz.device)
-    rows = torch.arange(b, device=xyz.device)
+    cur = torch.zeros(b, dtype=torch.long) if start is None else start.long()
+    if xyz.device.type == "cpu":
+        return torch.from_numpy(_fps_numpy(xyz.detach().numpy(), m, cur.numpy()))
+    return _fps_torch(xyz.detach(), m, cur.to(xyz.device))
+
+
+def _fps_torch(xyz: torch.Tensor, m: int, cur: torch.Tensor) -> torch.Tensor:
+    b, n, _ = xyz.shape
     with torch.no_grad():
+        idx = torch.empty(b, m, dtype=torch.long, device=xyz.device)
+        dist = torch.full((b, n), float("inf"), dtype=xyz.dtype, device=xyz.device)
+        rows = torch.arange(b, device=xyz.device)
         table = _sq_dist(xyz, xyz) if b * n * n <= 1 << 24 else None
         for i in range(m):
             idx[:, i] = cur
             d = table[rows, cur] if table is not None else _sq_dist(xyz[rows, cur][:, None], xyz)[:, 0]
             dist = torch.minimum(dist, d)
             cur = dist.argmax(-1)
+    return idx
+
+
+def _fps_numpy(xyz: np.ndarray, m: int, cur: np.ndarray) -> np.ndarray:
+    b, n, _ = xyz.shape
+    idx = np.empty((b, m), np.int64)
+    dist = np.full((b, n), np.inf, xyz.dtype)
+    rows = np.arange(b)
+    cur = cur.astype(np.int64).copy()
+    for i in range(m):
+        idx[:, i] = cur
+        np.minimum(dist, ((xyz - xyz[rows, cur][:, None]) ** 2).sum(-1), out=dist)
+        cur = dist.argmax(-1)
     return idx
 
 

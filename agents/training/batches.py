@@ -19,24 +19,35 @@ from dexgrasp_agents.models.pointnet2 import farthest_point_sample, gather
 class FPSCache:
     """FPS orders of training clouds for every start point, computed once per distinct cloud.
 
-    A dataset stores one cloud per (object, rest pose) and augmentation moves it rigidly, which
-    leaves FPS indices unchanged; so the orders are keyed by what augmentation keeps: the
-    object, the point count and the sorted heights of the points (rounded to 1 um). Using the
-    cache gives exactly the indices :func:`resample` would compute, at no per-batch cost."""
+    A dataset stores one cloud per (object, rest pose) and augmentation moves it rigidly
+    (yaw about world z, horizontal shift), which leaves FPS indices unchanged; so the orders are
+    keyed by what augmentation leaves unchanged: the object, the point count, the rest height
+    (pose z; the shift has no z part, so it is bit-identical) and the world-up axis seen from
+    the object (row 2 of the pose's rotation; invariant under yaw). The cache gives exactly the
+    indices :func:`resample` would compute, at no per-batch cost; it holds at most
+    ``max_clouds`` clouds (cleared when full)."""
 
-    def __init__(self, n: int) -> None:
-        self.n = n
+    def __init__(self, n: int, max_clouds: int = 1024) -> None:
+        self.n, self.max_clouds = n, max_clouds
         self._orders: dict[tuple, torch.Tensor] = {}
+
+    @staticmethod
+    def key(obj: str, count: int, rest_pose: torch.Tensor) -> tuple:
+        w, x, y, z = (float(v) for v in rest_pose[3:7])
+        up = (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y))
+        return (obj, count, round(float(rest_pose[2]), 6), *(round(u, 3) + 0.0 for u in up))
 
     def indices(self, batch: dict, start: torch.Tensor) -> torch.Tensor:
         """(B, n) FPS indices of the batch's clouds from the (B,) start points."""
         rows = []
         for b, (obj, count) in enumerate(zip(batch["object"], batch["point_count"].tolist())):
-            cloud = batch["point_cloud"][b, :count]
-            key = (obj, count, np.round(np.sort(cloud[:, 2].double().numpy()), 6).tobytes())
+            key = self.key(obj, count, batch["rest_pose"][b])
             if key not in self._orders:
-                starts = torch.arange(count)
-                self._orders[key] = _fps_all(cloud.double().expand(count, -1, -1), self.n, starts)
+                if len(self._orders) >= self.max_clouds:
+                    self._orders.clear()
+                cloud = batch["point_cloud"][b, :count]
+                self._orders[key] = _fps_all(cloud.expand(count, -1, -1), self.n,
+                                             torch.arange(count))
             rows.append(self._orders[key][start[b]])
         return torch.stack(rows)
 

@@ -147,6 +147,7 @@ def train(cfg: CVAEConfig, tc: TrainConfig) -> dict[str, Any]:
     _setup_threads(tc, int(os.environ.get("WORLD_SIZE", "1")))
     if device.type == "cpu":
         torch.use_deterministic_algorithms(True)
+        torch.set_flush_denormal(True)  # Adam's second moments decay into denormals
     dist_info = init_distributed(device, tc.batch_size)
     try:
         return _run(cfg, tc, device, dist_info, load(tc.data))

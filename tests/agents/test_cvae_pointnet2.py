@@ -8,7 +8,8 @@ import numpy as np
 import torch
 
 from cvae_testdata import box_cloud
-from dexgrasp_agents.models.pointnet2 import PointNet2, ball_query, farthest_point_sample, gather
+from dexgrasp_agents.models.pointnet2 import (PointNet2, _fps_torch, ball_query,
+                                              farthest_point_sample, gather)
 
 
 def _fps_reference(p: np.ndarray, m: int, start: int) -> list[int]:
@@ -27,6 +28,10 @@ def test_fps_matches_reference_and_starts_at_start() -> None:
     for b, s in enumerate((5, 17)):
         assert idx[b].tolist() == _fps_reference(cloud[b].numpy(), 20, s)
     assert len(set(idx[0].tolist())) == 20
+    # the torch loop (used on CUDA) gives the same indices as the CPU NumPy loop
+    assert torch.equal(_fps_torch(cloud, 20, torch.tensor([5, 17])), idx)
+    assert torch.equal(_fps_torch(box_cloud(300)[None], 50, torch.tensor([0])),
+                       farthest_point_sample(box_cloud(300)[None], 50))
 
 
 def test_ball_query_matches_reference() -> None:

@@ -46,21 +46,16 @@ def test_split_never_puts_a_pose_on_both_sides(data: Path) -> None:
     train_k, test_k = split_keys(keys, test_per_object=1, min_poses=3, seed=5)
     assert not set(train_k) & set(test_k) and set(train_k) | set(test_k) == set(keys)
     assert sorted(o for o, _ in test_k) == ["a", "b", "c"]  # 'd' has 2 poses: kept for training
+    assert split_keys(keys, seed=5) == (train_k, test_k) and split_keys(keys, seed=6) != (train_k, test_k)
     train_s, test_s = split_shards(load(data).shards)
     assert len(test_s) == 1 and len(train_s) == 2
-    rows = lambda shards: {(o, int(p)) for b in load(data).batches(64, shards=shards)  # noqa: E731
-                           for o, p in zip(b["object"], b["rest_pose"][:, 0] * 0 + _pose(b))}
-    assert not rows(train_s) & rows(test_s)  # row level: no (object, pose) in both halves
-    assert {shard_key(s) for s in test_s} == {(o, p) for o, p in rows(test_s)}
 
+    def poses(shards) -> set:  # (object, stored rest pose) of every row the reader yields
+        return {(o, tuple(np.round(r.numpy(), 5))) for b in load(data).batches(64, shards=shards)
+                for o, r in zip(b["object"], b["rest_pose"])}
 
-def _pose(b: dict) -> torch.Tensor:
-    """Rest-pose index per row, recovered from the stored rest pose (z, quaternion)."""
-    key = [tuple(np.round(r[2:].numpy(), 4)) for r in b["rest_pose"]]
-    return torch.tensor([_POSES.setdefault(k, len(_POSES)) for k in key])
-
-
-_POSES: dict = {}
+    assert poses(train_s) and poses(test_s) and not poses(train_s) & poses(test_s)
+    assert len(poses(test_s)) == 1 and len(poses(train_s)) == 2
 
 
 def test_a_small_model_overfits_a_small_dataset(data: Path) -> None:
@@ -97,15 +92,11 @@ def test_training_is_deterministic_and_writes_the_run_folder(data: Path, tmp_pat
     rows = list(csv.DictReader(open(tmp_path / "a" / "log.csv")))
     assert [int(r["epoch"]) for r in rows] == [0, 1, 2]
     assert float(rows[-1]["train_loss"]) < float(rows[0]["train_loss"])
-    assert wa["split"]["test"] == [["gelatin_box", p] for p, in [[_test_pose(data)]]]
+    assert wa["split"]["test"] == [list(shard_key(s)) for s in split_shards(load(data).shards)[1]]
     c = train(TEST_CFG, train_config(data, tmp_path / "c", seed=1))
     assert c["train_loss"] != a["train_loss"]
     model = load_cvae(tmp_path / "a" / "last.pt")
     assert model.checkpoint_info["epoch"] == 2 and not model.training
-
-
-def _test_pose(data: Path) -> int:
-    return shard_key(split_shards(load(data).shards)[1][0])[1]
 
 
 def test_resume_after_sigkill_gives_the_same_weights(data: Path, tmp_path: Path) -> None:
