@@ -35,7 +35,6 @@ def _column(table: pa.Table, name: str, shape: tuple[int, ...]) -> np.ndarray:
 def _clouds(table: pa.Table) -> list[np.ndarray]:
     col = table.column("point_cloud").combine_chunks()
     offsets = col.offsets.to_numpy()
-    offsets = offsets - offsets[0]  # a sliced array keeps its parent's offsets
     pts = col.flatten().flatten().to_numpy(zero_copy_only=False).reshape(-1, 3)
     return [pts[offsets[i]:offsets[i + 1]] for i in range(table.num_rows)]
 

@@ -64,6 +64,14 @@ def check_config(ckpt: dict[str, Any], expected: CVAEConfig, where: str) -> CVAE
     return stored
 
 
+def export_checkpoint(src: str | Path, dst: str | Path) -> Path:
+    """Copy a training checkpoint without its optimizer state (for shipping; resuming from the
+    copy is not possible)."""
+    ckpt = read_checkpoint(src)
+    payload = {k: v for k, v in ckpt.items() if k not in ("format", "format_version", "optimizer")}
+    return save_checkpoint(dst, payload)
+
+
 def load_cvae(path: str | Path | None = None, *, config: CVAEConfig | None = None,
               device: str | torch.device = "cpu") -> FingertipCVAE:
     """The trained CVAE in eval mode (the shipped checkpoint when ``path`` is None).
@@ -90,4 +98,4 @@ def load_cvae(path: str | Path | None = None, *, config: CVAEConfig | None = Non
 
 
 __all__ = ["DEFAULT_CHECKPOINT", "FORMAT", "FORMAT_VERSION", "CheckpointMismatchError",
-           "check_config", "load_cvae", "read_checkpoint", "save_checkpoint"]
+           "check_config", "export_checkpoint", "load_cvae", "read_checkpoint", "save_checkpoint"]

@@ -1,6 +1,7 @@
 """``dexgrasp-train``: train models on a dataset folder.
 
     dexgrasp-train cvae --data /work/data/training_v0 --out runs/cvae --epochs 100
+    dexgrasp-train export-cvae runs/cvae/best.pt agents/models/checkpoints/cvae_default.pt
     torchrun --nproc_per_node 2 -m dexgrasp_agents.training.cli cvae --data ... --out ...
 
 Rerunning the same command resumes from RUN/last.pt.
@@ -37,11 +38,16 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--test-per-object", type=int, default=d.test_per_object)
     c.add_argument("--threads", type=int, default=None, help="torch threads per process")
     c.add_argument("--no-progress", action="store_true")
+    e = sub.add_parser("export-cvae", help="copy a checkpoint without optimizer state (to ship)")
+    e.add_argument("src", help="e.g. RUN/best.pt")
+    e.add_argument("dst", help="e.g. agents/models/checkpoints/cvae_default.pt")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     a = _parser().parse_args(argv)
+    if a.model == "export-cvae":
+        return _export(a.src, a.dst)
     from dexgrasp_agents.training.loop import train
 
     overrides = {k: v for k, v in (("latent_dim", a.latent_dim), ("alpha", a.alpha),
@@ -58,6 +64,19 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     print("final:", {k: (round(v, 5) if isinstance(v, float) else v) for k, v in row.items()})
     print(f"run: {tc.out} (last.pt, best.pt, log.csv, curves.png)")
+    return 0
+
+
+def _export(src: str, dst: str) -> int:
+    from dexgrasp_agents.models.checkpoint import export_checkpoint, read_checkpoint
+
+    try:
+        out = export_checkpoint(src, dst)
+    except DexGraspError as e:
+        print(f"dexgrasp-train: error: {e}", file=sys.stderr)
+        return 2
+    ck = read_checkpoint(out)
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.2f} MB, epoch {ck['epoch']})")
     return 0
 
 

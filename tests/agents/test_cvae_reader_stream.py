@@ -35,7 +35,7 @@ def test_streamed_rows_equal_the_table_in_order_and_shuffled(data: Path) -> None
     # shuffled with a buffer smaller than the data: still every row exactly once
     shuffled = _rows(reader.batches(5, shuffle=True, rng=np.random.default_rng(0), buffer_rows=30))
     assert sorted(shuffled) == sorted(plain) and shuffled != plain
-    # clouds survive slicing (a sliced Arrow list array keeps its parent's offsets)
+    # clouds survive the buffer's slicing and taking
     b = next(reader.batches(3, shuffle=True, rng=np.random.default_rng(1), buffer_rows=50))
     first = next(reader.batches(len(reader)))
     keys = {tuple(np.round(c.numpy().ravel(), 6)): p[:int(n)] for c, p, n in
