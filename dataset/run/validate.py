@@ -81,8 +81,9 @@ def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift"
     if not shards:
         raise InvalidArgumentError(f"no shard-*.parquet in {root}; expected a dataset folder")
     specs = _object_specs(root)
-    names = [pq.read_table(s, columns=["object"]).column(0)[0].as_py() for s in shards]
-    jobs = [(str(s), specs.get(n, n), protocol, physics) for s, n in zip(shards, names)]
+    objects = {s: pq.read_table(s, columns=["object"]).column(0) for s in shards}
+    jobs = [(str(s), specs.get(col[0].as_py(), col[0].as_py()), protocol, physics)
+            for s, col in objects.items() if len(col)]  # a task may have certified no record
     pool = make_pool("process", workers)
     rows: list[dict[str, Any]] = []
     try:
