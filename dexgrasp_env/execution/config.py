@@ -41,7 +41,9 @@ class ExecutionConfig:
             - / 0.68 at 1; under ``dexgraspbench`` (kp 5, stiff pads) gain 1 gave 1.19 / 1.06 /
             - / 0.99. Pads planned 4 mm inside the object add their preload on top (about 2 N).
         default_force: magnitude (N) of each pad's push towards the pads' centroid when the plan
-            carries no forces.
+            carries no forces. 8 N: with the squeeze now delivering what it is asked, this is
+            the force the former 4 N at gain 3.5 delivered (about 2x); the hardcoded baseline
+            lifts 37/60 evaluation trials with it, 34/60 with 4 N.
         lift_height: wrist (palm origin) height above the table at the end of the lift (m).
         lift_ratio: success needs the object to rise by this fraction of the wrist's rise.
         control_period: interval (s) between controller updates (mj_step runs in between).
@@ -70,7 +72,7 @@ class ExecutionConfig:
     hold_time: float = 1.0
     pregrasp_backoff: float = 0.1
     squeeze_gain_kp: float | None = None
-    default_force: float = 4.0
+    default_force: float = 8.0
     lift_height: float = 0.43
     lift_ratio: float = 0.8
     control_period: float = 0.02
