@@ -1,5 +1,5 @@
 """What DexGraspBench's two tests share: a floating object, the pre-grasp rejection, the grasp
-formed stage-wise, and the pose error (see docs/protocols.md and design notes section 12).
+formed stage-wise, and the pose error (see docs/protocols.md).
 
 Under the ``dexgraspbench`` preset the grasp is formed as its evaluator does: the hand is reset to
 the pre-grasp, its targets move to ``q`` in one piecewise-linear interpolation (10 stages of

@@ -4,7 +4,7 @@ Grasps: the analytic top-down pinch of the sugar box (conftest ``box_pinch``, pa
 its faces), and the same plan with the wrist 20 cm off in y (a miss). Under ``default`` the
 six_direction push uses DexGraspBench's 0.1 kg (``push_mass=0.1``): with the box's real 0.514 kg
 (5 N) the pinch fails at its first direction (-x: 22 mm, 15.4 deg), the box's centre of mass
-hanging below the pinch line (design notes section 9). Measured (2026-12), distance / rotation
+hanging below the pinch line (docs/physics.md). Measured (2026-12), distance / rotation
 from the initial pose: six_direction default 8.7-10.9 mm / 3.6-4.5 deg, dexgraspbench 1.0-3.2 mm
 / 4.6-7.5 deg (all six held); tabletop default 8.8 mm / 5.8 deg, dexgraspbench 10.0 mm / 8.6 deg
 from the raised pose; every miss failed at its first check (202-204 mm, 100 mm).
