@@ -30,11 +30,12 @@ from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX, GRASP_FINGERS
 from dexgrasp_env.hand.pose import palm_pose_from_q
 from dexgrasp_env.rotations import mat_to_quat, quat_to_mat
 from dexgrasp_env.sim.physics import Physics
+from dexgrasp_env.sim.presets import preset_finger_kp
 
 R_DELTA = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
 """Palm body frame in DexGraspBench's hand root frame (``quat="0 1 0 1"``)."""
-FINGER_KP = 5.0
-"""DexGraspBench's Allegro finger servo gain (N m / rad)."""
+FINGER_KP = float(preset_finger_kp("dexgraspbench"))
+"""DexGraspBench's Allegro finger servo gain (N m / rad), as its physics preset mirrors it."""
 PREGRASP_BACKOFFS = (0.04, 0.06, 0.08)
 """Wrist back-off distances (m) tried for the pre-grasp, in order."""
 PREGRASP_PRESHAPES = (0.15, 0.3, 0.6, 1.0)

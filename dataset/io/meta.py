@@ -60,6 +60,13 @@ def object_meta_path(out_dir: Path, object_name: str) -> Path:
     return meta_dir(out_dir) / f"object-{safe_name(object_name)}.json"
 
 
+def object_specs(out_dir: Path) -> dict[str, str]:
+    """Object name -> the spec it was generated from (catalog name, ``ycb:`` name or mesh path),
+    from the ``meta/object-*.json`` files of a dataset folder."""
+    return {d["name"]: d["spec"]
+            for d in map(read_json, sorted((Path(out_dir) / "meta").glob("object-*.json")))}
+
+
 def failure_path(out_dir: Path, object_name: str, pose_index: int | None) -> Path:
     """``meta/failed-<name>[-<pose>].json``: why a task failed (removed once it succeeds)."""
     tag = "" if pose_index is None else f"-{pose_index:02d}"
@@ -76,6 +83,7 @@ __all__ = [
     "list_failures",
     "meta_dir",
     "object_meta_path",
+    "object_specs",
     "read_info",
     "read_json",
     "write_info",

@@ -19,14 +19,10 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from tqdm import tqdm
 
-from dexgrasp_dataset.io.meta import read_json
+from dexgrasp_dataset.io.meta import object_specs
 from dexgrasp_dataset.io.shards import atomic_write_bytes, list_shards
 from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_env.errors import InvalidArgumentError
-
-
-def _object_specs(root: Path) -> dict[str, str]:
-    return {d["name"]: d["spec"] for d in map(read_json, sorted((root / "meta").glob("object-*.json")))}
 
 
 def _scalar(value: Any) -> Any:
@@ -80,7 +76,7 @@ def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift"
     shards = list_shards(root)
     if not shards:
         raise InvalidArgumentError(f"no shard-*.parquet in {root}; expected a dataset folder")
-    specs = _object_specs(root)
+    specs = object_specs(root)
     objects = {s: pq.read_table(s, columns=["object"]).column(0) for s in shards}
     jobs = [(str(s), specs.get(col[0].as_py(), col[0].as_py()), protocol, physics)
             for s, col in objects.items() if len(col)]  # a task may have certified no record

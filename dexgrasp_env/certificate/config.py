@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand.layout import PAD_BAND
+from dexgrasp_env.sim.presets import preset_friction
 from dexgrasp_env.validation import check_positive
 
 LOAD_CASES = ("lift", "push", "dexgraspbench")
@@ -28,7 +29,8 @@ class CertificateConfig:
 
     Attributes:
         default_friction, dexgraspbench_friction: the tangential friction of the simulators'
-            elliptic cones (the ``default`` and ``dexgraspbench`` physics presets).
+            elliptic cones (default: what the ``default`` and ``dexgraspbench`` physics presets
+            set, 1.0 and 0.6).
         friction_margin: each check uses the square pyramid inscribed in its simulator's cone
             (``mu = friction / sqrt(2)``) shrunk by this factor.
         f_min: smallest normal force (N) of the commanded squeeze (3 N: with 1 N, 9 of 16
@@ -53,8 +55,8 @@ class CertificateConfig:
             openings (fractions), tried in order; path_samples: configurations per segment.
     """
 
-    default_friction: float = 1.0
-    dexgraspbench_friction: float = 0.6
+    default_friction: float = field(default_factory=lambda: preset_friction("default"))
+    dexgraspbench_friction: float = field(default_factory=lambda: preset_friction("dexgraspbench"))
     friction_margin: float = 0.9
     f_min: float = 3.0
     f_max: float = 15.0

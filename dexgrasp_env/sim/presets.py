@@ -115,6 +115,20 @@ def _set_finger_servos(spec: mujoco.MjSpec, preset: _Preset) -> None:
                 act.biasprm[1] = -preset.finger_kp
 
 
+def preset_friction(name: str) -> float:
+    """Tangential friction coefficient (of the elliptic cone) that preset ``name`` gives every geom."""
+    if name not in _PRESETS:
+        raise unknown_name("physics preset", name, PHYSICS_PRESETS)
+    return float(_PRESETS[name].friction[0])
+
+
+def preset_finger_kp(name: str) -> float | None:
+    """Finger servo stiffness (N m / rad) that preset ``name`` sets, or None (the hand model's)."""
+    if name not in _PRESETS:
+        raise unknown_name("physics preset", name, PHYSICS_PRESETS)
+    return _PRESETS[name].finger_kp
+
+
 def model_preset(model: mujoco.MjModel) -> str:
     """The physics preset a scene was built with (``"default"`` if the model does not say)."""
     i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, PRESET_TEXT)
@@ -124,4 +138,5 @@ def model_preset(model: mujoco.MjModel) -> str:
     return bytes(model.text_data[start:start + size]).rstrip(b"\x00").decode()
 
 
-__all__ = ["PHYSICS_PRESETS", "PRESET_TEXT", "apply_physics_preset", "model_preset"]
+__all__ = ["PHYSICS_PRESETS", "PRESET_TEXT", "apply_physics_preset", "model_preset",
+           "preset_finger_kp", "preset_friction"]
