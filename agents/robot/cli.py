@@ -1,0 +1,73 @@
+"""``dexgrasp-plan``: observe, plan, validate in simulation, then execute on a robot.
+
+    dexgrasp-plan --robot sim|recording|franka_allegro --planner NAME [--object NAME|MESH]
+                  [--object-mass KG] [--config robot.yaml] [--dry-run] [--seed N]
+                  [--point-noise M] [--max-plans N] --out DIR
+
+Writes ``DIR/decisions.jsonl`` (every decision) and ``DIR/observed_object.obj`` (the model).
+Exit status: 0 executed (or a complete dry run), 2 no plan passed the simulation gate (or
+perception failed), 3 a robot error while connecting or executing, 1 a bad argument or setup
+(e.g. the ``real`` extra missing: the one-line message names it). docs/robot.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from dataclasses import replace
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is first imported
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from dexgrasp_agents.robot.factory import ROBOTS
+
+    p = argparse.ArgumentParser(prog="dexgrasp-plan", description=__doc__.split("\n")[0])
+    p.add_argument("--robot", required=True, choices=ROBOTS)
+    p.add_argument("--planner", required=True,
+                   help="a registered planner (e.g. hardcoded, bilevel) or module:factory")
+    p.add_argument("--object", default="sugar_box",
+                   help="sim / recording: the catalog object or mesh file placed in the scene")
+    p.add_argument("--object-mass", type=float, default=None,
+                   help="kg of the scene's object (required for a mesh file)")
+    p.add_argument("--config", default=None, help="robot config file (YAML or JSON)")
+    p.add_argument("--dry-run", action="store_true",
+                   help="check and log every command, transmit none")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--point-noise", type=float, default=0.0,
+                   help="sim / recording: std (m) of Gaussian noise on every observed point")
+    p.add_argument("--max-plans", type=int, default=None, help="override config max_plans")
+    p.add_argument("--out", required=True, help="output folder")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit status (see the module docstring)."""
+    args = build_parser().parse_args(argv)
+    from dexgrasp_agents.planners import make_planner
+    from dexgrasp_agents.robot.config import load_config
+    from dexgrasp_agents.robot.factory import make_robot
+    from dexgrasp_agents.robot.pipeline import run_pipeline
+    from dexgrasp_env.errors import DexGraspError
+
+    try:
+        config = load_config(args.config)
+        if args.max_plans is not None:
+            config = replace(config, max_plans=args.max_plans)
+        planner = make_planner(args.planner)
+        robot = make_robot(args.robot, config, object_spec=args.object,
+                           object_mass=args.object_mass, seed=args.seed,
+                           point_noise=args.point_noise, dry_run=args.dry_run)
+    except DexGraspError as err:
+        print(f"dexgrasp-plan: error: {err}", file=sys.stderr)
+        return 1
+    result = run_pipeline(robot, planner, config, args.out, seed=args.seed)
+    stream = sys.stdout if result.exit_code == 0 else sys.stderr
+    print(f"dexgrasp-plan: {result.message} (log: {os.path.join(args.out, 'decisions.jsonl')})",
+          file=stream)
+    return result.exit_code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,181 @@
+"""Observe, plan, validate in simulation, and only then execute: the robot pipeline.
+
+1. ``observation``: one ``get_observation()``; the cloud is mapped into the planning frame.
+2. ``segmentation``: :func:`dexgrasp_agents.perception.segment_object` (table, crop, outliers),
+   then the neighbour-mean denoising of :mod:`dexgrasp_agents.robot.denoise`.
+3. ``object_model``: :func:`dexgrasp_agents.perception.convex_hull_model` of the segmented
+   points, written to ``DIR/observed_object.obj`` (planning frame).
+4. Up to ``max_plans`` times: ``plan`` (the planner on the segmented cloud), then
+   ``sim_validation`` (:func:`~dexgrasp_agents.robot.gate.simulation_gate`). A planner that
+   returns the same plan again, or fails, ends the search.
+5. The first plan that passed is streamed to the robot (``command`` events, one per tick),
+   then ``executed`` (or ``dry_run_complete``); if none passed, ``abort``.
+
+Every step is logged to ``DIR/decisions.jsonl`` (:mod:`dexgrasp_agents.robot.decisions`). A
+robot error (disconnect, timeout, tracking, limits) is logged as ``abort`` with its name and
+message; the ticks sent before it are in the log already.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dexgrasp_agents.robot.action import q_from_action
+from dexgrasp_agents.robot.base import Robot
+from dexgrasp_agents.robot.config import RobotConfig
+from dexgrasp_agents.robot.decisions import DecisionLog
+from dexgrasp_agents.robot.denoise import smooth_cloud
+from dexgrasp_agents.robot.errors import RobotError
+from dexgrasp_agents.robot.frames import invert, transform_points
+from dexgrasp_agents.robot.gate import lift_outcome, simulation_gate
+from dexgrasp_agents.robot.stream import Tracking, stream
+from dexgrasp_agents.robot.trajectory import Trajectory
+from dexgrasp_env.errors import DexGraspError
+
+EXIT_EXECUTED, EXIT_NOT_VALIDATED, EXIT_ROBOT_ERROR = 0, 2, 3
+"""Exit codes: executed (or a complete dry run); no plan passed the gate (or perception failed);
+the robot failed while connecting or executing."""
+
+
+@dataclass(frozen=True)
+class PipelineResult:
+    """What the pipeline did: ``executed`` (commands were transmitted), the exit code, a one-line
+    ``message``, plans tried, ticks sent, and (SimRobot only) the lift outcome."""
+
+    executed: bool
+    exit_code: int
+    message: str
+    plans_tried: int = 0
+    ticks_sent: int = 0
+    outcome: dict | None = None
+
+
+def _summary(points: np.ndarray) -> dict[str, Any]:
+    if len(points) == 0:
+        return {"n_points": 0}
+    return {"n_points": len(points), "min": points.min(0).round(4), "max": points.max(0).round(4)}
+
+
+def perceive(obs: dict, config: RobotConfig, out: Path, mass: float | None, log: DecisionLog,
+             rng: np.random.Generator) -> tuple[np.ndarray, Any, Path]:
+    """Segment the observed cloud and build the model (steps 1-3); returns the object points
+    (planning frame), the :class:`ObjectModel` and its mesh file."""
+    from dexgrasp_agents.perception import convex_hull_model, segment_object
+
+    cloud = transform_points(invert(config.T_base_world), obs["point_cloud"])
+    log.write("observation", **_summary(cloud), frame="world",
+              hand_joints=obs["hand_joints"], wrist_position=obs["wrist_position"],
+              wrist_quaternion=obs["wrist_quaternion"])
+    points = segment_object(cloud, table_height=config.table_height, crop=config.crop, rng=rng)
+    points = smooth_cloud(points, config.smoothing_neighbours)
+    log.write("segmentation", **_summary(points), table_height=config.table_height,
+              crop=config.crop, smoothing_neighbours=config.smoothing_neighbours)
+    mass = mass if mass is not None else config.assumed_object_mass
+    model = convex_hull_model(points, mass=mass)
+    mesh_path = out / "observed_object.obj"
+    model.mesh.export(mesh_path)
+    log.write("object_model", source=model.source, path=str(mesh_path), pose=model.pose,
+              volume=float(model.mesh.volume), extents=model.mesh.extents,
+              assumed_mass=model.assumed_mass)
+    return points, model, mesh_path
+
+
+def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path: Path,
+                        start_q: np.ndarray, config: RobotConfig, log: DecisionLog,
+                        rng: np.random.Generator, seed: int) -> tuple[Trajectory | None, int]:
+    """Step 4: the trajectory of the first plan that passed the gate (None if none did) and
+    the number of plans tried."""
+    seen: list[np.ndarray] = []
+    for attempt in range(config.max_plans):
+        try:
+            plan = planner.plan({"point_cloud": points}, rng)
+        except DexGraspError as err:
+            log.write("plan", attempt=attempt, error=f"{type(err).__name__}: {err}")
+            return None, attempt
+        if any(np.allclose(plan.q, q) for q in seen):
+            log.write("plan", attempt=attempt, duplicate=True, note="the planner returned a "
+                      "plan already tried; no further plans")
+            return None, attempt
+        seen.append(plan.q)
+        log.write("plan", attempt=attempt, planner=plan.planner, q=plan.q,
+                  certified=plan.certificate.certified, has_pregrasp=plan.pregrasp is not None)
+        gate = simulation_gate(plan, mesh_path, model.assumed_mass, model.pose, start_q, config,
+                               seed)
+        log.write("sim_validation", attempt=attempt, passed=gate.passed, reasons=gate.reasons,
+                  executor=gate.executor, stream=gate.stream)
+        if gate.passed:
+            return gate.trajectory, attempt + 1
+    return None, config.max_plans
+
+
+def execute(robot: Robot, trajectory: Trajectory, config: RobotConfig, log: DecisionLog,
+            realtime: bool) -> tuple[int, dict | None]:
+    """Step 5: stream the trajectory; for a SimRobot also judge the lift (None otherwise)."""
+    from dexgrasp_agents.robot.sim import SimRobot
+
+    tracking = Tracking(config.tracking_tolerance, config.tracking_wrist_tolerance,
+                        config.tracking_ticks)
+    t_bw = config.T_base_world
+    lift = trajectory.phase_slice("lift").start
+    sim = isinstance(robot, SimRobot) and not robot.dry_run
+    object_z0 = float(robot.physics.object_pose()[0][2]) if sim else 0.0
+    n = stream(robot, trajectory, t_bw, log, tracking=tracking, realtime=realtime,
+               ticks=slice(0, lift))
+    wrist_z0 = float(robot.physics.hand_q()[2]) if sim else 0.0
+    n += stream(robot, trajectory, t_bw, log, tracking=tracking, realtime=realtime,
+                ticks=slice(lift, None))
+    outcome = lift_outcome(robot.physics, object_z0, wrist_z0,
+                           config.execution.lift_ratio) if sim else None
+    return n, outcome
+
+
+def run_pipeline(robot: Robot, planner: Any, config: RobotConfig, out_dir: str | Path, *,
+                 object_mass: float | None = None, seed: int = 0,
+                 realtime: bool = False) -> PipelineResult:
+    """Run the whole pipeline (module docstring) and return what it did; never raises for a
+    robot, perception or planning failure (those are logged and give a non-zero exit code)."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(seed)
+    with DecisionLog(out / "decisions.jsonl") as log:
+        log.write("start", robot=robot.name, planner=getattr(planner, "name", "?"),
+                  dry_run=robot.dry_run, control_rate=robot.control_rate, seed=seed,
+                  max_plans=config.max_plans)
+        tried, sent = 0, 0
+        try:
+            with robot:
+                obs = robot.get_observation()
+                try:
+                    points, model, mesh_path = perceive(obs, config, out, object_mass, log, rng)
+                except DexGraspError as err:
+                    return _abort(log, EXIT_NOT_VALIDATED, f"perception failed: {err}", 0)
+                start_q = q_from_action(obs, invert(config.T_base_world))
+                trajectory, tried = find_validated_plan(planner, points, model, mesh_path,
+                                                        start_q, config, log, rng, seed)
+                if trajectory is None:
+                    return _abort(log, EXIT_NOT_VALIDATED, f"no plan passed the simulation "
+                                  f"gate ({tried} tried, limit {config.max_plans}); nothing "
+                                  "was sent to the robot", tried)
+                sent, outcome = execute(robot, trajectory, config, log, realtime)
+        except RobotError as err:
+            sent = sum(e["event"] == "command" for e in log.events)
+            return _abort(log, EXIT_ROBOT_ERROR, f"robot error after {sent} ticks: "
+                          f"{type(err).__name__}: {err}", tried, error=type(err).__name__)
+        event = "dry_run_complete" if robot.dry_run else "executed"
+        log.write(event, ticks=sent, outcome=outcome)
+        message = (f"{'dry run: ' if robot.dry_run else ''}{sent} ticks "
+                   f"{'checked' if robot.dry_run else 'sent'} for plan {tried - 1}")
+        return PipelineResult(not robot.dry_run, EXIT_EXECUTED, message, tried, sent, outcome)
+
+
+def _abort(log: DecisionLog, code: int, message: str, tried: int, **extra: Any) -> PipelineResult:
+    log.write("abort", reason=message, exit_code=code, **extra)
+    return PipelineResult(False, code, message, tried)
+
+
+__all__ = ["EXIT_EXECUTED", "EXIT_NOT_VALIDATED", "EXIT_ROBOT_ERROR", "PipelineResult",
+           "execute", "find_validated_plan", "perceive", "run_pipeline"]
