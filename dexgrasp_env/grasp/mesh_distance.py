@@ -15,7 +15,7 @@ import trimesh
 from numpy.typing import ArrayLike
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.grasp.sdf_kernel import BOX_PAD, build_bvh, query
+from dexgrasp_env.grasp.sdf_kernel import BOX_PAD, build_bvh, query, query_closest
 from dexgrasp_env.validation import as_array
 
 CACHE_KEY = "dexgrasp_mesh_distance"
@@ -87,3 +87,17 @@ class MeshDistance:
         """
         dist, sign = self.distance_and_sign(points)
         return np.where(sign < 0, -dist, dist)
+
+    def closest_features(self, points: ArrayLike
+                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(N, 3) points, m -> closest surface points (N, 3) m, the triangles they lie on
+        (N, 3, 3) m, feature codes (N,) (``sdf_kernel.FACE``, ``EDGE_AB`` .. ``VERT_C``) and the
+        features' unit pseudo-normals (N, 3), oriented outward."""
+        p = np.ascontiguousarray(as_array("points", points, (3,), lead=1))
+        closest, slot, feat = np.empty((len(p), 3)), np.empty(len(p), np.int64), np.empty(len(p), np.int64)
+        if len(p):
+            query_closest(p, self._tri, *self._tree, closest, slot, feat)
+        pseudo = self._pseudo[slot, feat]
+        norm = np.linalg.norm(pseudo, axis=1, keepdims=True)
+        return closest, self._tri[slot], feat, np.divide(pseudo, norm, out=np.zeros_like(pseudo),
+                                                          where=norm > 0)

@@ -181,3 +181,16 @@ def query(points, tri, pseudo, node_lo, node_hi, child, start, count, dist, sign
             dist[q] = math.sqrt(dx * dx + dy * dy + dz * dz)
             s = dot(dx, dy, dz, pseudo[slot, feat, 0], pseudo[slot, feat, 1], pseudo[slot, feat, 2])
             signs[q] = 1.0 if s > 0.0 else (-1.0 if s < 0.0 else 0.0)
+
+
+@njit(parallel=True, **_JIT)
+def query_closest(points, tri, node_lo, node_hi, child, start, count, closest, slots, feats):
+    """Closest points closest (N, 3), leaf slots slots (N,) and feature codes feats (N,) of points
+    (N, 3) on triangles tri (F, 3, 3) in leaf order (the same traversal as :func:`query`)."""
+    n = points.shape[0]
+    nblk = (n + 255) // 256
+    for blk in prange(nblk):
+        stack = np.empty(STACK, np.int64)
+        for q in range(blk * 256, min(n, blk * 256 + 256)):
+            slots[q], feats[q] = query_one(points[q], tri, node_lo, node_hi, child, start, count,
+                                           stack, closest[q])

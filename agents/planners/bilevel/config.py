@@ -1,0 +1,105 @@
+"""``RefineConfig`` and ``RefineResult``: the settings and the outcome of the bilevel refinement."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dexgrasp_env.certificate.config import CertificateConfig
+from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+from dexgrasp_env.hand.layout import PAD_BAND
+from dexgrasp_env.validation import check_positive
+from dexgrasp_agents.planners.bilevel.lower_level import LOWER_LEVELS
+
+SOLVERS = ("slsqp", "snopt")
+
+
+@dataclass(frozen=True)
+class RefineConfig:
+    """Settings of :func:`dexgrasp_agents.planners.bilevel.refine.refine` (SI units).
+
+    Attributes:
+        band: [d_min, d_max] (m) of each grasping pad site's signed distance to the object
+            (negative inside): the project's ``PAD_BAND``, the compliant pad band the certificate
+            checks as ``pad_depth`` (3.2-6.8 mm deep).
+        clearance: margin (m) every other hand sphere keeps from the object, and every sphere
+            (pads included) from the table. The spheres round the hand's boxes at their edges
+            (see :mod:`~dexgrasp_agents.planners.bilevel.collision`); 1 mm by default.
+        inner_margin: the solver enforces the band shrunk by this much on both sides and the
+            clearance grown by it (m), so that a solution is strictly inside what ``success``
+            checks (round-off, the certificate's own geometry).
+        tol: J(q) <= tol (N^2) is the wrench condition (J = 0 has no interior and stalls SQP).
+        mu: friction pyramid coefficient of the lower level (default the certificate's, 0.38).
+        f_min: smallest normal force (N) of the lower level; J scales with f_min^2.
+        max_iter: solver iteration limit.
+        solver: ``"slsqp"`` (scipy, default) or ``"snopt"`` (pydrake; the optional extra
+            ``snopt``: ``pip install drake``).
+        lower_level: ``"envelope"`` (daqp + envelope theorem, default) or ``"cvxpylayers"``.
+        objective_weight: weight of the light objective ``|x - x0|^2 / 2`` (x: q with the wrist
+            translation in decimetres), which picks a solution near the seed.
+        feasibility_tol: slack (m; N^2 for J relative to tol) accepted when judging ``success``.
+        lm_iters: iterations of the batched Levenberg-Marquardt pass of ``refine_batch``.
+    """
+
+    band: tuple[float, float] = PAD_BAND
+    clearance: float = 0.001
+    inner_margin: float = 1e-4
+    tol: float = 1e-6
+    mu: float = field(default_factory=lambda: CertificateConfig().mu)
+    f_min: float = 1.0
+    max_iter: int = 100
+    solver: str = "slsqp"
+    lower_level: str = "envelope"
+    objective_weight: float = 1e-3
+    feasibility_tol: float = 1e-5
+    lm_iters: int = 40
+
+    def __post_init__(self) -> None:
+        lo, hi = self.band
+        if not lo < hi:
+            raise InvalidArgumentError(f"band must be (d_min, d_max) with d_min < d_max m, got {self.band}")
+        if hi - lo <= 2 * self.inner_margin:
+            raise InvalidArgumentError(f"inner_margin {self.inner_margin} m leaves no band inside {self.band}")
+        for name in ("tol", "mu", "f_min"):
+            check_positive(name, getattr(self, name))
+        for name in ("clearance", "inner_margin", "objective_weight", "feasibility_tol"):
+            check_positive(name, getattr(self, name), allow_zero=True)
+        check_positive("max_iter", self.max_iter, integer=True)
+        check_positive("lm_iters", self.lm_iters, integer=True, allow_zero=True)
+        if self.solver not in SOLVERS:
+            raise unknown_name("refinement solver", self.solver, SOLVERS)
+        if self.lower_level not in LOWER_LEVELS:
+            raise unknown_name("lower level", self.lower_level, LOWER_LEVELS)
+
+
+@dataclass(frozen=True)
+class RefineResult:
+    """Outcome of one refinement (world frame, SI units).
+
+    Attributes:
+        q: (22,) refined configuration (within the joint limits).
+        success: every constraint holds at ``q`` (band, clearance, J <= tol; within
+            ``feasibility_tol``), judged on the full sphere set.
+        residual: J(q), N^2. signed_distances: (3,) pad sites' signed distances (m), fingers th,
+            ff, mf. min_clearance: smallest sphere clearance (m) of the non-pad spheres from the
+            object and of all spheres from the table (negative = penetration).
+        iterations: solver iterations (LM iterations for a seed the LM pass solved).
+        seconds: wall time of this refinement. message: what the solver said, and why it failed.
+        points: (3, 3) contact points (closest surface points of the pads). normals: (3, 3)
+            outward unit surface normals there.
+    """
+
+    q: np.ndarray
+    success: bool
+    residual: float
+    signed_distances: np.ndarray
+    min_clearance: float
+    iterations: int
+    seconds: float
+    message: str
+    points: np.ndarray
+    normals: np.ndarray
+
+
+__all__ = ["SOLVERS", "RefineConfig", "RefineResult"]

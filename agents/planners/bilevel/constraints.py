@@ -1,0 +1,131 @@
+"""The upper level's constraint rows ``g(q) >= 0`` and their exact Jacobians, batched over q.
+
+Rows, in this order (geometric rows in millimetres, i.e. metres x ``GEOM_SCALE``):
+
+1. ``band`` (6): ``D(pad_i) - d_min`` and ``d_max - D(pad_i)`` for the three grasping pads (pad
+   sites, fingers th, ff, mf), D the object's signed distance;
+2. ``object`` (K): ``D(c_k) - r_k - clearance`` for every hand sphere (see
+   :mod:`dexgrasp_agents.planners.bilevel.collision`), except the grasping pads' tip capsules,
+   which get ``D(c_k) - r_k - d_min`` (no point of a pad deeper than the band);
+3. ``table`` (K): ``z(c_k) - r_k - table_height - clearance`` for every sphere;
+4. ``wrench`` (1): ``WRENCH_SCALE (sqrt(tol) - sqrt(J))``, J (N^2) the lower level at the pads'
+   contact points (closest surface points) with the surface normals there, both following q. The
+   row is ``J <= tol`` written on the residual wrench's norm (N, in mN): the same feasible set, but
+   its gradient does not vanish as J -> 0 the way J's does (where J < ``J_ZERO``, round-off of
+   J = 0, the gradient is 0: the configuration is inside the set where J = 0).
+
+Jacobians: FK point Jacobians, the surface's closest-point and normal Jacobians
+(:class:`~dexgrasp_agents.planners.bilevel.surface.SurfaceQuery`) and ``dJ/d(c, n)`` of the lower
+level, composed by the chain rule. Joint limits are bounds, not rows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from dexgrasp_env.hand import GRASP_FINGER_INDEX, PAD_SITES
+from dexgrasp_env.kinematics import HandKinematics
+from dexgrasp_agents.planners.bilevel.collision import HandSpheres, hand_spheres, point_jacobians
+from dexgrasp_agents.planners.bilevel.lower_level import lower_level
+from dexgrasp_agents.planners.bilevel.surface import MeshSurface
+
+GEOM_SCALE = 1000.0  # geometric rows in mm: metres would make them 1000x too small for SQP
+WRENCH_SCALE = 1000.0  # the wrench row in mN
+J_ZERO = 1e-16  # N^2: J below this is round-off of J = 0 (residual < 1e-8 N): gradient 0
+
+
+@dataclass(frozen=True)
+class RowSettings:
+    """What the rows need from :class:`~dexgrasp_agents.planners.bilevel.refine.RefineConfig`."""
+
+    band: tuple[float, float]
+    clearance: float
+    tol: float
+    mu: float
+    f_min: float
+    lower_level: str
+    table_height: float
+
+
+@dataclass(frozen=True)
+class Rows:
+    """The rows at B configurations.
+
+    Attributes:
+        g: (B, m) values (>= 0 where feasible). jac: (B, m, 22) dg/dq.
+        pad_distance: (B, 3) pads' signed distances (m). clearance: (B,) smallest ``D - r`` of
+            the non-pad spheres to the object and of all spheres to the table (m).
+        j: (B,) lower-level residual (N^2). points, normals: (B, 3, 3) contacts and normals.
+    """
+
+    g: np.ndarray
+    jac: np.ndarray
+    pad_distance: np.ndarray
+    clearance: np.ndarray
+    j: np.ndarray
+    points: np.ndarray
+    normals: np.ndarray
+
+
+class RowModel:
+    """Evaluates :class:`Rows` for one surface, hand and setting."""
+
+    def __init__(self, surface: MeshSurface, kinematics: HandKinematics, settings: RowSettings,
+                 spheres: HandSpheres | None = None) -> None:
+        self.surface, self.kin, self.settings = surface, kinematics, settings
+        self.spheres = hand_spheres(kinematics) if spheres is None else spheres
+        pads = [kinematics.tree.index(PAD_SITES[i]) for i in GRASP_FINGER_INDEX]
+        self._pads = np.asarray(pads, dtype=np.int64)
+        self.n_rows = 6 + 2 * len(self.spheres.radius) + 1
+
+    def slices(self) -> dict[str, slice]:
+        """Row ranges by name: band, object, table, wrench."""
+        k = len(self.spheres.radius)
+        return {"band": slice(0, 6), "object": slice(6, 6 + k), "table": slice(6 + k, 6 + 2 * k),
+                "wrench": slice(6 + 2 * k, 7 + 2 * k)}
+
+    def __call__(self, q: np.ndarray) -> Rows:
+        """Rows at (B, 22) configurations."""
+        s, sph = self.settings, self.spheres
+        qt = torch.as_tensor(np.atleast_2d(q), dtype=self.kin.dtype, device=self.kin.device)
+        with torch.no_grad():
+            world = self.kin.tree.forward(qt).cpu().numpy().astype(np.float64)
+        pads = world[self._pads, :, :3, 3].transpose(1, 0, 2)  # (B, 3, 3)
+        centres = sph.centres(world)  # (B, K, 3)
+        jp = point_jacobians(self.kin.tree, world, self._pads, pads)  # (B, 3, 3, 22)
+        jc = point_jacobians(self.kin.tree, world, sph.frames, centres)  # (B, K, 3, 22)
+        b, k = centres.shape[:2]
+        pq = self.surface.query(pads.reshape(-1, 3))
+        cq = self.surface.query(centres.reshape(-1, 3))
+        lo, hi = s.band
+        d_pad = pq.distance.reshape(b, 3)
+        n_pad = pq.normals.reshape(b, 3, 3)
+        grad_pad = np.einsum("bix,bixq->biq", n_pad, jp)  # dD(pad)/dq
+        offset = np.where(sph.pad, lo, s.clearance) + sph.radius
+        d_obj = cq.distance.reshape(b, k) - offset
+        grad_obj = np.einsum("bkx,bkxq->bkq", cq.normals.reshape(b, k, 3), jc)
+        d_tab = centres[..., 2] - sph.radius - s.table_height - s.clearance
+        ll = lower_level(pq.closest.reshape(b, 3, 3), n_pad, s.mu, s.f_min, s.lower_level)
+        dcdp = pq.d_closest.reshape(b, 3, 3, 3)
+        dndp = pq.d_normals.reshape(b, 3, 3, 3)
+        dj_dp = (np.einsum("bix,bixy->biy", ll.d_points, dcdp)
+                 + np.einsum("bix,bixy->biy", ll.d_normals, dndp))
+        dj_dq = np.einsum("biy,biyq->bq", dj_dp, jp)
+        zero = ll.j < J_ZERO
+        root = np.sqrt(np.where(zero, 0.0, ll.j))
+        d_root = np.where(zero[:, None], 0.0, dj_dq / (2.0 * np.where(zero, 1.0, root)[:, None]))
+        g = np.concatenate([GEOM_SCALE * (d_pad - lo), GEOM_SCALE * (hi - d_pad),
+                            GEOM_SCALE * d_obj, GEOM_SCALE * d_tab,
+                            WRENCH_SCALE * (np.sqrt(s.tol) - root)[:, None]], axis=1)
+        jac = np.concatenate([GEOM_SCALE * grad_pad, -GEOM_SCALE * grad_pad, GEOM_SCALE * grad_obj,
+                              GEOM_SCALE * jc[:, :, 2, :],
+                              -WRENCH_SCALE * d_root[:, None]], axis=1)
+        clear_obj = np.where(sph.pad, np.inf, d_obj + s.clearance).min(axis=1)
+        clearance = np.minimum(clear_obj, (d_tab + s.clearance).min(axis=1))
+        return Rows(g, jac, d_pad, clearance, ll.j, pq.closest.reshape(b, 3, 3), n_pad)
+
+
+__all__ = ["GEOM_SCALE", "WRENCH_SCALE", "RowModel", "RowSettings", "Rows"]

@@ -1,0 +1,142 @@
+"""refine / refine_batch: from seeds 3-5 mm off a feasible tripod on a box the refinement
+certifies its constraints (checked independently: pad distances from the mesh, J from the
+project's lower level, hand clearance from MuJoCo's own collision detection); far or impossible
+seeds fail with a message; results are deterministic."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from dexgrasp_env.certificate.probe import SceneProbe
+from dexgrasp_env.errors import SolverError
+from dexgrasp_env.grasp import wrench_residual_envelope
+from dexgrasp_env.kinematics import HandKinematics
+from dexgrasp_env.objects.asset import ObjectAsset
+from dexgrasp_agents.planners.bilevel import (MeshSurface, RefineConfig, hand_spheres, refine,
+                                              refine_batch)
+
+from bilevel_scenes import BOX_EXTENTS, box_mesh, seeds_near, tripod_q
+
+CONFIG = RefineConfig()
+
+
+@pytest.fixture(scope="module")
+def kin() -> HandKinematics:
+    return HandKinematics()
+
+
+@pytest.fixture(scope="module")
+def scene(kin):
+    return MeshSurface(box_mesh()), tripod_q(kin), hand_spheres(kin)
+
+
+@pytest.fixture(scope="module")
+def probe() -> SceneProbe:
+    """MuJoCo's view of the same box (its own collision box) on the same table."""
+    import trimesh
+
+    mesh = trimesh.creation.box(extents=BOX_EXTENTS)
+    asset = ObjectAsset(name="test_box", mesh=mesh, mass=0.1, inertia=np.eye(3) * 1e-4,
+                        collision_parts=(np.asarray(mesh.vertices),), eval_quat=np.r_[1.0, 0, 0, 0],
+                        sets=frozenset(), kind="procedural", watertight=True, sdf_mesh=mesh,
+                        sdf_source="mesh")
+    p = SceneProbe(asset)
+    p.set_object_pose(np.r_[0.0, 0.0, BOX_EXTENTS[2] / 2, 1.0, 0.0, 0.0, 0.0])
+    return p
+
+
+def _check_certified(res, surface, kin, probe) -> None:
+    assert res.success, res.message
+    lo, hi = CONFIG.band
+    ftol = CONFIG.feasibility_tol
+    pads = kin.fingertips(res.q).numpy()[0, [3, 0, 1]]  # th, ff, mf
+    d = surface.signed_distance(pads)
+    np.testing.assert_allclose(d, res.signed_distances, atol=1e-12)
+    assert np.all(d >= lo - ftol) and np.all(d <= hi + ftol), d
+    points, normals = surface.closest(pads)
+    j = wrench_residual_envelope(torch.as_tensor(points[None]), normals[None], CONFIG.mu,
+                                 CONFIG.f_min).numpy()[0]
+    assert j <= CONFIG.tol * (1 + ftol) and abs(j - res.residual) < 1e-12
+    low, up = kin.lower.numpy(), kin.upper.numpy()
+    assert np.all(res.q >= low) and np.all(res.q <= up)
+    seen = probe.probe(res.q)
+    assert seen.object_clearance >= 0.0 and seen.table_clearance >= 0.0, seen
+    for pad in seen.pads:  # MuJoCo's capsules touch the box, no deeper than the band
+        assert 0.0 < pad.depth <= -lo + 1e-3, seen.pads
+
+
+def test_seeds_near_a_tripod_converge(kin, scene, probe):
+    surface, q_star, spheres = scene
+    seeds = seeds_near(q_star, np.random.default_rng(0), 6)
+    moved = np.linalg.norm(kin.fingertips(seeds).numpy() - kin.fingertips(q_star).numpy(), axis=-1)
+    assert moved.max(axis=1).min() >= 0.003  # every seed has a pad at least 3 mm off
+    for seed in seeds:
+        res = refine(seed, surface, kin, CONFIG, spheres=spheres)
+        _check_certified(res, surface, kin, probe)
+
+
+def test_the_seeds_are_infeasible(kin, scene):
+    """The refinement has work to do: most seeds break a constraint before it runs."""
+    surface, q_star, spheres = scene
+    from dexgrasp_agents.planners.bilevel.refine import judge, row_models
+
+    _, judge_model = row_models(surface, kin, CONFIG, 0.0, spheres)
+    seeds = seeds_near(q_star, np.random.default_rng(0), 6)
+    bad = [not judge(judge_model(s[None]), judge_model, CONFIG)[0] for s in seeds]
+    assert sum(bad) >= 4
+
+
+def test_cvxpylayers_lower_level_converges_too(kin, scene, probe):
+    surface, q_star, spheres = scene
+    seed = seeds_near(q_star, np.random.default_rng(1), 1)[0]
+    res = refine(seed, surface, kin, RefineConfig(lower_level="cvxpylayers"), spheres=spheres)
+    _check_certified(res, surface, kin, probe)
+
+
+def test_batch_cascade_converges(kin, scene, probe):
+    surface, q_star, spheres = scene
+    seeds = seeds_near(q_star, np.random.default_rng(2), 6)
+    results = refine_batch(seeds, surface, kin, CONFIG, spheres=spheres)
+    assert len(results) == 6
+    for res in results:
+        _check_certified(res, surface, kin, probe)
+
+
+def test_far_seed_fails_with_a_message(kin, scene):
+    surface, q_star, spheres = scene
+    far = q_star.copy()
+    far[2] += 0.25  # the hand 25 cm above its grasp
+    res = refine(far, surface, kin, RefineConfig(max_iter=30), spheres=spheres)
+    assert not res.success
+    assert "outside the band" in res.message
+
+
+def test_impossible_target_fails_with_a_message(kin, scene):
+    """A 30 cm box cannot be spanned by the hand: no tripod exists on it."""
+    _, q_star, spheres = scene
+    huge = MeshSurface(box_mesh((0.3, 0.3, 0.08)))
+    res = refine(q_star, huge, kin, RefineConfig(max_iter=30), spheres=spheres)
+    assert not res.success and "infeasible" in res.message
+
+
+def test_deterministic(kin, scene):
+    surface, q_star, spheres = scene
+    seed = seeds_near(q_star, np.random.default_rng(3), 1)[0]
+    a = refine(seed, surface, kin, CONFIG, spheres=spheres)
+    b = refine(seed, surface, kin, CONFIG)
+    np.testing.assert_array_equal(a.q, b.q)
+    assert a.message == b.message and a.iterations == b.iterations
+
+
+def test_snopt_without_pydrake_names_the_extra(kin, scene):
+    try:
+        import pydrake  # noqa: F401
+    except ImportError:
+        pass
+    else:
+        pytest.skip("pydrake is installed: the missing-extra message cannot be tested")
+    surface, q_star, spheres = scene
+    with pytest.raises(SolverError, match=r"snopt.*pip install drake"):
+        refine(q_star, surface, kin, RefineConfig(solver="snopt"), spheres=spheres)
