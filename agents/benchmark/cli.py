@@ -1,8 +1,9 @@
-"""``dexgrasp-bench``: run a planner over objects in simulation and print the paper's tables.
+"""``dexgrasp-bench``: run planners over objects in simulation and write the paper's tables.
 
-Example::
+Example (the paper's evaluation: 20 objects, 6 trials per CVAE method, 3 for the baseline)::
 
-    dexgrasp-bench --planner hardcoded --objects seen --trials 3 --protocol lift --seed 0 --out runs/hc
+    dexgrasp-bench --planners hardcoded,cvae_only,cvae_kinematics,bilevel \\
+        --objects seen,familiar,novel --trials cvae=6,hardcoded=3 --workers 2 --out runs/paper
 """
 
 from __future__ import annotations
@@ -15,83 +16,64 @@ from dexgrasp_env.errors import DexGraspError
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The command-line interface (see ``dexgrasp-bench --help``)."""
+    """The command-line interface (see ``dexgrasp-bench --help`` and docs/benchmark.md)."""
     from dexgrasp_agents.planners.registry import PLANNERS
 
-    p = argparse.ArgumentParser(
-        prog="dexgrasp-bench", description=__doc__.splitlines()[0]
-    )
-    p.add_argument(
-        "--planner",
-        default="hardcoded",
-        help=f"planner name, one of: {', '.join(sorted(PLANNERS))}; or a user planner as 'package.module:Factory'",
-    )
-    p.add_argument(
-        "--objects",
-        default="seen",
-        help="a set (all, training, seen, familiar, novel) or comma-separated names",
-    )
-    p.add_argument(
-        "--trials", type=int, default=3, help="trials per object (paper: 3 hardcoded)"
-    )
-    p.add_argument(
-        "--protocol", default="lift", help="evaluation protocol: lift, six_direction"
-    )
-    p.add_argument(
-        "--physics", default="default", help="physics preset: default, dexgraspbench"
-    )
-    p.add_argument(
-        "--seed", type=int, default=0, help="base seed; trial t resets with seed + t"
-    )
-    p.add_argument(
-        "--point-cloud",
-        default="cameras",
-        choices=("cameras", "surface"),
-        help="observation: fused 4-camera depth (paper) or mesh surface samples",
-    )
+    p = argparse.ArgumentParser(prog="dexgrasp-bench", description=__doc__.splitlines()[0])
+    p.add_argument("--planners", "--planner", dest="planners", default="hardcoded",
+                   help=f"comma-separated planners: {', '.join(sorted(PLANNERS))}, or "
+                        "'package.module:Factory'")
+    p.add_argument("--objects", default="seen",
+                   help="comma-separated sets (all, training, seen, familiar, novel), catalog "
+                        "names, or mesh folders (one object per file, masses.json optional)")
+    p.add_argument("--trials", default="3",
+                   help="trials per object: '6', or per planner 'cvae=6,hardcoded=3' "
+                        "(cvae: cvae_only, cvae_kinematics, bilevel; a bare count: the default)")
+    p.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")
+    p.add_argument("--physics", default="default", help="physics preset: default, dexgraspbench")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (results do not "
+                   "depend on it)")
+    p.add_argument("--backend", default="process", help="process (multiprocessing) or ray")
+    p.add_argument("--seed", type=int, default=0, help="base seed of every trial's seeds")
+    p.add_argument("--out", default=None, help="run folder: per-trial files (a rerun resumes), "
+                   "report.md, tables/*.csv, results.json, plots, images, index.html")
+    p.add_argument("--point-cloud", default="cameras",
+                   help="cameras (fused 4-camera depth, the paper's) or surface (mesh samples)")
     p.add_argument("--point-noise", type=float, default=0.0, help="point noise std (m)")
-    p.add_argument(
-        "--out", default=None, help="output folder (results.json, .csv, PNGs)"
-    )
-    p.add_argument(
-        "--no-render", action="store_true", help="skip the per-object grasp images"
-    )
+    p.add_argument("--n-points", type=int, default=1024, help="points per observation")
+    p.add_argument("--rejected-trials", type=int, default=0,
+                   help="per object, extra trials executing a plan the planner's refinement "
+                        "rejected (planners accepting execute_rejected; Table 3)")
+    p.add_argument("--export-dexgraspbench", default=None, metavar="DIR",
+                   help="also write every executed plan as a DexGraspBench grasp file in DIR")
+    p.add_argument("--default-density", type=float, default=None,
+                   help="kg/m^3 for mesh-folder objects missing from masses.json (default 500)")
+    p.add_argument("--no-render", action="store_true", help="skip the rendered images")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit status (2 on bad arguments)."""
-    from dexgrasp_agents.planners.registry import make_planner
+    from dexgrasp_agents.benchmark.report.success import format_report
     from dexgrasp_agents.benchmark.runner import run_benchmark
-    from dexgrasp_agents.benchmark.tables import format_report
 
     args = build_parser().parse_args(argv)
     try:
-        planner = make_planner(args.planner)
         result = run_benchmark(
-            planner,
-            args.objects,
-            trials=args.trials,
-            protocol=args.protocol,
-            seed=args.seed,
-            out_dir=args.out,
-            render=not args.no_render,
-            progress=not args.quiet,
-            env_kwargs={
-                "physics": args.physics,
-                "point_cloud_mode": args.point_cloud,
-                "point_noise": args.point_noise,
-            },
-        )
+            args.planners, args.objects, args.trials, protocol=args.protocol,
+            physics=args.physics, seed=args.seed, out_dir=args.out, workers=args.workers,
+            backend=args.backend, point_cloud=args.point_cloud, point_noise=args.point_noise,
+            n_points=args.n_points, rejected_trials=args.rejected_trials,
+            export_dir=args.export_dexgraspbench, default_density=args.default_density,
+            render=not args.no_render, progress=not args.quiet)
     except DexGraspError as err:
         print(f"dexgrasp-bench: error: {err}", file=sys.stderr)
         return 2
     print(format_report(result))
     if result.out_dir is not None:
-        print(
-            f"\nwrote {', '.join(p.name for p in result.files.values())} to {result.out_dir}"
-        )
+        print(f"\nwrote the report to {result.out_dir / 'index.html'} (and report.md, tables/, "
+              "results.json)")
     return 0
 
 

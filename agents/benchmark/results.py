@@ -1,12 +1,13 @@
-"""Benchmark results: one record per trial, and success counts per object, category and overall."""
+"""Benchmark results: one record per trial, and success counts per planner, object and category."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from dexgrasp_agents.benchmark.objects import EVAL_SETS
+from dexgrasp_agents.benchmark.object_spec import EVAL_SETS
 
 
 @dataclass(frozen=True)
@@ -14,56 +15,93 @@ class TrialResult:
     """One grasp trial.
 
     Attributes:
-        object: catalog name; category: its evaluation set (seen, familiar, novel, ...).
-        trial: index within the object; seed: the env reset seed (planner rng: [seed, trial]).
-        success: the env's ``is_success``; info: every (JSON-ready) info term of the step.
-        plan: the executed plan (q, contacts, normals, forces, fingers, certificate) or None.
-        error: message when planning or execution failed (counted as a failure), else None.
-        plan_time, exec_time: wall-clock seconds of planning and of execution.
-        diverged: MuJoCo reported a warning (the simulation blew up): the trial is no
-            measurement, so :meth:`BenchmarkResult.counts` leaves it out (and reports it).
+        planner: the planner's label in the run (``--planners`` entry).
+        object: object name; category: its evaluation set (seen, familiar, novel, a folder ...).
+        trial: index within (planner, object, mode); env_seed: the env reset seed.
+        success: the env's ``is_success`` (False when planning or execution failed).
+        mode: ``"plan"`` (counted in the success tables) or ``"rejected"`` (a plan the
+            planner's refinement rejected, executed anyway: Table 3 only).
+        info: every JSON-ready info term of the env step; plan: the executed plan or None.
+        error: message when planning or execution failed, else None.
+        plan_time, exec_time: wall-clock seconds of planning and of execution (None: not run).
+        diverged: MuJoCo reported a warning: no measurement, left out of every count.
+        image: the trial's rendered frame, relative to the run folder (None: not rendered).
+        export: the DexGraspBench grasp file written for it, relative to the export folder;
+            export_error: why it could not be written (None when written or not asked for).
     """
 
+    planner: str
     object: str
     category: str
     trial: int
-    seed: int
+    env_seed: int
     success: bool
+    mode: str = "plan"
     info: dict[str, Any] = field(default_factory=dict)
     plan: dict[str, Any] | None = None
     error: str | None = None
-    plan_time: float = float("nan")
-    exec_time: float = float("nan")
+    plan_time: float | None = None
+    exec_time: float | None = None
     diverged: bool = False
+    image: str | None = None
+    export: str | None = None
+    export_error: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict of every field (the per-trial file's ``"result"``)."""
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, doc: dict[str, Any]) -> TrialResult:
+        """The inverse of :meth:`to_dict` (unknown keys are ignored)."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{k: v for k, v in doc.items() if k in names})
+
+    @property
+    def certificate(self) -> dict[str, Any]:
+        """The executed plan's certificate dict (empty without a plan)."""
+        return dict((self.plan or {}).get("certificate") or {})
+
+    @property
+    def metadata(self) -> dict[str, Any]:
+        """The executed plan's ``metadata`` dict (empty without a plan)."""
+        return dict((self.plan or {}).get("metadata") or {})
 
 
 @dataclass
 class BenchmarkResult:
-    """All trials of a run plus where its files were written."""
+    """All trials of a run, its settings, and where its files were written."""
 
-    planner: str
-    protocol: str
-    seed: int
     trials: list[TrialResult]
+    protocol: str = "lift"
+    physics: str = "default"
+    seed: int = 0
     out_dir: Path | None = None
     files: dict[str, Path] = field(default_factory=dict)
+    settings: dict[str, Any] = field(default_factory=dict)
 
-    def objects(self) -> list[str]:
-        """Object names in run order."""
-        return list(dict.fromkeys(t.object for t in self.trials))
+    def planners(self) -> list[str]:
+        """Planner labels in run order."""
+        return list(dict.fromkeys(t.planner for t in self.trials))
 
-    def counts(
-        self, object_name: str | None = None, category: str | None = None
-    ) -> tuple[int, int]:
-        """(successes, trials) for one object, one category, or everything (both None);
-        diverged trials are not measurements and count in neither."""
-        sel = [
-            t
-            for t in self.trials
-            if (object_name is None or t.object == object_name)
-            and (category is None or t.category == category)
-            and not t.diverged
-        ]
+    def objects(self, category: str | None = None) -> list[str]:
+        """Object names in run order (of one category)."""
+        return list(dict.fromkeys(t.object for t in self.trials
+                                  if category is None or t.category == category))
+
+    def select(self, planner: str | None = None, object_name: str | None = None,
+               category: str | None = None, mode: str | None = "plan") -> list[TrialResult]:
+        """The trials matching every filter that is not None (default: mode ``"plan"``)."""
+        return [t for t in self.trials
+                if (planner is None or t.planner == planner)
+                and (object_name is None or t.object == object_name)
+                and (category is None or t.category == category)
+                and (mode is None or t.mode == mode)]
+
+    def counts(self, planner: str | None = None, object_name: str | None = None,
+               category: str | None = None, mode: str = "plan") -> tuple[int, int]:
+        """(successes, trials) of the matching trials; diverged trials count in neither."""
+        sel = [t for t in self.select(planner, object_name, category, mode) if not t.diverged]
         return sum(t.success for t in sel), len(sel)
 
     def diverged(self) -> list[TrialResult]:
@@ -73,13 +111,11 @@ class BenchmarkResult:
     def categories(self) -> list[str]:
         """Categories present, the paper's order first (seen, familiar, novel)."""
         present = list(dict.fromkeys(t.category for t in self.trials))
-        return [c for c in EVAL_SETS if c in present] + [
-            c for c in present if c not in EVAL_SETS
-        ]
+        return [c for c in EVAL_SETS if c in present] + [c for c in present if c not in EVAL_SETS]
 
-    def success_rate(self) -> float:
-        """Overall success fraction in [0, 1] (NaN without trials)."""
-        ok, n = self.counts()
+    def success_rate(self, planner: str | None = None) -> float:
+        """Success fraction in [0, 1] of one planner or all (NaN without trials)."""
+        ok, n = self.counts(planner)
         return ok / n if n else float("nan")
 
 

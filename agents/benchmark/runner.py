@@ -1,123 +1,205 @@
-"""Run a planner over objects and trials in ``DexGrasp-v0`` and write every output file."""
+"""Run planners over objects and trials in ``DexGrasp-v0``, in parallel and resumably.
+
+Every trial's outcome depends only on its key and the run's settings (:mod:`.schedule`), so the
+results are the same for any worker count and backend; with ``out_dir`` each trial is stored as
+it ends (:mod:`.store`) and a later run with the same folder and settings runs only the missing
+ones.
+"""
 
 from __future__ import annotations
 
-import time
-from functools import partial
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from dexgrasp_agents.benchmark.jsonable import jsonable
-from dexgrasp_agents.benchmark.objects import category, resolve_objects
-from dexgrasp_agents.benchmark.results import BenchmarkResult, TrialResult
 from tqdm import tqdm
 
-from dexgrasp_env.errors import DexGraspError, InvalidArgumentError
+from dexgrasp_agents.benchmark.object_spec import ObjectSpec
+from dexgrasp_agents.benchmark.objects import resolve_object_specs
+from dexgrasp_agents.benchmark.results import BenchmarkResult, TrialResult
+from dexgrasp_agents.benchmark.schedule import TrialKey, parse_trials, trial_keys
+from dexgrasp_agents.benchmark.store import load_trial, write_json_atomic
+from dexgrasp_agents.benchmark.worker import Job, release, run_job
+from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+
+PROTOCOLS = ("lift", "six_direction", "tabletop")
+PHYSICS = ("default", "dexgraspbench")
+POINT_CLOUDS = ("cameras", "surface")
+DIVERSITY_OBJECT = "sugar_box"
+"""The paper's Fig. 4 object (upright: its evaluation pose): every success on it is rendered."""
 
 
-def _reason(stage: str, err: Exception) -> str:
-    """The failure reason stored with a trial: the stage, the error type and its message."""
-    kind = "" if isinstance(err, DexGraspError) else " (unexpected)"
-    return f"{stage}: {type(err).__name__}{kind}: {err}"
-
-
-def _plan_record(plan: Any) -> dict[str, Any] | None:
-    try:
-        return jsonable(plan)
-    except Exception:  # noqa: BLE001 - a plan that cannot be serialised is recorded as missing
-        return None
-
-
-def _plan_and_execute(
-    env: Any, planner: Any, name: str, trial: int, seed: int
-) -> TrialResult:
-    obs, _ = env.reset(seed=seed, options={"object_name": name})
-    result = partial(TrialResult, name, category(tuple(env.unwrapped.asset.sets)), trial, seed)
-    start = time.perf_counter()
-    try:
-        plan = planner.plan(obs, np.random.default_rng([seed, trial]))
-    except Exception as err:  # noqa: BLE001 - any planner failure fails this trial, not the run
-        return result(False, error=_reason("plan", err), plan_time=time.perf_counter() - start)
-    plan_time = time.perf_counter() - start
-    try:
-        info = env.step(plan.action())[4]
-    except Exception as err:  # noqa: BLE001 - a bad plan or a diverged simulation fails this trial only
-        return result(False, plan=_plan_record(plan), error=_reason("execute", err),
-                      plan_time=plan_time)
-    diverged = bool(info.get("diverged", False))
-    return result(bool(info["is_success"]) and not diverged, info=jsonable(info), plan=jsonable(plan),
-                  plan_time=plan_time, exec_time=float(env.unwrapped.last_wall_time),
-                  error=f"execute: diverged ({', '.join(info.get('warnings', []))})" if diverged else None,
-                  diverged=diverged)
-
-
-def run_benchmark(
-    planner: Any,
-    objects: str | Sequence[str],
-    trials: int = 3,
-    protocol: str = "lift",
-    seed: int = 0,
-    out_dir: str | Path | None = None,
-    *,
-    env_kwargs: dict[str, Any] | None = None,
-    render: bool = True,
-    progress: bool = True,
-) -> BenchmarkResult:
-    """Run ``trials`` grasp trials per object and (with ``out_dir``) write the report files.
-
-    Trial ``t`` of every object resets the env with seed ``seed + t`` (the same placements for
-    every planner) and gives the planner ``np.random.default_rng([seed + t, t])``.
+def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str = 3, *,
+                  protocol: str = "lift", physics: str = "default", seed: int = 0,
+                  out_dir: str | Path | None = None, workers: int = 1, backend: str = "process",
+                  point_cloud: str = "cameras", point_noise: float = 0.0, n_points: int = 1024,
+                  rejected_trials: int = 0, export_dir: str | Path | None = None,
+                  default_density: float | None = None, render: bool = True,
+                  progress: bool = True, report: bool = True) -> BenchmarkResult:
+    """Run every trial of every planner on every object; write the report with ``out_dir``.
 
     Args:
-        planner: a :class:`dexgrasp_agents.planners.base.GraspPlanner` (``name``, ``plan(obs, rng)``).
-        objects: a set name (``seen`` ...), comma-separated names, or a sequence of names.
-        out_dir: folder for results.json, results.csv, success.png and ``grasp_<object>.png``
-            (the first trial of each object, rendered at the end of its execution).
-        env_kwargs: extra ``DexGraspEnv`` keyword arguments (e.g. ``point_cloud_mode``).
-        render: write the per-object grasp images.
+        planners: a label (``"hardcoded"``, ``"a,b"``, ``"module:Factory"``), a planner object,
+            or a sequence of them; planner objects need ``workers=1`` (they do not travel to
+            worker processes).
+        objects: sets, catalog names and mesh folders (:func:`resolve_object_specs`).
+        trials: trials per object, an int or ``--trials`` text (``"cvae=6,hardcoded=3"``).
+        protocol: ``lift``, ``six_direction`` or ``tabletop``; physics: ``default`` or
+            ``dexgraspbench``; point_cloud: ``cameras`` (fused depth, the paper's) or
+            ``surface``; point_noise: m; n_points: cloud size.
+        seed: base seed of every trial seed (:class:`~.schedule.TrialKey`).
+        out_dir: run folder: trial files, images, and (``report``) the report files.
+        workers, backend: worker processes and ``"process"`` or ``"ray"``
+            (:func:`dexgrasp_dataset.run.pool.make_pool`).
+        rejected_trials: per object, extra trials of planners that accept
+            ``execute_rejected=True``: the plan their refinement rejected is executed (Table 3).
+        export_dir: also write every executed plan as a DexGraspBench grasp file there.
+        default_density: kg/m^3 for mesh-folder objects without a ``masses.json`` entry.
+        render: render each (planner, object)'s first trial and every success on the diversity
+            object (needs ``out_dir``).
+
+    Raises:
+        UnknownNameError: an unknown planner, protocol, physics, point cloud or object.
+        InvalidArgumentError: a bad count, or planner objects with ``workers > 1``.
     """
-    import gymnasium as gym
+    _check_choice("protocol", protocol, PROTOCOLS)
+    _check_choice("physics preset", physics, PHYSICS)
+    _check_choice("point cloud mode", point_cloud, POINT_CLOUDS)
+    if int(workers) < 1:
+        raise InvalidArgumentError(f"--workers must be an integer >= 1, got {workers!r}")
+    if int(rejected_trials) < 0:
+        raise InvalidArgumentError(f"--rejected-trials must be >= 0, got {rejected_trials!r}")
+    from dexgrasp_dataset.run.pool import BACKENDS
 
-    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
+    _check_choice("backend", backend, BACKENDS)
+    labels, instances = _planners(planners, int(workers))
+    counts = parse_trials(trials, labels)
+    rejected, skipped = _rejected_support(labels, int(rejected_trials))
+    specs = resolve_object_specs(objects, default_density=default_density)
+    settings = dict(protocol=protocol, physics=physics, seed=int(seed), point_cloud=point_cloud,
+                    point_noise=float(point_noise), n_points=int(n_points),
+                    render=bool(render and out_dir is not None), render_all=[DIVERSITY_OBJECT],
+                    export_dir=str(Path(export_dir).resolve()) if export_dir else None)
+    keys = trial_keys(labels, [s.name for s in specs], counts, rejected)
+    root = Path(out_dir).resolve() if out_dir is not None else None
+    done = _resume(root, keys, settings)
+    if root is not None:
+        write_json_atomic(root / "run.json", {
+            "settings": settings, "planners": labels, "trials": counts, "rejected": rejected,
+            "rejected_skipped": skipped, "objects": [vars(s) for s in specs]})
+    jobs = _jobs(keys, done, specs, settings, root, instances)
+    if export_dir and jobs:
+        from dexgrasp_agents.benchmark.export import write_object_folders
 
-    if int(trials) < 1:
-        raise InvalidArgumentError(f"trials must be an integer >= 1, got {trials!r}")
-    names = resolve_objects(objects)
-    kwargs = {"render_mode": "rgb_array" if render else None, **(env_kwargs or {})}
-    env = gym.make("DexGrasp-v0", object_name=names[0], protocol=protocol, **kwargs)
-    images: dict[str, np.ndarray] = {}
-    records: list[TrialResult] = []
-    bar = tqdm(
-        total=len(names) * int(trials),
-        desc=f"{getattr(planner, 'name', 'planner')}",
-        unit="trial",
-        disable=not progress,
-    )
-    try:
-        for name in names:
-            for t in range(int(trials)):
-                records.append(_plan_and_execute(env, planner, name, t, seed + t))
-                if render and name not in images:
-                    images[name] = env.unwrapped.render_object_view()
-                bar.set_postfix(object=name, ok=sum(r.success for r in records))
-                bar.update()
-    finally:
-        bar.close()
-        env.close()
-    result = BenchmarkResult(
-        str(getattr(planner, "name", type(planner).__name__)),
-        protocol,
-        int(seed),
-        records,
-        Path(out_dir) if out_dir is not None else None,
-    )
-    if out_dir is not None:
-        from dexgrasp_agents.benchmark.report import write_outputs
+        write_object_folders(Path(settings["export_dir"]), specs)
+    found = dict(done)
+    found.update(_execute(jobs, int(workers), backend, progress, len(keys) - len(done)))
+    result = BenchmarkResult([found[k] for k in keys], protocol, physics, int(seed), root,
+                             settings={**settings, "trials": counts, "rejected": rejected,
+                                       "rejected_skipped": skipped, "workers": int(workers),
+                                       "backend": backend, "resumed": len(done),
+                                       "objects": {s.name: vars(s) for s in specs}})
+    if root is not None and report:
+        from dexgrasp_agents.benchmark.report.write import write_report
 
-        write_outputs(result, images)
+        write_report(result)
     return result
 
 
-__all__ = ["run_benchmark"]
+def _check_choice(kind: str, value: str, choices: Sequence[str]) -> None:
+    if value not in choices:
+        raise unknown_name(kind, value, choices)
+
+
+def _planners(spec: Any, workers: int) -> tuple[list[str], dict[str, Any]]:
+    """Labels in order, and the planner object of each (built here to fail early on bad names)."""
+    from dexgrasp_agents.planners.registry import make_planner
+
+    items = spec.split(",") if isinstance(spec, str) else \
+        list(spec) if isinstance(spec, (list, tuple)) else [spec]
+    labels, instances = [], {}
+    for item in items:
+        if isinstance(item, str):
+            label = item.strip()
+            if not label:
+                continue
+            planner = make_planner(label)
+        else:
+            if workers > 1:
+                raise InvalidArgumentError(
+                    f"planner object {item!r} runs in-process only (workers=1); name it "
+                    "(registered name or 'package.module:Factory') to use worker processes")
+            planner, label = item, str(getattr(item, "name", type(item).__name__))
+        if label in instances:
+            raise InvalidArgumentError(f"planner {label!r} is listed twice")
+        labels.append(label)
+        instances[label] = planner
+    if not labels:
+        raise InvalidArgumentError(f"no planner selected by {spec!r}")
+    return labels, instances
+
+
+def _rejected_support(labels: list[str], n: int) -> tuple[dict[str, int], list[str]]:
+    """Rejected-plan trial counts for the planners whose factory accepts ``execute_rejected``."""
+    from dexgrasp_agents.planners.registry import make_planner
+
+    if n == 0:
+        return {}, []
+    ok, skipped = {}, []
+    for label in labels:
+        try:
+            make_planner(label, execute_rejected=True)
+            ok[label] = n
+        except TypeError:
+            skipped.append(label)
+    return ok, skipped
+
+
+def _resume(root: Path | None, keys: list[TrialKey], settings: dict) -> dict[TrialKey, TrialResult]:
+    if root is None:
+        return {}
+    found = {k: load_trial(root, k, settings) for k in keys}
+    return {k: r for k, r in found.items() if r is not None}
+
+
+def _jobs(keys: list[TrialKey], done: dict, specs: list[ObjectSpec], settings: dict,
+          root: Path | None, instances: dict[str, Any]) -> list[Job]:
+    by_name = {s.name: s for s in specs}
+    groups: dict[tuple[str, str], list[TrialKey]] = {}
+    for k in keys:
+        if k not in done:
+            groups.setdefault((k.object, k.planner), []).append(k)
+    return [Job(p, by_name[o], ks, settings, str(root) if root else None, instances.get(p))
+            for (o, p), ks in groups.items()]
+
+
+def _execute(jobs: list[Job], workers: int, backend: str, progress: bool,
+             total: int) -> dict[TrialKey, TrialResult]:
+    from dexgrasp_dataset.run.pool import make_pool
+
+    if not jobs:
+        return {}
+    n = min(workers, len(jobs)) if backend == "process" else workers
+    in_process = backend == "process" and n == 1
+    if not in_process:  # planners travel by name; each worker builds its own
+        jobs = [Job(j.planner, j.obj, j.keys, j.settings, j.out_dir) for j in jobs]
+    pool = make_pool(backend, n)
+    out: dict[TrialKey, TrialResult] = {}
+    bar = tqdm(total=total, desc="trials", unit="trial", disable=not progress)
+    try:
+        for docs in pool.imap_unordered(run_job, jobs):
+            for doc in docs:
+                r = TrialResult.from_dict(doc)
+                out[TrialKey(r.planner, r.object, r.mode, r.trial)] = r
+            bar.update(len(docs))
+            bar.set_postfix(ok=sum(r.success for r in out.values()))
+    finally:
+        bar.close()
+        pool.close()
+        pool.join()
+        if in_process:
+            release()
+    return out
+
+
+__all__ = ["DIVERSITY_OBJECT", "PHYSICS", "POINT_CLOUDS", "PROTOCOLS", "run_benchmark"]

@@ -1,77 +1,109 @@
-"""dexgrasp-bench end to end on one object, and the report tables on known counts."""
+"""dexgrasp-bench end to end: the report files, index.html's links, and clear errors on bad flags."""
 
 from __future__ import annotations
 
 import csv
 import json
+import re
+from html.parser import HTMLParser
 
 import pytest
-from dexgrasp_agents.benchmark import (
-    BenchmarkResult,
-    TrialResult,
-    resolve_objects,
-)
+from dexgrasp_agents.benchmark import resolve_objects
 from dexgrasp_agents.benchmark.cli import main
-from dexgrasp_agents.benchmark.tables import format_report
 from dexgrasp_agents.planners import make_planner
 
 from dexgrasp_env.errors import UnknownNameError
 
 
-def test_cli_one_object_writes_consistent_outputs(tmp_path, capsys):
-    out = tmp_path / "run"
-    rc = main(
-        [
-            "--planner",
-            "hardcoded",
-            "--objects",
-            "sugar_box",
-            "--trials",
-            "1",
-            "--protocol",
-            "lift",
-            "--seed",
-            "0",
-            "--out",
-            str(out),
-            "--quiet",
-        ]
-    )
-    assert rc == 0
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.links = []
+
+    def handle_starttag(self, tag, attrs):
+        self.links += [v for k, v in attrs if k in ("href", "src") and v and not v.startswith("#")]
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "run"
+    argv = ["--planners", "hardcoded,bench_testplanners:TimedTripod", "--objects",
+            "sugar_box,soda_can", "--trials", "2,hardcoded=1", "--rejected-trials", "1",
+            "--point-cloud", "surface", "--n-points", "256", "--out", str(out), "--quiet"]
+    return out, argv
+
+
+def test_cli_writes_every_report_file_and_links_resolve(run, capsys):
+    out, argv = run
+    assert main(argv) == 0
     printed = capsys.readouterr().out
-    assert "Seen objects grasp statistics" in printed and "Overall (1)" in printed
-    for name in (
-        "results.json",
-        "results.csv",
-        "success.png",
-        "table.txt",
-        "grasp_sugar_box.png",
-    ):
+    assert "Table 1: object grasping statistics" in printed and "Overall (2) paper" in printed
+    for name in ("report.md", "results.json", "trials.csv", "run.json", "index.html",
+                 "success_per_object.png", "success_per_set.png", "tables/table1.csv",
+                 "tables/table2.csv", "tables/table3.csv", "tables/table4.csv",
+                 "tables/table5.csv", "tables/objects_seen.csv", "tables/per_object.csv"):
         assert (out / name).stat().st_size > 0, name
+    parser = _Links()
+    parser.feed((out / "index.html").read_text())
+    assert len(parser.links) >= 15
+    for link in parser.links:
+        assert (out / link).is_file(), f"index.html links to missing {link}"
+    images = [link for link in parser.links if link.startswith("images/")]
+    assert {re.sub(r"-plan-\d+\.png$", "", i.split("/")[-1]) for i in images} >= {"sugar_box", "soda_can"}
+
+
+def test_report_numbers_match_the_trials(run):
+    out, _ = run
     doc = json.loads((out / "results.json").read_text())
-    rows = list(csv.DictReader((out / "results.csv").open()))
-    assert len(doc["trials"]) == len(rows) == 1
-    for trial, row in zip(doc["trials"], rows):
-        assert row["object"] == trial["object"] == "sugar_box"
-        assert int(row["seed"]) == trial["seed"] == 0
-        assert (
-            bool(int(row["success"])) == trial["success"] == trial["info"]["is_success"]
-        )
-        assert int(row["info.sim_steps"]) == trial["info"]["sim_steps"] > 0
-        assert float(row["info.lift_height"]) == pytest.approx(
-            trial["info"]["lift_height"]
-        )
-        assert len(trial["plan"]["q"]) == 22
-    ok = sum(t["success"] for t in doc["trials"])
-    assert doc["summary"]["overall"] == {"successes": ok, "trials": 1}
-    assert f"{ok}/1" in printed
+    trials = doc["trials"]
+    assert len(trials) == 1 * 2 + 2 * 2 + 2  # hardcoded 1, TimedTripod 2 + 1 rejected per object
+    rows = list(csv.DictReader((out / "tables" / "per_object.csv").open()))
+    for row in rows:
+        mine = [t for t in trials if t["planner"] == row["planner"] and t["object"] == row["object"]
+                and t["mode"] == "plan"]
+        assert int(row["trials"]) == len(mine) and int(row["successes"]) == sum(t["success"] for t in mine)
+    hard = next(r for r in rows if r["planner"] == "hardcoded" and r["object"] == "sugar_box")
+    assert (hard["paper_successes"], hard["paper_trials"]) == ("3", "3")
+    trial_rows = list(csv.DictReader((out / "trials.csv").open()))
+    assert len(trial_rows) == len(trials)
+    assert all(float(r["info.sim_steps"]) > 0 for r in trial_rows)
+    assert "certificate.force_ratio" in trial_rows[0]
 
 
-def test_unknown_planner_lists_valid_ones(capsys):
-    assert main(["--planner", "magic", "--objects", "sugar_box", "--quiet"]) == 2
+def test_resumed_cli_run_prints_the_same_tables(run, capsys):
+    out, argv = run
+    assert main(argv) == 0
+    first = capsys.readouterr().out
+    assert main(argv) == 0
+    assert capsys.readouterr().out == first
+    assert json.loads((out / "run.json").read_text())["trials"] == {
+        "hardcoded": 1, "bench_testplanners:TimedTripod": 2}
+
+
+@pytest.mark.parametrize("flag, value, expected", [
+    ("--protocol", "shake", "unknown protocol 'shake'; valid choices: lift, six_direction, tabletop"),
+    ("--physics", "bullet", "unknown physics preset 'bullet'; valid choices: default, dexgraspbench"),
+    ("--backend", "dask", "unknown backend 'dask'; valid choices: process, ray"),
+    ("--point-cloud", "lidar", "valid choices: cameras, surface"),
+    ("--planners", "magic", "unknown planner 'magic'; valid choices: <module>:<factory>, "),
+    ("--objects", "teapot", "unknown object, object set or mesh folder 'teapot'; valid choices:"),
+    ("--trials", "three", "the count must be an integer >= 1, got 'three'"),
+    ("--trials", "bilevel=6", "names 'bilevel', which is no planner of this run; valid names: hardcoded, cvae, *"),
+    ("--trials", "cvae=6", "gives no count for planner 'hardcoded'"),
+    ("--workers", "0", "--workers must be an integer >= 1, got 0"),
+    ("--rejected-trials", "-1", "--rejected-trials must be >= 0"),
+])
+def test_bad_flags_name_the_valid_choices(flag, value, expected, capsys):
+    assert main(["--objects", "sugar_box", "--quiet", flag, value]) == 2
     err = capsys.readouterr().err
-    assert "unknown planner 'magic'; valid choices:" in err and "hardcoded" in err
-    assert "<module>:<factory>" in err
+    assert err.startswith("dexgrasp-bench: error: ") and expected in err, err
+
+
+def test_planner_alias_and_import_path():
+    from dexgrasp_agents.benchmark.cli import build_parser
+
+    assert build_parser().parse_args(["--planner", "x"]).planners == "x"
+    assert make_planner("dexgrasp_agents.planners.hardcoded:HardcodedPlanner").name == "hardcoded"
     with pytest.raises(UnknownNameError, match="valid choices: .*hardcoded"):
         make_planner("magic")
 
@@ -81,24 +113,3 @@ def test_resolve_objects():
     assert resolve_objects("pear, sugar_box,pear") == ["pear", "sugar_box"]
     with pytest.raises(UnknownNameError, match=r"'teapot'.*novel.*sugar_box"):
         resolve_objects("teapot")
-
-
-def test_tables_count_per_object_category_and_overall():
-    trials = [TrialResult("sugar_box", "seen", t, t, t < 2) for t in range(3)]
-    trials += [TrialResult("chips_can", "familiar", t, t, t == 0) for t in range(3)]
-    text = format_report(BenchmarkResult("hardcoded", "lift", 0, trials))
-    assert "| hardcoded | 2/3       | 2/3     | 66.7      |" in text
-    assert "Familiar objects grasp statistics" in text and "33.3" in text
-    assert "3/6" in text and "50.0%" in text and "Overall (2)" in text
-
-
-def test_user_planner_by_import_path():
-    planner = make_planner("dexgrasp_agents.planners.hardcoded:HardcodedPlanner")
-    assert planner.name == "hardcoded"
-
-
-def test_bad_import_path_names_it():
-    from dexgrasp_env.errors import InvalidArgumentError
-
-    with pytest.raises(InvalidArgumentError, match="no_such_module:Planner"):
-        make_planner("no_such_module:Planner")

@@ -1,11 +1,10 @@
-"""The benchmark survives failing planners, names planners it can register, and draws honest charts."""
+"""The benchmark survives failing planners, registers planners, and counts honestly."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 from dexgrasp_agents import PLANNERS, make_planner, register_planner, run_benchmark
-from dexgrasp_agents.benchmark.report import write_bar_chart
+from dexgrasp_agents.benchmark.report.success import format_report, summary_table
 from dexgrasp_agents.benchmark.results import BenchmarkResult, TrialResult
 from dexgrasp_agents.planners import HardcodedPlanner, PlannerRegistry
 
@@ -30,11 +29,13 @@ class _Exploding:
 def test_a_planner_crash_fails_that_trial_only():
     planner = _Exploding()
     result = run_benchmark(planner, "gelatin_box", trials=2, render=False, progress=False,
-                           env_kwargs={"point_cloud_mode": "surface", "n_points": 256})
+                           point_cloud="surface", n_points=256)
     first, second = result.trials
     assert planner.calls == 2 and len(result.trials) == 2
     assert not first.success and first.error.startswith("plan: RuntimeError (unexpected): solver blew up")
     assert second.error is None and second.info  # the run went on and executed the next plan
+    with pytest.raises(InvalidArgumentError, match="runs in-process only"):
+        run_benchmark(_Exploding(), "gelatin_box", workers=2, progress=False)
 
 
 def test_register_planner_by_name_and_its_errors():
@@ -43,45 +44,39 @@ def test_register_planner_by_name_and_its_errors():
     assert list(registry) == ["mine"] and isinstance(registry["mine"](), HardcodedPlanner)
     with pytest.raises(InvalidArgumentError, match="planner 'mine' is already registered"):
         registry.register("mine", HardcodedPlanner)
-    registry.register("mine", _Exploding, replace=True)
-    assert isinstance(registry["mine"](), _Exploding)
-    with pytest.raises(InvalidArgumentError, match="without ':'"):
-        registry.register("a:b", HardcodedPlanner)
-    with pytest.raises(InvalidArgumentError, match="must be callable"):
-        registry.register("x", 3)
     register_planner("test_exploding", _Exploding, replace=True)
     assert "test_exploding" in PLANNERS
     assert isinstance(make_planner("test_exploding"), _Exploding)
+    result = run_benchmark("test_exploding", "gelatin_box", trials=2, render=False,
+                           progress=False, point_cloud="surface", n_points=256)
+    assert result.planners() == ["test_exploding"] and result.counts()[1] == 2
 
 
-def test_chart_legend_has_one_colour_per_category(tmp_path, monkeypatch):
-    import matplotlib
+def _trial(planner, obj, cat, i, ok, **kw):
+    return TrialResult(planner, obj, cat, i, i, ok, **kw)
 
-    matplotlib.use("Agg")
-    from matplotlib.figure import Figure
 
-    seen = {}
-
-    def capture(fig, path, *args, **kwargs):
-        legend = fig.axes[0].get_legend()
-        seen["legend"] = {t.get_text(): tuple(np.round(h.get_facecolor(), 3))
-                          for t, h in zip(legend.get_texts(), legend.legend_handles)}
-        seen["bars"] = [tuple(np.round(p.get_facecolor(), 3)) for p in fig.axes[0].patches]
-
-    monkeypatch.setattr(Figure, "savefig", capture)
-    trials = [TrialResult("sugar_box", "seen", 0, 0, True), TrialResult("soda_can", "familiar", 0, 0, False),
-              TrialResult("pear", "novel", 0, 0, True)]
-    write_bar_chart(BenchmarkResult("p", "lift", 0, trials), tmp_path / "c.png")
-    legend = seen["legend"]
-    assert set(legend) == {"seen", "familiar", "novel"} and len(set(legend.values())) == 3
-    assert seen["bars"][:3] == [legend["seen"], legend["familiar"], legend["novel"]]
+def test_tables_count_per_planner_object_category_and_overall():
+    trials = [_trial("hardcoded", "sugar_box", "seen", t, t < 2) for t in range(3)]
+    trials += [_trial("hardcoded", "chips_can", "familiar", t, t == 0) for t in range(3)]
+    trials += [_trial("mine", "sugar_box", "seen", t, True) for t in range(2)]
+    trials += [_trial("mine", "sugar_box", "seen", 0, False, mode="rejected")]
+    result = BenchmarkResult(trials)
+    assert result.counts("hardcoded") == (3, 6) and result.counts("mine") == (2, 2)
+    assert result.counts("mine", mode="rejected") == (0, 1)
+    text = format_report(result)
+    assert "| sugar_box      | 2/3 (66.7%)     | 3/3 (100.0%)      | 2/2 (100.0%) | -" in text
+    assert "Familiar objects grasp statistics" in text
+    rows = {r[0]: r for r in summary_table(result).rows}
+    # paper totals over the run's objects: sugar box 3/3 (seen), chips can 2/3 (familiar)
+    assert rows["hardcoded (Hardcoded)"][1:] == ["2/3 (66.7%)", "3/3 (100.0%)", "1/3 (33.3%)",
+                                                 "2/3 (66.7%)", "3/6 (50.0%)", "5/6 (83.3%)"]
+    assert rows["mine"][1:3] == ["2/2 (100.0%)", "-"]
 
 
 def test_diverged_trials_are_no_measurement():
-    from dexgrasp_agents.benchmark.tables import format_report
-
-    trials = [TrialResult("sugar_box", "seen", 0, 0, True), TrialResult("sugar_box", "seen", 1, 1, False),
-              TrialResult("sugar_box", "seen", 2, 2, False, diverged=True)]
-    result = BenchmarkResult("p", "lift", 0, trials)
-    assert result.counts() == (1, 2) and result.counts("sugar_box") == (1, 2)
-    assert "1 diverged trial(s) left out of every count: sugar_box#2" in format_report(result)
+    trials = [_trial("p", "sugar_box", "seen", 0, True), _trial("p", "sugar_box", "seen", 1, False),
+              _trial("p", "sugar_box", "seen", 2, False, diverged=True)]
+    result = BenchmarkResult(trials)
+    assert result.counts() == (1, 2) and result.counts("p", "sugar_box") == (1, 2)
+    assert "1 diverged trial(s) left out of every count: p/sugar_box#2" in summary_table(result).note

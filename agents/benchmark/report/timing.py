@@ -1,0 +1,66 @@
+"""Table 5: time per planning stage and in total per grasp, median (25th, 75th percentile).
+
+Stage times come from the plan's ``metadata["timings"]`` (``{"cvae": s, "ik": s, "refine": s,
+"total": s}``, seconds, filled by the planner; other stage names are shown too) and stage
+repeats from ``metadata["repeats"]`` (``{"cvae": n, "ik": n, "refine": n}``); the benchmark's own
+wall-clock measurement of ``planner.plan`` is the last column for every planner. The paper's BO
+stage is our ``refine``.
+"""
+
+from __future__ import annotations
+
+from dexgrasp_agents.benchmark.paper_data import PAPER_TIMING
+from dexgrasp_agents.benchmark.report.stats import fmt_spread, spread
+from dexgrasp_agents.benchmark.report.table import Table
+from dexgrasp_agents.benchmark.results import BenchmarkResult
+
+STAGES = ("cvae", "ik", "refine")
+"""The paper's stages, in its column order."""
+
+
+def stage_names(result: BenchmarkResult) -> list[str]:
+    """The stages present in the run's timings: :data:`STAGES` first, then others, ``total`` last."""
+    seen = {k for t in result.trials for k in (t.metadata.get("timings") or {})}
+    seen |= {k for t in result.trials for k in (t.metadata.get("repeats") or {})}
+    extra = sorted(seen - set(STAGES) - {"total"})
+    return [*[s for s in STAGES if s in seen], *extra, *(["total"] if "total" in seen else [])]
+
+
+def table5(result: BenchmarkResult) -> Table:
+    """Per planner and set (and overall), each stage's time and repeats and the total."""
+    stages = stage_names(result)
+    header = ["Method", "Set"]
+    for s in stages:
+        header += [f"{s} time (s)"] + ([f"{s} repeats"] if s != "total" else [])
+    header.append("plan() wall time (s, measured)")
+    rows = []
+    for p in result.planners():
+        for cat in [*result.categories(), "overall"]:
+            trials = [t for t in result.select(p, category=None if cat == "overall" else cat)
+                      if t.plan_time is not None]
+            row: list[object] = [f"{p} (sim)", cat]
+            for s in stages:
+                row.append(fmt_spread(spread((t.metadata.get("timings") or {}).get(s)
+                                             for t in trials)))
+                if s != "total":
+                    row.append(fmt_spread(spread((t.metadata.get("repeats") or {}).get(s)
+                                                 for t in trials)))
+            row.append(fmt_spread(spread(t.plan_time for t in trials), 3))
+            rows.append(row)
+            if p == "bilevel" and cat in PAPER_TIMING:
+                paper = PAPER_TIMING[cat]
+                prow: list[object] = ["Ours (paper, hardware PC)", cat]
+                for s in stages:
+                    prow.append(fmt_spread(paper.get(s)))
+                    if s != "total":
+                        prow.append(fmt_spread(paper.get(f"{s}_repeats")))
+                prow.append(fmt_spread(paper["total"]))
+                rows.append(prow)
+    note = ("Stage times and repeats from plan.metadata['timings'] / ['repeats'] (the planner's "
+            "own clock); the last column is the benchmark's clock around planner.plan, in the "
+            f"worker processes of this run ({result.settings.get('workers', 1)} worker(s) on a "
+            "shared machine: compare ratios within a run). Failed plans count where they ran.")
+    return Table("table5", "Table 5: timing per grasp", header, rows, note)
+
+
+__all__ = ["STAGES", "stage_names", "table5"]
