@@ -60,7 +60,26 @@ def _hardcoded(**kwargs: Any) -> Any:
     return HardcodedPlanner(**kwargs)
 
 
-PLANNERS = PlannerRegistry({"hardcoded": _hardcoded})
+def _cvae_only(**kwargs: Any) -> Any:
+    from dexgrasp_agents.planners.cvae_only import CVAEOnlyPlanner
+
+    return CVAEOnlyPlanner(**kwargs)
+
+
+def _cvae_kinematics(**kwargs: Any) -> Any:
+    from dexgrasp_agents.planners.cvae_kinematics import CVAEKinematicsPlanner
+
+    return CVAEKinematicsPlanner(**kwargs)
+
+
+def _bilevel(**kwargs: Any) -> Any:
+    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+
+    return BilevelPlanner(**kwargs)
+
+
+PLANNERS = PlannerRegistry({"hardcoded": _hardcoded, "cvae_only": _cvae_only,
+                            "cvae_kinematics": _cvae_kinematics, "bilevel": _bilevel})
 """The planners ``make_planner`` and ``dexgrasp-bench --planner`` know by name."""
 
 

@@ -1,0 +1,150 @@
+"""The object model a planner plans on: a watertight mesh from the observation (or the truth).
+
+Sources (``ObjectModel.source``; results say which one they used):
+
+- ``"convex_hull"`` (the paper's hardware pipeline, supplement "Scene observation"): the convex hull
+  of the segmented cloud. Exact for convex objects, too fat on concave ones (mustard bottle, castle,
+  sandwich box): pads planned on the hull may hang in the air over a concavity.
+- ``"privileged"`` (studies only): the simulator's true collision proxy (``asset.sdf_mesh``) at its
+  true pose; needs the catalog name and the pose, which a real robot does not have.
+
+``ObjectModel.asset`` is an :class:`~dexgrasp_env.objects.ObjectAsset` of the mesh (origin at its
+centre of mass, identity orientation, so ``pose = (centre of mass, (1, 0, 0, 0))``) for the
+certificate's MuJoCo probe scene and the collision checks; its mass is the planner's assumption
+(``density`` x hull volume for an observed model, the true mass for the privileged one).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import numpy as np
+import trimesh
+
+from dexgrasp_env.grasp.mesh_distance import MeshDistance
+from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+from dexgrasp_env.objects import ObjectAsset, load_object
+from dexgrasp_env.objects.assemble import assemble
+from dexgrasp_env.rotations import quat_to_mat
+from dexgrasp_env.validation import check_positive
+
+MODEL_SOURCES = ("convex_hull", "privileged")
+DEFAULT_DENSITY = 900.0
+"""kg/m^3 assumed for an observed object (mass = density x hull volume). Of the 20 evaluation
+objects, the true mass is below this x their hull volume for 19 (the alcohol bottle's 0.80 kg is
+within the certificate's 1.2 load factor of it)."""
+
+
+@dataclass(frozen=True, eq=False)
+class ObjectModel:
+    """A watertight object model in the world frame.
+
+    Attributes:
+        mesh: watertight surface, world frame (m).
+        source: one of :data:`MODEL_SOURCES`.
+        asset: the same surface as an asset (object frame, origin at its centre of mass).
+        pose: (7,) world pose of ``asset``: position (m) + quaternion (w, x, y, z).
+        cloud: (M, 3) the points it was built from (world, m; empty for the privileged model).
+        assumed_mass: kg, the mass the certificate's load cases use.
+    """
+
+    mesh: trimesh.Trimesh
+    source: str
+    asset: ObjectAsset
+    pose: np.ndarray
+    cloud: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+
+    @property
+    def assumed_mass(self) -> float:
+        return float(self.asset.mass)
+
+    @property
+    def centre(self) -> np.ndarray:
+        """(3,) centre of mass of the model, world frame (m)."""
+        return np.asarray(self.pose[:3], float)
+
+    def signed_distance(self, points: np.ndarray) -> np.ndarray:
+        """(N,) exact signed distance (m, negative inside) of world points (N, 3) to :attr:`mesh`
+        (the project's mesh distance; the planners query the same mesh through the
+        refinement's ``MeshSurface``, which adds closest points, normals and derivatives)."""
+        return MeshDistance.of(self.mesh).signed_distance(points)
+
+
+def convex_hull_model(cloud: np.ndarray, *, density: float = DEFAULT_DENSITY,
+                      mass: float | None = None, name: str = "observed") -> ObjectModel:
+    """The convex hull model of a segmented object cloud (M, 3) world (m).
+
+    Args:
+        density: kg/m^3 giving the assumed mass (``density`` x hull volume) when ``mass`` is None.
+        mass: assumed mass (kg), overriding ``density``.
+
+    Raises:
+        InvalidArgumentError: fewer than 4 points, or points spanning no volume.
+    """
+    p = np.asarray(cloud, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3 or len(p) < 4:
+        raise InvalidArgumentError(f"cloud must be (M >= 4, 3) in m, got shape {p.shape}")
+    check_positive("density", density)
+    with np.errstate(invalid="ignore", divide="ignore"):  # a flat hull has no centre of mass
+        try:
+            hull = trimesh.convex.convex_hull(p)
+        except Exception as err:  # noqa: BLE001 - qhull errors on flat or degenerate clouds
+            raise InvalidArgumentError(f"the cloud of {len(p)} points spans no volume ({err})") from err
+        flat = not hull.is_watertight or not hull.volume > 1e-9
+    if flat:
+        raise InvalidArgumentError(f"the convex hull of {len(p)} points has no volume "
+                                   f"({hull.volume:.3g} m^3)")
+    return _model(hull, "convex_hull", mass if mass is not None else density * hull.volume, name, p)
+
+
+def privileged_model(name: str, object_pose: np.ndarray) -> ObjectModel:
+    """The simulator's true collision proxy of catalog object ``name`` at ``object_pose`` (7,)
+    (position m + quaternion w, x, y, z), with its true mass."""
+    pose = np.asarray(object_pose, dtype=float)
+    if pose.shape != (7,) or not np.isfinite(pose).all():
+        raise InvalidArgumentError(f"object_pose must be a finite (7,) position + quaternion, got {pose}")
+    asset = load_object(name)
+    mesh = asset.sdf_mesh.copy()
+    mesh.apply_transform(_transform(pose))
+    return ObjectModel(mesh=mesh, source="privileged", asset=asset, pose=pose)
+
+
+def _transform(pose: np.ndarray) -> np.ndarray:
+    t = np.eye(4)
+    t[:3, :3] = quat_to_mat(pose[3:] / np.linalg.norm(pose[3:]))
+    t[:3, 3] = pose[:3]
+    return t
+
+
+def _model(mesh: trimesh.Trimesh, source: str, mass: float, name: str,
+           cloud: np.ndarray) -> ObjectModel:
+    check_positive("mass", mass)
+    geometry = {"mesh": mesh, "sdf_mesh": mesh, "parts": [np.asarray(mesh.vertices)],
+                "sdf_source": source}
+    asset = assemble(geometry, mass=float(mass), scale=1.0, down=np.array([0.0, 0.0, -1.0]),
+                     meta={"name": name, "sets": (), "kind": "mesh"})
+    com = np.asarray(mesh.center_mass, dtype=float)
+    return ObjectModel(mesh=mesh, source=source, asset=asset,
+                       pose=np.r_[com, 1.0, 0.0, 0.0, 0.0], cloud=cloud)
+
+
+def build_model(source: str, cloud: np.ndarray, *, object_name: str | None = None,
+                object_pose: np.ndarray | None = None, density: float = DEFAULT_DENSITY) -> ObjectModel:
+    """The model of ``source`` (see :data:`MODEL_SOURCES`) from a segmented cloud, or (privileged)
+    from the catalog name and the true pose.
+
+    Raises:
+        UnknownNameError: an unknown source.
+        InvalidArgumentError: the privileged model without ``object_name`` and ``object_pose``.
+    """
+    if source == "convex_hull":
+        return convex_hull_model(cloud, density=density)
+    if source == "privileged":
+        if object_name is None or object_pose is None:
+            raise InvalidArgumentError("the privileged model needs the observation's 'object' "
+                                       "(catalog name) and 'object_pose' (7,)")
+        return privileged_model(object_name, object_pose)
+    raise unknown_name("object model source", source, MODEL_SOURCES)
+
+
+__all__ = ["DEFAULT_DENSITY", "MODEL_SOURCES", "ObjectModel", "build_model", "convex_hull_model",
+           "privileged_model"]

@@ -1,0 +1,143 @@
+"""Segment an object from a raw tabletop point cloud (the paper's hardware pipeline).
+
+Supplement "Scene observation": table points removed by a plane fit, a crop to an axis-aligned box
+near the table centre, then statistical outlier removal. Works on any (N, 3) world-frame cloud in
+metres, with or without table points:
+
+1. Table: with ``table_height`` given, every point within ``plane_tol`` of (or below) that height
+   goes. Otherwise a seeded RANSAC fits planes and takes the one a table would be: normal within
+   ``max_tilt`` of vertical, at least ``min_table_fraction`` of the points on it, and at most
+   ``max_below`` of the rest under it (an object's top face has the object below it, so a cloud
+   that holds no table keeps its points). Points on or under the accepted plane go.
+2. Crop: points outside ``crop`` = ((x, y, z) min, (x, y, z) max) go.
+3. Outliers: points whose mean distance to their ``k`` nearest neighbours exceeds the cloud's median
+   of that by ``std_ratio`` robust standard deviations (1.4826 x the median absolute deviation) go
+   (deterministic). The robust scale matters: 30 stray points among 1,000 inflate the plain
+   standard deviation so much that a mean + 2 std rule keeps most of them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.validation import check_positive
+
+
+@dataclass(frozen=True)
+class TablePlane:
+    """A fitted plane ``normal . x + offset = 0`` (world frame; ``normal`` (3,) unit, pointing
+    up; ``offset`` m) and the fraction of the cloud within the inlier tolerance of it."""
+
+    normal: np.ndarray
+    offset: float
+    inlier_fraction: float
+
+    def height(self, points: np.ndarray) -> np.ndarray:
+        """(N,) signed height (m) of ``points`` (N, 3) above the plane."""
+        return points @ self.normal + self.offset
+
+
+def _cloud(points: np.ndarray) -> np.ndarray:
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise InvalidArgumentError(f"points must have shape (N, 3) in m, got {p.shape}")
+    return p[np.all(np.isfinite(p), axis=1)]
+
+
+def fit_table_plane(points: np.ndarray, rng: np.random.Generator, *, plane_tol: float = 0.004,
+                    iterations: int = 200, max_tilt_deg: float = 15.0,
+                    min_table_fraction: float = 0.1, max_below: float = 0.05) -> TablePlane | None:
+    """The table plane of ``points`` (N, 3) world (m) by RANSAC (see the module docstring), or
+    None when no plane qualifies (a cloud with no table in it)."""
+    p = _cloud(points)
+    if len(p) < 3:
+        return None
+    cos_tilt = np.cos(np.deg2rad(max_tilt_deg))
+    best: TablePlane | None = None
+    triples = rng.integers(0, len(p), size=(int(iterations), 3))
+    for i, j, k in triples:
+        n = np.cross(p[j] - p[i], p[k] - p[i])
+        norm = np.linalg.norm(n)
+        if norm < 1e-12:
+            continue
+        n = n / norm
+        n = -n if n[2] < 0 else n
+        if n[2] < cos_tilt:
+            continue
+        h = p @ n - float(n @ p[i])
+        inliers = np.abs(h) <= plane_tol
+        frac = float(inliers.mean())
+        if frac < min_table_fraction or (best is not None and frac <= best.inlier_fraction):
+            continue
+        if float((h < -plane_tol).sum()) > max_below * max(int((~inliers).sum()), 1):
+            continue  # points under it: an object face, not the table
+        best = TablePlane(_refit(p[inliers], n), 0.0, frac)
+        best = TablePlane(best.normal, -float(best.normal @ p[inliers].mean(0)), frac)
+    return best
+
+
+def _refit(inliers: np.ndarray, guess: np.ndarray) -> np.ndarray:
+    """Least-squares normal (3,) of ``inliers``, oriented like ``guess``."""
+    centred = inliers - inliers.mean(0)
+    n = np.linalg.svd(centred, full_matrices=False)[2][-1]
+    return n if n @ guess >= 0 else -n
+
+
+def remove_outliers(points: np.ndarray, k: int = 16, std_ratio: float = 3.0) -> np.ndarray:
+    """(N,) bool mask of the points kept by the statistical outlier filter (module docstring)."""
+    p = _cloud(points)
+    check_positive("k", k, integer=True)
+    if len(p) <= k:
+        return np.ones(len(p), bool)
+    dist, _ = cKDTree(p).query(p, k=k + 1)
+    mean = dist[:, 1:].mean(axis=1)
+    centre = float(np.median(mean))
+    scale = 1.4826 * float(np.median(np.abs(mean - centre)))
+    return mean <= centre + std_ratio * max(scale, 1e-6)
+
+
+def segment_object(points: np.ndarray, *, table_height: float | None = None,
+                   crop: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None,
+                   rng: np.random.Generator | None = None, plane_tol: float = 0.004,
+                   k: int = 16, std_ratio: float = 3.0, min_points: int = 16) -> np.ndarray:
+    """The object's points (M, 3) of a raw world-frame cloud ``points`` (N, 3), m.
+
+    Args:
+        table_height: known table height (m); None fits the plane by RANSAC (seeded by ``rng``,
+            default ``np.random.default_rng(0)``).
+        crop: axis-aligned box ((x, y, z) min, (x, y, z) max), m, world; None = no crop.
+        plane_tol: table inlier distance (m).
+        k, std_ratio: neighbours and threshold of the outlier filter.
+        min_points: fewest points the object may keep.
+
+    Raises:
+        InvalidArgumentError: a bad shape or crop, or fewer than ``min_points`` points left.
+    """
+    p = _cloud(points)
+    check_positive("plane_tol", plane_tol)
+    if table_height is not None:
+        p = p[p[:, 2] > float(table_height) + plane_tol]
+    else:
+        plane = fit_table_plane(p, rng if rng is not None else np.random.default_rng(0),
+                                plane_tol=plane_tol)
+        if plane is not None:
+            p = p[plane.height(p) > plane_tol]
+    if crop is not None:
+        lo, hi = (np.asarray(c, dtype=float) for c in crop)
+        if lo.shape != (3,) or hi.shape != (3,) or np.any(lo >= hi):
+            raise InvalidArgumentError(f"crop must be ((x, y, z) min, (x, y, z) max) with min < max, got {crop}")
+        p = p[np.all((p >= lo) & (p <= hi), axis=1)]
+    if len(p) > k:
+        p = p[remove_outliers(p, k, std_ratio)]
+    if len(p) < min_points:
+        raise InvalidArgumentError(
+            f"segmentation left {len(p)} points, fewer than min_points={min_points}; check the "
+            "crop box and the table height")
+    return p
+
+
+__all__ = ["TablePlane", "fit_table_plane", "remove_outliers", "segment_object"]

@@ -1,0 +1,206 @@
+"""The paper's planner (Sec. 3.3): CVAE -> projection -> IK seeds -> bilevel refinement -> certificate.
+
+Per batch of latents (:mod:`dexgrasp_agents.planners.sampling`): the CVAE's placements are
+projected onto the observed model, six IK seeds per placement are solved in one batch
+(:mod:`dexgrasp_agents.planners.seeding`), the best ``seeds_per_latent`` seeds of each placement
+whose IK residual is at most ``seed_max_residual`` are refined together
+(:func:`~dexgrasp_agents.planners.bilevel.refine.refine_batch`), and each successful refinement,
+in latent order, is completed and certified by the :class:`~dexgrasp_env.certificate.Certifier`
+on the same model (forces = the load QP's squeeze, a clear pre-grasp). The first certified plan is
+returned; the latent is rejected when none of its seeds certifies, and ``InfeasibleError`` is
+raised when the budget runs out. ``plan.metadata`` records the latents and IK seeds tried, the
+stage times under ``timings`` (``cvae``, ``ik``: projection + IK, ``refine``, ``certify``,
+``model``, ``total``; seconds) and the stage repeats under ``repeats`` (latents sampled, latents
+solved by IK, refinements run), the model source and the before/after contacts (the paper's
+Fig. 2c-d). ``certificate.signed_distances`` are the pads' signed distances to the observed model.
+
+Built with ``execute_rejected=True`` (the benchmark's rejected trials), ``plan`` returns instead the
+first plan the refinement or the certificate rejected, with its certificate (``certified`` false).
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from dexgrasp_agents.planners.bilevel.config import RefineConfig
+from dexgrasp_agents.planners.bilevel.refine import refine_batch
+from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
+                                              single_threaded)
+from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
+from dexgrasp_env.plan import GraspPlan
+from dexgrasp_env.validation import check_positive
+
+
+@dataclass
+class Attempts:
+    """What one ``plan`` call tried: the certified plan (or None) and the plans rejected."""
+
+    plan: GraspPlan | None = None
+    rejected: list[GraspPlan] = field(default_factory=list)
+    latents: int = 0
+    seeds: int = 0
+    refined: int = 0
+    reasons: Counter = field(default_factory=Counter)
+
+
+class BilevelPlanner:
+    """CVAE + IK + bilevel refinement + certificate, rejection sampling over latents.
+
+    Args:
+        options: scene modelling (model source, density, IK seeding, certificate thresholds).
+        budget: latents per batch, latents and seconds at most.
+        refine_config: the refinement's settings (default ``RefineConfig(max_iter=40)``: on 32
+            seeds of a mustard bottle and a soup can, 27 were feasible after the LM pass, the SQP
+            solves that succeeded took 2 and 35 iterations, and the three that failed ran to the
+            limit of 100, about 7 s each).
+        seeds_per_latent: IK seeds refined per placement (best first).
+        seed_max_residual: IK seeds farther than this (m) from their targets are not refined.
+        keep_rejected: how many rejected plans :meth:`attempt` keeps (for studies).
+        execute_rejected: ``plan`` returns the first rejected plan instead of a certified one.
+        cvae_path: CVAE checkpoint (None: the shipped one).
+    """
+
+    name = "bilevel"
+
+    def __init__(self, options: SceneOptions | None = None, budget: LatentBudget | None = None,
+                 refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
+                 seed_max_residual: float = 0.01, keep_rejected: int = 0,
+                 execute_rejected: bool = False, cvae_path: str | None = None, **scene: Any) -> None:
+        self.options = options or SceneOptions(**scene)
+        self.budget = budget or LatentBudget()
+        self.refine_config = refine_config or RefineConfig(max_iter=40)
+        check_positive("seeds_per_latent", seeds_per_latent, integer=True)
+        check_positive("seed_max_residual", seed_max_residual)
+        self.seeds_per_latent, self.seed_max_residual = int(seeds_per_latent), float(seed_max_residual)
+        self.execute_rejected = bool(execute_rejected)
+        self.keep_rejected = max(int(keep_rejected), int(self.execute_rejected))
+        self.models = Models(cvae_path, self.options.hand)
+        self._spheres = None
+
+    def plan(self, observation: Mapping[str, np.ndarray], rng: np.random.Generator) -> GraspPlan:
+        """The first certified plan for ``observation["point_cloud"]``; ``rng`` seeds the latents.
+
+        Raises:
+            InfeasibleError: no latent within the budget gave a certified plan.
+        """
+        out, clock = self.attempt(observation, rng)
+        if self.execute_rejected and out.rejected:
+            return out.rejected[0]
+        if out.plan is None:
+            raise exhausted(self.name, out.latents, out.seeds, clock.elapsed(), self.budget,
+                            dict(out.reasons))
+        return out.plan
+
+    def attempt(self, observation: Mapping[str, np.ndarray],
+                rng: np.random.Generator) -> tuple[Attempts, StageClock]:
+        """Everything :meth:`plan` does, returning the certified plan (or None) and up to
+        ``keep_rejected`` rejected plans (refined or not, each with its certificate)."""
+        out = Attempts()
+        with single_threaded():
+            kin, _ = self.models.kinematics, self.models.cvae  # loaded once per planner
+            if self._spheres is None:
+                from dexgrasp_agents.planners.bilevel.collision import hand_spheres
+
+                self._spheres = hand_spheres(kin)
+            clock = StageClock()  # per-plan stages; the one-time loading above is not counted
+            with clock("model"):
+                scene = PlanningScene.from_observation(observation, self.options, kin, rng)
+            for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
+                                        self.budget, rng, clock):
+                if self._batch(scene, batch, clock, out):
+                    break
+        if out.plan is not None:
+            out.plan.metadata["timings"] = clock.report()
+            out.plan.metadata["repeats"] = {"cvae": out.latents, "ik": out.latents,
+                                            "refine": out.refined}
+        return out, clock
+
+    # --- one batch ----------------------------------------------------------------------------
+    def _candidates(self, seeds) -> list[tuple[int, int]]:
+        pairs = []
+        for b in range(seeds.q.shape[0]):
+            order = [int(k) for k in seeds.order(b) if seeds.residual[b, k] <= self.seed_max_residual]
+            pairs.extend((b, k) for k in order[: self.seeds_per_latent])
+        return pairs
+
+    def _batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts) -> bool:
+        """Seeds for the batch at once, then refinement and certificate latent by latent (a
+        failing SQP solve costs seconds, a converging one tens of ms: stopping at the first
+        certified latent saves the rest)."""
+        with clock("ik"):
+            seeds = scene.seeder.solve(batch.contacts, batch.normals)
+        k_all = seeds.q.shape[1]
+        pairs = self._candidates(seeds)
+        out.reasons["not_refined"] += len(batch) * k_all - len(pairs)
+        for b in range(len(batch)):
+            if clock.elapsed() >= self.budget.max_seconds:
+                out.latents += b
+                out.seeds += b * k_all
+                return False
+            mine = [k for bb, k in pairs if bb == b]
+            if mine and self._latent(scene, batch, seeds, b, mine, clock, out):
+                out.latents += b + 1
+                out.seeds += (b + 1) * k_all
+                if out.plan is not None:
+                    out.plan.metadata.update(latents_tried=out.latents, ik_seeds_tried=out.seeds,
+                                             refinements=out.refined)
+                return True
+        out.latents += len(batch)
+        out.seeds += len(batch) * k_all
+        return False
+
+    def _latent(self, scene: PlanningScene, batch, seeds, b: int, ks: list[int],
+                clock: StageClock, out: Attempts) -> bool:
+        """Refine and certify the seeds ``ks`` of placement ``b``; True once one certifies."""
+        with clock("refine"):
+            results = refine_batch(np.stack([seeds.q[b, k] for k in ks]), scene.surface,
+                                   scene.seeder.kin, self.refine_config,
+                                   table_height=self._table_height(), spheres=self._spheres)
+        for k, res in zip(ks, results):
+            out.refined += 1
+            if not res.success and len(out.rejected) >= self.keep_rejected:
+                out.reasons["refine"] += 1  # a failed refinement is only certified for studies
+                continue
+            plan = self._certify(scene, batch, seeds, b, k, res, clock)
+            if plan.certificate.certified:
+                out.plan = plan
+                return True
+            out.reasons["refine" if not res.success else "certificate"] += 1
+            out.reasons.update(f"certificate:{f}" for f in plan.certificate.failed)
+            if len(out.rejected) < self.keep_rejected:
+                out.rejected.append(plan)
+                plan.metadata["timings"] = clock.report()
+                if self.execute_rejected:
+                    return True
+        return False
+
+    def _table_height(self) -> float:
+        th = self.options.table_height
+        return 0.0 if th is None else float(th)
+
+    def _certify(self, scene: PlanningScene, batch, seeds, b: int, k: int, res,
+                 clock: StageClock) -> GraspPlan:
+        """The refined plan, prepared and certified on the model (a failed refinement too, so
+        that rejected plans carry their certificate)."""
+        plan = GraspPlan(q=res.q, contacts=res.points, normals=res.normals, planner=self.name)
+        with clock("certify"):
+            plan = scene.certifier.prepare(plan)
+        sd = scene.pad_signed_distances(plan.q)
+        plan = replace(plan, certificate=replace(plan.certificate,
+                                                 signed_distances=tuple(float(d) for d in sd)))
+        plan.metadata.update(scene.describe())
+        plan.metadata.update(
+            refined=bool(res.success), refine_message=res.message, refine_seconds=res.seconds,
+            refine_residual=res.residual, refine_iterations=res.iterations,
+            cvae_points=batch.raw[b].tolist(), projected_contacts=batch.contacts[b].tolist(),
+            projected_normals=batch.normals[b].tolist(), seed_q=seeds.q[b, k].tolist(),
+            seed_residual=float(seeds.residual[b, k]))
+        return plan
+
+
+__all__ = ["Attempts", "BilevelPlanner"]

@@ -1,0 +1,187 @@
+"""What the CVAE-based planners share: the observed model, its seeder and certifier, and a
+single-threaded section.
+
+``PlanningScene.from_observation`` segments the observation's cloud
+(:func:`dexgrasp_agents.perception.segment_object`), builds the object model of the chosen source,
+the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model (its
+assumed mass), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
+torch thread: after the mesh-distance kernels' first parallel call, numba's OpenMP workers kept
+both cores busy and the torch IK ran 10-20x slower (a 96-problem IK: 0.18 s against 1.9 s).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from dexgrasp_agents.perception import DEFAULT_DENSITY, ObjectModel, build_model, segment_object
+from dexgrasp_agents.planners.bilevel.surface import MeshSurface
+from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
+from dexgrasp_env.certificate import CertificateConfig, Certifier
+from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX
+from dexgrasp_env.plan import GraspPlan
+
+
+@contextmanager
+def single_threaded() -> Iterator[None]:
+    """One numba thread and one torch intra-op thread inside the block (restored after)."""
+    import numba
+    import torch
+
+    saved = numba.get_num_threads(), torch.get_num_threads()
+    numba.set_num_threads(1)
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(saved[0])
+        torch.set_num_threads(saved[1])
+
+
+def observed_cloud(observation: Mapping[str, Any]) -> np.ndarray:
+    """The finite rows (N, 3) of ``observation["point_cloud"]`` (world, m)."""
+    if "point_cloud" not in observation:
+        raise InvalidArgumentError(f"observation needs 'point_cloud' (N, 3); got keys {sorted(observation)}")
+    cloud = np.asarray(observation["point_cloud"], dtype=float)
+    if cloud.ndim != 2 or cloud.shape[1] != 3:
+        raise InvalidArgumentError(f"point_cloud must be (N, 3), got shape {cloud.shape}")
+    cloud = cloud[np.all(np.isfinite(cloud), axis=1)]
+    if len(cloud) < 16:
+        raise InvalidArgumentError(f"point_cloud has {len(cloud)} finite points; need >= 16")
+    return cloud
+
+
+@dataclass(frozen=True)
+class SceneOptions:
+    """How a planner models the scene.
+
+    Attributes:
+        model_source: ``"convex_hull"`` (the paper) or ``"privileged"`` (needs the observation's
+            ``"object"`` name and ``"object_pose"``; studies only).
+        density: kg/m^3 of the assumed mass of an observed model.
+        table_height: known table height (m) for the segmentation; None fits the plane.
+        seeds: the IK seeding parameters. certificate: the certificate's thresholds.
+        hand: hand source.
+    """
+
+    model_source: str = "convex_hull"
+    density: float = DEFAULT_DENSITY
+    table_height: float | None = None
+    seeds: SeedConfig = field(default_factory=SeedConfig)
+    certificate: CertificateConfig = field(default_factory=CertificateConfig)
+    hand: str = "builtin"
+
+
+@dataclass(frozen=True, eq=False)
+class PlanningScene:
+    """The observed cloud (segmented), the model, its surface (for projection and refinement),
+    its seeder and its certifier."""
+
+    cloud: np.ndarray
+    model: ObjectModel
+    surface: MeshSurface
+    seeder: GraspSeeder
+    certifier: Certifier
+
+    @classmethod
+    def from_observation(cls, observation: Mapping[str, Any], options: SceneOptions, kinematics,
+                         rng: np.random.Generator) -> PlanningScene:
+        cloud = segment_object(observed_cloud(observation), table_height=options.table_height, rng=rng)
+        pose = observation.get("object_pose")
+        name = observation.get("object")
+        model = build_model(options.model_source, cloud, object_name=None if name is None else str(name),
+                            object_pose=None if pose is None else np.asarray(pose, float),
+                            density=options.density)
+        surface = MeshSurface(model.mesh)
+        seeder = GraspSeeder(model, surface, kinematics, options.seeds, hand=options.hand)
+        certifier = Certifier(model.asset, model.pose, options.certificate,
+                              mass=model.assumed_mass, hand=options.hand)
+        return cls(cloud, model, surface, seeder, certifier)
+
+    def pad_signed_distances(self, q: np.ndarray) -> np.ndarray:
+        """(3,) signed distances (m) of the pads (thumb, index, middle) of ``q`` (22,) to the model."""
+        import torch
+
+        kin = self.seeder.kin
+        pads = kin.fingertips(torch.as_tensor(np.array(q, float)[None]))[0, list(GRASP_FINGER_INDEX)]
+        return self.surface.signed_distance(pads.numpy())
+
+    def describe(self) -> dict[str, Any]:
+        """JSON-ready facts about the model for a plan's metadata."""
+        return {"model_source": self.model.source, "assumed_mass": self.model.assumed_mass,
+                "cloud_points": int(len(self.cloud))}
+
+
+class Models:
+    """The CVAE and the hand kinematics of one planner, loaded on first use (kept per instance).
+
+    Args:
+        cvae_path: a CVAE checkpoint; None = the shipped one. hand: hand source of the kinematics.
+    """
+
+    def __init__(self, cvae_path: str | None = None, hand: str = "builtin") -> None:
+        self.cvae_path, self.hand = cvae_path, hand
+        self._cvae = self._kin = None
+
+    @property
+    def cvae(self):
+        if self._cvae is None:
+            from dexgrasp_agents.models import load_cvae
+
+            self._cvae = load_cvae(self.cvae_path)
+        return self._cvae
+
+    @property
+    def kinematics(self):
+        if self._kin is None:
+            import torch
+
+            from dexgrasp_env.kinematics import HandKinematics
+
+            self._kin = HandKinematics(dtype=torch.float64, source=self.hand)
+        return self._kin
+
+
+class StageClock:
+    """Seconds per named stage, accumulated (``with clock("ik"): ...``)."""
+
+    def __init__(self) -> None:
+        import time
+
+        self._now = time.perf_counter
+        self.start = self._now()
+        self.seconds: dict[str, float] = {}
+
+    @contextmanager
+    def __call__(self, stage: str) -> Iterator[None]:
+        t0 = self._now()
+        try:
+            yield
+        finally:
+            self.seconds[stage] = self.seconds.get(stage, 0.0) + self._now() - t0
+
+    def elapsed(self) -> float:
+        """Seconds since the clock was made."""
+        return self._now() - self.start
+
+    def report(self) -> dict[str, float]:
+        """The stages' seconds and ``total``."""
+        return {**self.seconds, "total": self.elapsed()}
+
+
+def certified_or_checked(scene: PlanningScene, plan: GraspPlan, *, prepare: bool) -> GraspPlan:
+    """``plan`` completed by the certifier (``prepare``: the load QP's forces and a clear
+    pre-grasp) or with the certificate of the plan exactly as given."""
+    from dataclasses import replace
+
+    if prepare:
+        return scene.certifier.prepare(plan)
+    return replace(plan, certificate=scene.certifier.certify(plan))
+
+
+__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "certified_or_checked", "observed_cloud", "single_threaded"]

@@ -1,0 +1,64 @@
+"""Rejection sampling over CVAE latents, batched, within a budget of latents and wall time.
+
+The paper samples latents one at a time until the first grasp that passes ("CVAE-based methods"
+in its supplement); here ``latents_per_batch`` latents share one CVAE pass, one batched IK and
+one batched refinement, which costs far less than ``latents_per_batch`` separate rounds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from dexgrasp_agents.planners.proposals import Proposals, propose, torch_generator
+from dexgrasp_env.errors import InfeasibleError
+from dexgrasp_env.validation import check_positive
+
+
+@dataclass(frozen=True)
+class LatentBudget:
+    """Limits of the rejection sampling.
+
+    Attributes:
+        latents_per_batch: latents sampled (and solved) together.
+        max_latents: latents tried at most. max_seconds: wall time (s) after which no new batch
+            starts.
+    """
+
+    latents_per_batch: int = 8
+    max_latents: int = 64
+    max_seconds: float = 30.0
+
+    def __post_init__(self) -> None:
+        check_positive("latents_per_batch", self.latents_per_batch, integer=True)
+        check_positive("max_latents", self.max_latents, integer=True)
+        check_positive("max_seconds", self.max_seconds)
+
+
+def latent_batches(cvae, cloud: np.ndarray, surface, budget: LatentBudget, rng: np.random.Generator,
+                   clock) -> Iterator[Proposals]:
+    """Batches of projected proposals until the budget is spent (``clock`` times the ``cvae``
+    stage and tells the elapsed time)."""
+    generator = torch_generator(rng)
+    tried = 0
+    while tried < budget.max_latents and clock.elapsed() < budget.max_seconds:
+        n = min(budget.latents_per_batch, budget.max_latents - tried)
+        with clock("cvae"):
+            batch = propose(cvae, cloud, surface, n, generator)
+        tried += n
+        yield batch
+
+
+def exhausted(planner: str, latents: int, seeds: int, seconds: float, budget: LatentBudget,
+              reasons: dict[str, int]) -> InfeasibleError:
+    """The error a planner raises when no latent within ``budget`` gave a plan."""
+    why = ", ".join(f"{k}: {v}" for k, v in sorted(reasons.items())) or "none recorded"
+    return InfeasibleError(
+        f"{planner}: no plan within the budget ({latents} latents of max_latents="
+        f"{budget.max_latents}, {seeds} IK seeds, {seconds:.2f} s of max_seconds="
+        f"{budget.max_seconds}); rejections: {why}")
+
+
+__all__ = ["LatentBudget", "exhausted", "latent_batches"]

@@ -1,0 +1,109 @@
+"""The CVAE planners: protocol and registry, kinematic checks, certificates that re-certify from
+scratch, seeded determinism, the budget, and a run through the benchmark machinery."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
+from dexgrasp_agents.perception import build_model, segment_object
+from dexgrasp_agents.planners import GraspPlanner, make_planner
+from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+from dexgrasp_agents.planners.cvae_kinematics import CVAEKinematicsPlanner
+from dexgrasp_agents.planners.cvae_only import CVAEOnlyPlanner
+from dexgrasp_agents.planners.sampling import LatentBudget
+from dexgrasp_env.certificate import Certifier
+from dexgrasp_env.errors import InfeasibleError
+from dexgrasp_env.hand.layout import PAD_BAND
+
+NAMES = {"cvae_only": CVAEOnlyPlanner, "cvae_kinematics": CVAEKinematicsPlanner,
+         "bilevel": BilevelPlanner}
+
+
+@pytest.fixture(scope="module")
+def observation():
+    env = gym.make("DexGrasp-v0", object_name="sugar_box")
+    obs, _ = env.reset(seed=0)
+    env.close()
+    return obs
+
+
+@pytest.fixture(scope="module")
+def bilevel():
+    return BilevelPlanner(budget=LatentBudget(8, 32, 60.0))
+
+
+@pytest.fixture(scope="module")
+def bilevel_plan(bilevel, observation):
+    return bilevel.plan(observation, np.random.default_rng([0, 0]))
+
+
+@pytest.mark.parametrize("name", sorted(NAMES))
+def test_registered_and_protocol(name):
+    planner = make_planner(name)
+    assert isinstance(planner, NAMES[name]) and isinstance(planner, GraspPlanner)
+    assert planner.name == name
+
+
+def test_cvae_kinematics_plan_passes_its_checks(observation):
+    planner = CVAEKinematicsPlanner()
+    plan = planner.plan(observation, np.random.default_rng(1))
+    sd = np.array(plan.certificate.signed_distances)
+    assert np.all((sd >= PAD_BAND[0]) & (sd <= PAD_BAND[1]))
+    assert plan.metadata["kinematic_feasible"] and plan.metadata["collision_free"]
+    assert plan.metadata["ik_residual"] <= 1e-3
+    assert plan.certificate.hand_clearance >= 0.0  # MuJoCo agrees: no hand geom in the model
+    again = planner.plan(observation, np.random.default_rng(1))
+    assert np.array_equal(plan.q, again.q)
+
+
+def test_cvae_only_follows_its_rng(observation):
+    planner = CVAEOnlyPlanner()
+    a, b = (planner.plan(observation, np.random.default_rng(s)) for s in (5, 5))
+    c = planner.plan(observation, np.random.default_rng(6))
+    assert np.array_equal(a.q, b.q) and not np.array_equal(a.q, c.q)
+    assert a.metadata["latents_tried"] == 1
+
+
+def test_bilevel_plan_is_certified_and_recertifies_from_scratch(bilevel_plan, observation):
+    plan = bilevel_plan
+    cert = plan.certificate
+    assert cert.certified and not cert.failed and plan.planner == "bilevel"
+    assert np.all(np.linalg.norm(plan.forces, axis=1) >= 3.0 - 1e-6)  # the certificate's f_min
+    assert plan.metadata["latents_tried"] >= 1 and plan.metadata["refined"]
+    assert set(plan.metadata["timings"]) >= {"cvae", "ik", "refine", "total"}
+    # a new model from the same observation and a new certifier (its own probe scene)
+    model = build_model("convex_hull", segment_object(observation["point_cloud"]))
+    fresh = Certifier(model.asset, model.pose, mass=plan.metadata["assumed_mass"]).certify(plan)
+    assert fresh.certified, fresh.failed
+    assert fresh.residual == pytest.approx(cert.residual, abs=1e-9)
+    assert np.sum(plan.forces, axis=0) == pytest.approx(np.zeros(3), abs=1e-4)
+
+
+def test_bilevel_is_deterministic_given_its_rng(bilevel, bilevel_plan, observation):
+    again = bilevel.plan(observation, np.random.default_rng([0, 0]))
+    assert np.array_equal(again.q, bilevel_plan.q)
+    assert np.array_equal(again.forces, bilevel_plan.forces)
+
+
+@pytest.mark.parametrize("cls", [BilevelPlanner, CVAEKinematicsPlanner])
+def test_budget_exhaustion_raises(cls, observation):
+    planner = cls(budget=LatentBudget(max_seconds=1e-6))
+    with pytest.raises(InfeasibleError, match="max_seconds"):
+        planner.plan(observation, np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("name", sorted(NAMES))
+def test_planners_run_through_the_benchmark(name):
+    from dexgrasp_agents.benchmark.runner import run_benchmark
+
+    kwargs = {} if name == "cvae_only" else {"budget": LatentBudget(8, 8, 5.0)}
+    result = run_benchmark(make_planner(name, **kwargs), "sugar_box", trials=1, render=False,
+                           progress=False)
+    (trial,) = result.trials
+    if trial.error is None:  # planned and executed: the plan is recorded with its certificate
+        assert trial.plan is not None and trial.plan["planner"] == name
+    else:  # only a spent budget may stop a CVAE planner
+        assert "InfeasibleError" in trial.error and name != "cvae_only"
