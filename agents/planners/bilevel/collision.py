@@ -50,6 +50,12 @@ class HandSpheres:
     geom: tuple[str, ...]
     pad: np.ndarray
 
+    def subset(self, keep: np.ndarray) -> HandSpheres:
+        """The spheres where ``keep`` (K,) bool is true."""
+        idx = np.flatnonzero(keep)
+        return HandSpheres(self.frames[idx], self.local[idx], self.radius[idx],
+                           tuple(self.geom[i] for i in idx), self.pad[idx])
+
     def centres(self, world: np.ndarray) -> np.ndarray:
         """World centres (B, K, 3), m, from ``FrameTree.forward``'s transforms (F, B, 4, 4)."""
         t = world[self.frames]  # (K, B, 4, 4)

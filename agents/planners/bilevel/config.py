@@ -40,6 +40,10 @@ class RefineConfig:
             translation in decimetres), which picks a solution near the seed.
         feasibility_tol: slack (m; N^2 for J relative to tol) accepted when judging ``success``.
         lm_iters: iterations of the batched Levenberg-Marquardt pass of ``refine_batch``.
+        prune_reach: the solver keeps the rows of the spheres within this gap (m) of the object
+            or the table at the seeds (and all pad spheres); None keeps all. The result is
+            judged on every sphere, and a solve whose answer breaks a pruned row is rerun with
+            all of them.
     """
 
     band: tuple[float, float] = PAD_BAND
@@ -54,6 +58,7 @@ class RefineConfig:
     objective_weight: float = 1e-3
     feasibility_tol: float = 1e-5
     lm_iters: int = 40
+    prune_reach: float | None = 0.03
 
     def __post_init__(self) -> None:
         lo, hi = self.band
@@ -67,6 +72,8 @@ class RefineConfig:
             check_positive(name, getattr(self, name), allow_zero=True)
         check_positive("max_iter", self.max_iter, integer=True)
         check_positive("lm_iters", self.lm_iters, integer=True, allow_zero=True)
+        if self.prune_reach is not None:
+            check_positive("prune_reach", self.prune_reach)
         if self.solver not in SOLVERS:
             raise unknown_name("refinement solver", self.solver, SOLVERS)
         if self.lower_level not in LOWER_LEVELS:

@@ -81,6 +81,19 @@ class RowModel:
         self._pads = np.asarray(pads, dtype=np.int64)
         self.n_rows = 6 + 2 * len(self.spheres.radius) + 1
 
+    def with_spheres(self, spheres: HandSpheres) -> RowModel:
+        """The same rows over another sphere set (e.g. a subset near the object and the table)."""
+        return RowModel(self.surface, self.kin, self.settings, spheres)
+
+    def sphere_gaps(self, q: np.ndarray) -> np.ndarray:
+        """(B, K) smallest of each sphere's gap (m) to the object and to the table at (B, 22) q."""
+        qt = torch.as_tensor(np.atleast_2d(q), dtype=self.kin.dtype, device=self.kin.device)
+        with torch.no_grad():
+            world = self.kin.tree.forward(qt).cpu().numpy().astype(np.float64)
+        centres = self.spheres.centres(world)
+        d = self.surface.signed_distance(centres.reshape(-1, 3)).reshape(centres.shape[:2])
+        return np.minimum(d, centres[..., 2] - self.settings.table_height) - self.spheres.radius
+
     def slices(self) -> dict[str, slice]:
         """Row ranges by name: band, object, table, wrench."""
         k = len(self.spheres.radius)

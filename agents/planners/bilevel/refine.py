@@ -102,6 +102,30 @@ def _check_q(q: np.ndarray, name: str) -> np.ndarray:
     return q
 
 
+def pruned(model: RowModel, q: np.ndarray, reach: float | None) -> RowModel:
+    """``model`` over the spheres within ``reach`` (m) of the object or the table at any of the
+    (B, 22) configurations ``q``, plus the grasping pads' (``model`` itself if ``reach`` is None)."""
+    if reach is None:
+        return model
+    keep = np.any(model.sphere_gaps(q) < reach, axis=0) | model.spheres.pad
+    return model.with_spheres(model.spheres.subset(keep))
+
+
+def _solve_pruned(model: RowModel, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                  config: RefineConfig, judge_model: RowModel) -> SolveOutcome:
+    """Solve on the pruned rows; rerun on all rows when the answer breaks a pruned one."""
+    small = pruned(model, q0[None], config.prune_reach)
+    outcome = _solve(small, q0, lower, upper, config)
+    if small is model or judge(judge_model(outcome.q[None]), judge_model, config)[0]:
+        return outcome
+    if not judge(small(outcome.q[None]), small, config)[0]:
+        return outcome  # it failed on the rows it had: more rows will not help
+    again = _solve(model, outcome.q, lower, upper, config)
+    return replace(again, iterations=outcome.iterations + again.iterations,
+                   message=f"{outcome.message}; broke a pruned sphere row, re-solved on all: "
+                           f"{again.message}")
+
+
 def refine(q0: np.ndarray, surface: MeshSurface, kinematics: HandKinematics,
            config: RefineConfig = RefineConfig(), *, table_height: float = 0.0,
            spheres: HandSpheres | None = None) -> RefineResult:
@@ -112,7 +136,7 @@ def refine(q0: np.ndarray, surface: MeshSurface, kinematics: HandKinematics,
     start = time.perf_counter()
     solver_model, judge_model = row_models(surface, kinematics, config, table_height, spheres)
     lower, upper = _limits(kinematics)
-    outcome = _solve(solver_model, q0, lower, upper, config)
+    outcome = _solve_pruned(solver_model, q0, lower, upper, config, judge_model)
     return result_of(outcome.q, outcome, judge_model, config, time.perf_counter() - start)
 
 
@@ -127,7 +151,8 @@ def refine_batch(q0s: np.ndarray, surface: MeshSurface, kinematics: HandKinemati
     start = time.perf_counter()
     solver_model, judge_model = row_models(surface, kinematics, config, table_height, spheres)
     lower, upper = _limits(kinematics)
-    lm = levenberg_marquardt(solver_model, q0s, lower, upper, config.lm_iters)
+    lm = levenberg_marquardt(pruned(solver_model, q0s, config.prune_reach), q0s, lower, upper,
+                             config.lm_iters)
     share = (time.perf_counter() - start) / len(q0s)
     results = []
     for b in range(len(q0s)):
@@ -135,7 +160,7 @@ def refine_batch(q0s: np.ndarray, surface: MeshSurface, kinematics: HandKinemati
         if lm.feasible[b]:
             outcome = SolveOutcome(lm.q[b], int(lm.iterations[b]), "LM: feasible", 0)
         else:
-            sqp = _solve(solver_model, lm.q[b], lower, upper, config)
+            sqp = _solve_pruned(solver_model, lm.q[b], lower, upper, config, judge_model)
             outcome = replace(sqp, iterations=sqp.iterations + int(lm.iterations[b]),
                               message=f"LM: infeasible after {lm.iterations[b]} iterations; "
                                       f"{sqp.message}")

@@ -140,3 +140,12 @@ def test_snopt_without_pydrake_names_the_extra(kin, scene):
     surface, q_star, spheres = scene
     with pytest.raises(SolverError, match=r"snopt.*pip install drake"):
         refine(q_star, surface, kin, RefineConfig(solver="snopt"), spheres=spheres)
+
+
+def test_snopt_converges_when_pydrake_is_installed(kin, scene, probe):
+    pytest.importorskip("pydrake.solvers", reason="the optional extra 'snopt' (pip install drake)")
+    surface, q_star, spheres = scene
+    seed = seeds_near(q_star, np.random.default_rng(4), 1)[0]
+    res = refine(seed, surface, kin, RefineConfig(solver="snopt"), spheres=spheres)
+    _check_certified(res, surface, kin, probe)
+    assert res.message.startswith("SNOPT")
