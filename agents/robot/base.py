@@ -40,6 +40,9 @@ class Robot(abc.ABC):
     """
 
     name: ClassVar[str] = "robot"
+    realtime: ClassVar[bool] = True
+    """Whether commands must be paced by the wall clock (a real robot) or the adapter advances
+    its own clock per command (a simulation, a fake)."""
 
     def __init__(self, limits: SafetyLimits | None = None, control_rate: float = 20.0,
                  dry_run: bool = False) -> None:
@@ -79,9 +82,9 @@ class Robot(abc.ABC):
         self._last_sent = {k: np.asarray(state[k], float).copy() for k in ACTION_FEATURES}
 
     def disconnect(self) -> None:
-        """Close the connection (no-op when it is already closed or was lost)."""
-        if self.is_connected:
-            self._disconnect()
+        """Close every link and free its resources; safe to call when already closed or when
+        one link was lost (the hooks are idempotent)."""
+        self._disconnect()
 
     def __enter__(self) -> Robot:
         self.connect()
@@ -130,7 +133,7 @@ class Robot(abc.ABC):
 
     @abc.abstractmethod
     def _disconnect(self) -> None:
-        """Close every link."""
+        """Close every link still open (idempotent)."""
 
     @abc.abstractmethod
     def _read_state(self) -> dict[str, np.ndarray]:

@@ -74,6 +74,12 @@ class RobotConfig:
         t_base_world: (4, 4) the planning frame (z up, table top at z = 0) in the base frame.
         crop: ((x, y, z) min, (x, y, z) max) m, planning frame: the segmentation crop box.
         table_height: m, planning frame; None fits the table plane by RANSAC.
+        table_tolerance: m; points this close to the table plane (or under it) are table
+            (``segment_object``'s ``plane_tol``). 1 cm: with 2 mm depth noise, the 4 mm of
+            ``segment_object``'s default left 1,300 table points scattered over the crop box
+            (tomato soup can, seed 0) and the model spanned the box; the object's lowest
+            centimetre that goes with them is restored by the table footprint
+            (:mod:`dexgrasp_agents.robot.support`).
         assumed_object_mass: kg of the observed object in the simulation gate; None = the
             perception's default density x the model's volume
             (:data:`dexgrasp_agents.perception.DEFAULT_DENSITY`).
@@ -94,6 +100,7 @@ class RobotConfig:
     t_base_world: tuple[tuple[float, ...], ...] = tuple(map(tuple, np.eye(4).tolist()))
     crop: Box = ((-0.3, -0.3, -0.05), (0.3, 0.3, 0.6))
     table_height: float | None = 0.0
+    table_tolerance: float = 0.01
     assumed_object_mass: float | None = None
     max_plans: int = 3
     transfer_speed: float = 0.15
@@ -105,7 +112,7 @@ class RobotConfig:
     franka_allegro: FrankaAllegroConfig = field(default_factory=FrankaAllegroConfig)
 
     def __post_init__(self) -> None:
-        for name in ("control_rate", "transfer_speed", "tracking_tolerance",
+        for name in ("control_rate", "table_tolerance", "transfer_speed", "tracking_tolerance",
                      "tracking_wrist_tolerance"):
             check_positive(name, getattr(self, name))
         if self.assumed_object_mass is not None:

@@ -3,8 +3,10 @@
 A convex hull takes the extremes of the cloud, so Gaussian depth noise inflates it by about two
 to three standard deviations on every side, and the hardcoded planner's ``max z`` rises with the
 noise too. Replacing every point by the mean of its ``k`` nearest neighbours (itself included)
-shrinks the noise across a flat face by about ``sqrt(k)`` and leaves the face where it was; it
-rounds edges and corners by about the neighbourhood's radius.
+shrinks the noise across a flat face and leaves the face where it was; it rounds edges and
+corners by about the neighbourhood's radius. The neighbours are found among the noisy points, so
+the gain is less than ``sqrt(k)``: on a face sampled every 1.6 mm with 2 mm noise, k = 16 took
+the std across it to 0.94 mm and its spread (what a hull takes) from 14.8 to 5.8 mm.
 
 Measured on the simulated sugar box (seed 0, 4 cameras at 320 x 240, the pipeline's crop,
 80,000 fused points, 5,349 on the object; 2026-12): the hull of the clean cloud measured

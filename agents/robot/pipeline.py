@@ -4,7 +4,8 @@
 2. ``segmentation``: :func:`dexgrasp_agents.perception.segment_object` (table, crop, outliers),
    then the neighbour-mean denoising of :mod:`dexgrasp_agents.robot.denoise`.
 3. ``object_model``: :func:`dexgrasp_agents.perception.convex_hull_model` of the segmented
-   points, written to ``DIR/observed_object.obj`` (planning frame).
+   points and their footprint on the table plane (:mod:`dexgrasp_agents.robot.support`),
+   written to ``DIR/observed_object.obj`` (planning frame).
 4. Up to ``max_plans`` times: ``plan`` (the planner on the segmented cloud), then
    ``sim_validation`` (:func:`~dexgrasp_agents.robot.gate.simulation_gate`). A planner that
    returns the same plan again, or fails, ends the search.
@@ -33,6 +34,7 @@ from dexgrasp_agents.robot.errors import RobotError
 from dexgrasp_agents.robot.frames import invert, transform_points
 from dexgrasp_agents.robot.gate import lift_outcome, simulation_gate
 from dexgrasp_agents.robot.stream import Tracking, stream
+from dexgrasp_agents.robot.support import add_table_footprint, table_plane
 from dexgrasp_agents.robot.trajectory import Trajectory
 from dexgrasp_env.errors import DexGraspError
 
@@ -70,15 +72,19 @@ def perceive(obs: dict, config: RobotConfig, out: Path, mass: float | None, log:
     log.write("observation", **_summary(cloud), frame="world",
               hand_joints=obs["hand_joints"], wrist_position=obs["wrist_position"],
               wrist_quaternion=obs["wrist_quaternion"])
-    points = segment_object(cloud, table_height=config.table_height, crop=config.crop, rng=rng)
+    points = segment_object(cloud, table_height=config.table_height, crop=config.crop, rng=rng,
+                            plane_tol=config.table_tolerance)
     points = smooth_cloud(points, config.smoothing_neighbours)
     log.write("segmentation", **_summary(points), table_height=config.table_height,
-              crop=config.crop, smoothing_neighbours=config.smoothing_neighbours)
+              table_tolerance=config.table_tolerance, crop=config.crop, smoothing_neighbours=config.smoothing_neighbours)
     mass = mass if mass is not None else config.assumed_object_mass
-    model = convex_hull_model(points, mass=mass)
+    plane = table_plane(cloud, config.table_height, rng, config.table_tolerance)
+    hull_points = points if plane is None else add_table_footprint(points, *plane)
+    model = convex_hull_model(hull_points, mass=mass)
     mesh_path = out / "observed_object.obj"
     model.mesh.export(mesh_path)
     log.write("object_model", source=model.source, path=str(mesh_path), pose=model.pose,
+              closed_on_table=plane is not None,
               volume=float(model.mesh.volume), extents=model.mesh.extents,
               assumed_mass=model.assumed_mass)
     return points, model, mesh_path
@@ -135,9 +141,13 @@ def execute(robot: Robot, trajectory: Trajectory, config: RobotConfig, log: Deci
 
 def run_pipeline(robot: Robot, planner: Any, config: RobotConfig, out_dir: str | Path, *,
                  object_mass: float | None = None, seed: int = 0,
-                 realtime: bool = False) -> PipelineResult:
+                 realtime: bool | None = None) -> PipelineResult:
     """Run the whole pipeline (module docstring) and return what it did; never raises for a
-    robot, perception or planning failure (those are logged and give a non-zero exit code)."""
+    robot, perception or planning failure (those are logged and give a non-zero exit code).
+
+    ``realtime``: pace the ticks by the wall clock; None = the robot's own ``realtime`` (True
+    for real robots, False for SimRobot and RecordingRobot)."""
+    realtime = robot.realtime if realtime is None else bool(realtime)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(seed)

@@ -37,6 +37,7 @@ class RecordingRobot(Robot):
     """
 
     name = "recording"
+    realtime = False
 
     def __init__(self, point_cloud: np.ndarray, initial_state: Mapping[str, np.ndarray], *,
                  limits: SafetyLimits | None = None, control_rate: float = 20.0,

@@ -48,6 +48,7 @@ class SimRobot(Robot):
     """
 
     name = "sim"
+    realtime = False
 
     def __init__(self, env: Any, *, limits: SafetyLimits | None = None,
                  control_rate: float = 20.0, dry_run: bool = False, seed: int = 0,
