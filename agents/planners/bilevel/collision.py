@@ -80,6 +80,18 @@ def point_jacobians(tree: FrameTree, world: np.ndarray, frames: np.ndarray, poin
     return (col * tree.ancestors.numpy()[frames][None, :, :, None]).transpose(0, 1, 3, 2)
 
 
+def cross_pairs(spheres: HandSpheres) -> np.ndarray:
+    """(P, 2) index pairs i < j of spheres on different chains (palm, ff, mf, rf, th: the geom
+    name's prefix), without the palm-finger base pairs, which are parent and child (MuJoCo does
+    not collide those either): the self-collision pairs."""
+    chain = np.array([g.split("_")[0] for g in spheres.geom])
+    base = np.array([g.endswith("_base") for g in spheres.geom])
+    i, j = np.triu_indices(len(chain), k=1)
+    palm_base = ((chain[i] == "palm") & base[j]) | ((chain[j] == "palm") & base[i])
+    keep = (chain[i] != chain[j]) & ~palm_base
+    return np.stack([i[keep], j[keep]], axis=1)
+
+
 def box_centres(half: np.ndarray) -> tuple[np.ndarray, float]:
     """Sphere centres (n, 3) in the box frame and their radius for box half-sizes (3,) (m)."""
     thin = int(np.argmin(half))
@@ -132,4 +144,4 @@ def hand_spheres(kinematics: HandKinematics, fingers: Sequence[str] = GRASP_FING
         radius=np.asarray(radius), geom=tuple(names), pad=np.asarray(pad, dtype=bool))
 
 
-__all__ = ["HandSpheres", "box_centres", "capsule_centres", "hand_spheres", "point_jacobians"]
+__all__ = ["HandSpheres", "box_centres", "capsule_centres", "cross_pairs", "hand_spheres", "point_jacobians"]

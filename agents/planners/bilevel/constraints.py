@@ -8,7 +8,9 @@ Rows, in this order (geometric rows in millimetres, i.e. metres x ``GEOM_SCALE``
    :mod:`dexgrasp_agents.planners.bilevel.collision`), except the grasping pads' tip capsules,
    which get ``D(c_k) - r_k - d_min`` (no point of a pad deeper than the band);
 3. ``table`` (K): ``z(c_k) - r_k - table_height - clearance`` for every sphere;
-4. ``wrench`` (1): ``WRENCH_SCALE (sqrt(tol) - sqrt(J))``, J (N^2) the lower level at the pads'
+4. ``self`` (P): ``|c_i - c_j| - r_i - r_j`` for sphere pairs on different fingers (and the palm
+   against the fingers beyond their bases), no hand self-penetration;
+5. ``wrench`` (1): ``WRENCH_SCALE (sqrt(tol) - sqrt(J))``, J (N^2) the lower level at the pads'
    contact points (closest surface points) with the surface normals there, both following q. The
    row is ``J <= tol`` written on the residual wrench's norm (N, in mN): the same feasible set, but
    its gradient does not vanish as J -> 0 the way J's does (where J < ``J_ZERO``, round-off of
@@ -28,7 +30,8 @@ import torch
 
 from dexgrasp_env.hand import GRASP_FINGER_INDEX, PAD_SITES
 from dexgrasp_env.kinematics import HandKinematics
-from dexgrasp_agents.planners.bilevel.collision import HandSpheres, hand_spheres, point_jacobians
+from dexgrasp_agents.planners.bilevel.collision import (HandSpheres, cross_pairs, hand_spheres,
+                                                        point_jacobians)
 from dexgrasp_agents.planners.bilevel.lower_level import lower_level
 from dexgrasp_agents.planners.bilevel.surface import MeshSurface
 
@@ -55,14 +58,14 @@ class Rows:
     """The rows at B configurations.
 
     Attributes:
-        g: (B, m) values (>= 0 where feasible). jac: (B, m, 22) dg/dq.
+        g: (B, m) values (>= 0 where feasible). jac: (B, m, 22) dg/dq (None when not asked).
         pad_distance: (B, 3) pads' signed distances (m). clearance: (B,) smallest ``D - r`` of
             the non-pad spheres to the object and of all spheres to the table (m).
         j: (B,) lower-level residual (N^2). points, normals: (B, 3, 3) contacts and normals.
     """
 
     g: np.ndarray
-    jac: np.ndarray
+    jac: np.ndarray | None
     pad_distance: np.ndarray
     clearance: np.ndarray
     j: np.ndarray
@@ -74,34 +77,39 @@ class RowModel:
     """Evaluates :class:`Rows` for one surface, hand and setting."""
 
     def __init__(self, surface: MeshSurface, kinematics: HandKinematics, settings: RowSettings,
-                 spheres: HandSpheres | None = None) -> None:
+                 spheres: HandSpheres | None = None, pairs: np.ndarray | None = None) -> None:
         self.surface, self.kin, self.settings = surface, kinematics, settings
         self.spheres = hand_spheres(kinematics) if spheres is None else spheres
+        self.pairs = cross_pairs(self.spheres) if pairs is None else np.asarray(pairs, np.int64)
         pads = [kinematics.tree.index(PAD_SITES[i]) for i in GRASP_FINGER_INDEX]
         self._pads = np.asarray(pads, dtype=np.int64)
-        self.n_rows = 6 + 2 * len(self.spheres.radius) + 1
+        self.n_rows = 6 + 2 * len(self.spheres.radius) + len(self.pairs) + 1
 
-    def with_spheres(self, spheres: HandSpheres) -> RowModel:
-        """The same rows over another sphere set (e.g. a subset near the object and the table)."""
-        return RowModel(self.surface, self.kin, self.settings, spheres)
+    def with_spheres(self, spheres: HandSpheres, pairs: np.ndarray) -> RowModel:
+        """The same rows over another sphere set and self pairs (P, 2) indexing it."""
+        return RowModel(self.surface, self.kin, self.settings, spheres, pairs)
 
-    def sphere_gaps(self, q: np.ndarray) -> np.ndarray:
-        """(B, K) smallest of each sphere's gap (m) to the object and to the table at (B, 22) q."""
+    def gaps(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """At (B, 22) q: (B, K) each sphere's smaller gap (m) to the object and the table, and
+        (B, P) the self pairs' gaps (m)."""
         qt = torch.as_tensor(np.atleast_2d(q), dtype=self.kin.dtype, device=self.kin.device)
         with torch.no_grad():
             world = self.kin.tree.forward(qt).cpu().numpy().astype(np.float64)
-        centres = self.spheres.centres(world)
-        d = self.surface.signed_distance(centres.reshape(-1, 3)).reshape(centres.shape[:2])
-        return np.minimum(d, centres[..., 2] - self.settings.table_height) - self.spheres.radius
+        c = self.spheres.centres(world)
+        d = self.surface.signed_distance(c.reshape(-1, 3)).reshape(c.shape[:2])
+        r, (i, j) = self.spheres.radius, self.pairs.T
+        pair = np.linalg.norm(c[:, i] - c[:, j], axis=-1) - r[i] - r[j]
+        return np.minimum(d, c[..., 2] - self.settings.table_height) - r, pair
 
     def slices(self) -> dict[str, slice]:
-        """Row ranges by name: band, object, table, wrench."""
-        k = len(self.spheres.radius)
+        """Row ranges by name: band, object, table, self, wrench."""
+        k, p = len(self.spheres.radius), len(self.pairs)
         return {"band": slice(0, 6), "object": slice(6, 6 + k), "table": slice(6 + k, 6 + 2 * k),
-                "wrench": slice(6 + 2 * k, 7 + 2 * k)}
+                "self": slice(6 + 2 * k, 6 + 2 * k + p),
+                "wrench": slice(6 + 2 * k + p, 7 + 2 * k + p)}
 
-    def __call__(self, q: np.ndarray) -> Rows:
-        """Rows at (B, 22) configurations."""
+    def __call__(self, q: np.ndarray, jacobian: bool = True) -> Rows:
+        """Rows at (B, 22) configurations (``jac`` None unless ``jacobian``)."""
         s, sph = self.settings, self.spheres
         qt = torch.as_tensor(np.atleast_2d(q), dtype=self.kin.dtype, device=self.kin.device)
         with torch.no_grad():
@@ -121,6 +129,10 @@ class RowModel:
         d_obj = cq.distance.reshape(b, k) - offset
         grad_obj = np.einsum("bkx,bkxq->bkq", cq.normals.reshape(b, k, 3), jc)
         d_tab = centres[..., 2] - sph.radius - s.table_height - s.clearance
+        i, j = self.pairs.T
+        diff = centres[:, i] - centres[:, j]  # (B, P, 3)
+        dist = np.maximum(np.linalg.norm(diff, axis=-1), 1e-12)
+        d_self = dist - sph.radius[i] - sph.radius[j]
         ll = lower_level(pq.closest.reshape(b, 3, 3), n_pad, s.mu, s.f_min, s.lower_level)
         dcdp = pq.d_closest.reshape(b, 3, 3, 3)
         dndp = pq.d_normals.reshape(b, 3, 3, 3)
@@ -131,11 +143,14 @@ class RowModel:
         root = np.sqrt(np.where(zero, 0.0, ll.j))
         d_root = np.where(zero[:, None], 0.0, dj_dq / (2.0 * np.where(zero, 1.0, root)[:, None]))
         g = np.concatenate([GEOM_SCALE * (d_pad - lo), GEOM_SCALE * (hi - d_pad),
-                            GEOM_SCALE * d_obj, GEOM_SCALE * d_tab,
+                            GEOM_SCALE * d_obj, GEOM_SCALE * d_tab, GEOM_SCALE * d_self,
                             WRENCH_SCALE * (np.sqrt(s.tol) - root)[:, None]], axis=1)
-        jac = np.concatenate([GEOM_SCALE * grad_pad, -GEOM_SCALE * grad_pad, GEOM_SCALE * grad_obj,
-                              GEOM_SCALE * jc[:, :, 2, :],
-                              -WRENCH_SCALE * d_root[:, None]], axis=1)
+        jac = None
+        if jacobian:
+            grad_self = np.einsum("bpx,bpxq->bpq", diff / dist[..., None], jc[:, i] - jc[:, j])
+            jac = np.concatenate([GEOM_SCALE * grad_pad, -GEOM_SCALE * grad_pad,
+                                  GEOM_SCALE * grad_obj, GEOM_SCALE * jc[:, :, 2, :],
+                                  GEOM_SCALE * grad_self, -WRENCH_SCALE * d_root[:, None]], axis=1)
         clear_obj = np.where(sph.pad, np.inf, d_obj + s.clearance).min(axis=1)
         clearance = np.minimum(clear_obj, (d_tab + s.clearance).min(axis=1))
         return Rows(g, jac, d_pad, clearance, ll.j, pq.closest.reshape(b, 3, 3), n_pad)

@@ -21,7 +21,7 @@ import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.kinematics import HandKinematics
-from dexgrasp_agents.planners.bilevel.collision import HandSpheres, hand_spheres
+from dexgrasp_agents.planners.bilevel.collision import HandSpheres, cross_pairs, hand_spheres
 from dexgrasp_agents.planners.bilevel.config import RefineConfig, RefineResult
 from dexgrasp_agents.planners.bilevel.constraints import GEOM_SCALE, RowModel, Rows, RowSettings
 from dexgrasp_agents.planners.bilevel.lm import levenberg_marquardt
@@ -45,8 +45,9 @@ def row_models(surface: MeshSurface, kinematics: HandKinematics, config: RefineC
                            tol=config.tol, mu=config.mu, f_min=config.f_min,
                            lower_level=lower, table_height=float(table_height))
 
-    return (RowModel(surface, kinematics, settings(m, config.lower_level), spheres),
-            RowModel(surface, kinematics, settings(0.0, "envelope"), spheres))
+    pairs = cross_pairs(spheres)
+    return (RowModel(surface, kinematics, settings(m, config.lower_level), spheres, pairs),
+            RowModel(surface, kinematics, settings(0.0, "envelope"), spheres, pairs))
 
 
 def judge(rows: Rows, model: RowModel, config: RefineConfig) -> tuple[bool, str]:
@@ -62,7 +63,8 @@ def judge(rows: Rows, model: RowModel, config: RefineConfig) -> tuple[bool, str]
     obj, tab = g[sl["object"]], g[sl["table"]]
     for what, values in (("a hand sphere is inside the object's clearance margin", obj[~pad]),
                          ("a pad capsule reaches deeper than d_min", obj[pad]),
-                         ("a hand sphere is inside the table's clearance margin", tab)):
+                         ("a hand sphere is inside the table's clearance margin", tab),
+                         ("two fingers' spheres overlap", g[sl["self"]])):
         if len(values) and values.min() < -ftol:
             fails.append(f"{what} by {-values.min() * 1e3:.2f} mm")
     if rows.j[0] > config.tol * (1.0 + ftol):
@@ -73,7 +75,7 @@ def judge(rows: Rows, model: RowModel, config: RefineConfig) -> tuple[bool, str]
 def result_of(q: np.ndarray, outcome: SolveOutcome, judge_model: RowModel, config: RefineConfig,
               seconds: float) -> RefineResult:
     """A :class:`RefineResult` for the final ``q`` (22,), judged on the untightened rows."""
-    rows = judge_model(q[None])
+    rows = judge_model(q[None], jacobian=False)
     ok, why = judge(rows, judge_model, config)
     message = outcome.message if ok else f"{outcome.message}; infeasible: {why}"
     return RefineResult(q=q.copy(), success=ok, residual=float(rows.j[0]),
@@ -104,11 +106,17 @@ def _check_q(q: np.ndarray, name: str) -> np.ndarray:
 
 def pruned(model: RowModel, q: np.ndarray, reach: float | None) -> RowModel:
     """``model`` over the spheres within ``reach`` (m) of the object or the table at any of the
-    (B, 22) configurations ``q``, plus the grasping pads' (``model`` itself if ``reach`` is None)."""
+    (B, 22) configurations ``q`` plus the grasping pads', and the self pairs within
+    ``reach / 3`` (``model`` itself if ``reach`` is None)."""
     if reach is None:
         return model
-    keep = np.any(model.sphere_gaps(q) < reach, axis=0) | model.spheres.pad
-    return model.with_spheres(model.spheres.subset(keep))
+    sphere_gap, pair_gap = model.gaps(q)
+    close = np.any(pair_gap < reach / 3, axis=0)
+    pairs = model.pairs[close]
+    keep = np.any(sphere_gap < reach, axis=0) | model.spheres.pad
+    keep[pairs.ravel()] = True
+    new_index = np.cumsum(keep) - 1
+    return model.with_spheres(model.spheres.subset(keep), new_index[pairs])
 
 
 def _solve_pruned(model: RowModel, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray,
@@ -116,9 +124,10 @@ def _solve_pruned(model: RowModel, q0: np.ndarray, lower: np.ndarray, upper: np.
     """Solve on the pruned rows; rerun on all rows when the answer breaks a pruned one."""
     small = pruned(model, q0[None], config.prune_reach)
     outcome = _solve(small, q0, lower, upper, config)
-    if small is model or judge(judge_model(outcome.q[None]), judge_model, config)[0]:
+    if small is model or judge(judge_model(outcome.q[None], jacobian=False), judge_model,
+                               config)[0]:
         return outcome
-    if not judge(small(outcome.q[None]), small, config)[0]:
+    if not judge(small(outcome.q[None], jacobian=False), small, config)[0]:
         return outcome  # it failed on the rows it had: more rows will not help
     again = _solve(model, outcome.q, lower, upper, config)
     return replace(again, iterations=outcome.iterations + again.iterations,

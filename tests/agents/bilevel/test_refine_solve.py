@@ -149,3 +149,20 @@ def test_snopt_converges_when_pydrake_is_installed(kin, scene, probe):
     res = refine(seed, surface, kin, RefineConfig(solver="snopt"), spheres=spheres)
     _check_certified(res, surface, kin, probe)
     assert res.message.startswith("SNOPT")
+
+
+def test_self_collision_rows_agree_with_mujoco(kin, scene, probe):
+    """Thumb and index pads sent to the same point overlap: the self rows and MuJoCo both see
+    it; the tripod itself is clear of self-contact for both."""
+    from dexgrasp_agents.planners.bilevel.refine import judge, row_models
+
+    surface, q_star, spheres = scene
+    pinch = kin.solve_ik(torch.tensor([[[0.0, 0.0, 0.2], [0.0, 0.0, 0.2]]], dtype=torch.float64),
+                         fingers=("th", "ff"), max_iters=200).q[0].numpy()
+    _, model = row_models(surface, kin, CONFIG, 0.0, spheres)
+    for q, overlapping in ((pinch, True), (q_star, False)):
+        rows = model(q[None], jacobian=False)
+        own = rows.g[0, model.slices()["self"]].min() < 0.0
+        ok, why = judge(rows, model, CONFIG)
+        assert own == overlapping and ("overlap" in why) == overlapping
+        assert (probe.probe(q).self_penetration > 0.0) == overlapping
