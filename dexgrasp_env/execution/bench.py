@@ -2,9 +2,12 @@
 formed stage-wise, and the pose error (see docs/protocols.md).
 
 Under the ``dexgraspbench`` preset the grasp is formed as its evaluator does: the hand is reset to
-the pre-grasp, its targets move to ``q`` in one piecewise-linear interpolation (10 stages of
-``stage_time / 10``, all 22 targets together), then to the squeeze target ``q + k J^T f``
-(Jacobians at the planned ``q``) in another, with no settle. Under ``default`` it is formed by
+the pre-grasp, its targets move to ``q`` in one piecewise-constant interpolation
+(:func:`bench_stages`: 10 stages of ``stage_time / 10``, all 22 targets together, the wrist's
+orientation by slerp), then to the squeeze target ``q + k J^T f`` (Jacobians at the planned
+``q``) in another, with no settle. The preset welds the hand root to a mocap body
+(:mod:`dexgrasp_env.sim.mocap_root`), so the wrist targets move that body, as DexGraspBench's
+``control_hand_with_interp`` moves its mocap. Under ``default`` it is formed by
 :func:`~dexgrasp_env.execution.approach.form_grasp` (approach, close, squeeze, settle).
 """
 
@@ -26,6 +29,8 @@ from dexgrasp_env.execution.approach import (
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, squeeze_targets
+from dexgrasp_env.hand.pose import palm_pose_from_q, q_wrist_from_palm_pose
+from dexgrasp_env.rotations import quat_to_mat
 from dexgrasp_env.sim.physics import Physics
 
 
@@ -89,19 +94,65 @@ def form_bench_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray,
     pre = start_configuration(physics, q, pregrasp, config, record)
     squeezed, record.squeeze_forces = planned_squeeze(physics, q, forces, config)
     physics.set_hand_q(pre)
-    runner.stages("grasp", pre, q, config.stage_time)
-    runner.stages("squeeze", q, squeezed, config.stage_time)
+    bench_stages(physics, runner, "grasp", pre, q, config.stage_time)
+    bench_stages(physics, runner, "squeeze", q, squeezed, config.stage_time)
     return squeezed
+
+
+def slerp(quat0: np.ndarray, quat1: np.ndarray, t: float) -> np.ndarray:
+    """Spherical linear interpolation (4,) between unit quaternions (w, x, y, z) at ``t`` in
+    [0, 1], along the shorter arc."""
+    q0, q1 = np.asarray(quat0, float), np.asarray(quat1, float)
+    dot = float(np.dot(q0, q1))
+    if dot < 0.0:
+        q1, dot = -q1, -dot
+    if dot > 1.0 - 1e-9:
+        out = q0 + t * (q1 - q0)
+    else:
+        angle = np.arccos(dot)
+        out = (np.sin((1.0 - t) * angle) * q0 + np.sin(t * angle) * q1) / np.sin(angle)
+    return out / np.linalg.norm(out)
+
+
+def stage_targets(start: np.ndarray, end: np.ndarray, n_stages: int = 10) -> np.ndarray:
+    """DexGraspBench's interpolation targets (n_stages, 22) from ``start`` to ``end`` (22,),
+    excluding ``start``: stage i (1..n) is ``i / n`` of the way, linear in the wrist position
+    and the finger joints, slerp in the palm orientation. The wrist angles (rad) follow the
+    slerp continuously from ``start``'s (each unwrapped to within pi of the stage before), so
+    they may end 2 pi away from ``end``'s, at the same orientation."""
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    quat0, quat1 = palm_pose_from_q(start)[1], palm_pose_from_q(end)[1]
+    out = np.empty((n_stages, len(start)))
+    previous = start[3:6]
+    for i in range(1, n_stages + 1):
+        t = i / n_stages
+        out[i - 1] = start + t * (end - start)
+        angles = q_wrist_from_palm_pose(out[i - 1, :3], quat_to_mat(slerp(quat0, quat1, t)))[3:]
+        previous = previous + (angles - previous + np.pi) % (2.0 * np.pi) - np.pi
+        out[i - 1, 3:6] = previous
+    return out
+
+
+def bench_stages(physics: Physics, runner: PhaseRunner, name: str, start: np.ndarray,
+                 end: np.ndarray, duration: float, n_stages: int = 10) -> None:
+    """Run DexGraspBench's ``control_hand_with_interp``: each target of
+    :func:`stage_targets` set at once (a welded root's mocap body with it) and held for
+    ``duration / n_stages`` s (phase ``name``)."""
+    for targets in stage_targets(start, end, n_stages):
+        physics.set_hand_ctrl(targets)
+        runner.hold(name, duration / n_stages)
 
 
 def pose_error(pos0: np.ndarray, quat0: np.ndarray, pos: np.ndarray,
                quat: np.ndarray) -> tuple[float, float]:
-    """Distance (m) and rotation angle (rad, ``2 acos |<q0, q>|``) between two object poses
-    (position (3,), quaternion (4,) w, x, y, z)."""
+    """Distance (m) and rotation angle (rad) between two object poses (position (3,),
+    quaternion (4,) w, x, y, z), as DexGraspBench's ``np_get_delta_qpos``: ``2 acos w`` of
+    ``q q0^-1`` (w = <q0, q>), with no sign folding, so a quaternion that went the long way
+    round (w < 0, as a free joint integrates it) counts more than 180 degrees."""
     moved = float(np.linalg.norm(np.asarray(pos) - np.asarray(pos0)))
-    turned = float(2.0 * np.arccos(np.clip(abs(float(np.dot(quat0, quat))), 0.0, 1.0)))
+    turned = float(2.0 * np.arccos(np.clip(float(np.dot(quat0, quat)), -1.0, 1.0)))
     return moved, turned
 
 
-__all__ = ["floating_object", "form_bench_grasp", "planned_squeeze", "pose_error",
-           "pregrasp_penetration"]
+__all__ = ["bench_stages", "floating_object", "form_bench_grasp", "planned_squeeze",
+           "pose_error", "pregrasp_penetration", "slerp", "stage_targets"]

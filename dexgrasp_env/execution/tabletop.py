@@ -4,9 +4,13 @@ Gravity is off and a constant force ``push_mass x push_accel`` (1 N under ``dexg
 pulls the object down onto the table (its top at z = 0) for the whole episode. A pre-grasp
 deeper than ``max_pregrasp_penetration`` in the object, the table or the hand itself fails
 outright. Otherwise the grasp is formed (:mod:`dexgrasp_env.execution.bench`), then the wrist
-target rises by ``tabletop_lift`` (0.1 m) in ``stage_time`` (0.4 s, 10 linear stages). Success:
-the object ends within ``max_push_displacement`` and ``max_push_rotation`` of its initial pose
-raised by ``tabletop_lift``.
+target rises by ``tabletop_lift`` (0.1 m) in ``stage_time`` (0.4 s, 10 stages of 10 mm,
+:func:`~dexgrasp_env.execution.bench.bench_stages`). Under ``dexgraspbench`` those targets move
+the mocap body the hand root is welded to, as DexGraspBench's lift moves its mocap
+(:mod:`dexgrasp_env.sim.mocap_root`): the soft weld carries the object up smoothly, where stiff
+wrist servos jerked it 10 mm per stage (docs/protocols.md). Success: the object ends within
+``max_push_displacement`` and ``max_push_rotation`` of its initial pose raised by
+``tabletop_lift``.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ import numpy as np
 
 from dexgrasp_env.execution.approach import GraspRecord, clip_to_limits, start_configuration
 from dexgrasp_env.execution.bench import (
+    bench_stages,
     floating_object,
     form_bench_grasp,
     pose_error,
@@ -47,7 +52,7 @@ def run_tabletop(physics: Physics, q: np.ndarray, forces: np.ndarray,
             lifted = targets.copy()
             lifted[2] += config.tabletop_lift
             lifted = clip_to_limits(physics, lifted)[0]
-            runner.stages("lift", targets, lifted, config.stage_time)
+            bench_stages(physics, runner, "lift", targets, lifted, config.stage_time)
     moved, turned = pose_error(target_pos, quat0, *physics.object_pose())
     contacts = physics.finger_object_contacts()
     success = (not rejected and moved < config.max_push_displacement

@@ -16,7 +16,9 @@ import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand.layout import FINGERS, JOINT_NAMES, NQ, PAD_SITES
+from dexgrasp_env.hand.pose import palm_pose_from_q
 from dexgrasp_env.sim.index import SceneIndex
+from dexgrasp_env.sim.mocap_root import hand_mocap_index
 
 
 class Contact(NamedTuple):
@@ -39,6 +41,8 @@ class Physics:
         self.model = model
         self.data = mujoco.MjData(model) if data is None else data
         self.index = SceneIndex(model)
+        self.hand_mocap = hand_mocap_index(model)
+        """Index of the mocap body the palm is welded to (``dexgraspbench`` preset), else -1."""
 
     # --- hand -------------------------------------------------------------------------------
     def hand_q(self) -> np.ndarray:
@@ -46,16 +50,23 @@ class Physics:
         return self.data.qpos[self.index.hand_qpos].copy()
 
     def set_hand_q(self, q: np.ndarray) -> None:
-        """Teleport the hand to ``q`` (22,): qpos and actuator targets, zero hand velocity."""
+        """Teleport the hand to ``q`` (22,): qpos and actuator targets (and a welded root's
+        mocap body), zero hand velocity."""
         q = validate_q(q)
         self.data.qpos[self.index.hand_qpos] = q
         self.data.qvel[self.index.hand_dof] = 0.0
-        self.data.ctrl[self.index.hand_act] = q
+        self.set_hand_ctrl(q)
         mujoco.mj_forward(self.model, self.data)
 
     def set_hand_ctrl(self, targets: np.ndarray) -> None:
-        """Actuator targets (22,) in ``q`` order (m, rad)."""
+        """Actuator targets (22,) in ``q`` order (m, rad); with a welded root
+        (:mod:`dexgrasp_env.sim.mocap_root`) the mocap body moves to the palm pose of the
+        wrist targets."""
         self.data.ctrl[self.index.hand_act] = targets
+        if self.hand_mocap >= 0:
+            pos, quat = palm_pose_from_q(targets)
+            self.data.mocap_pos[self.hand_mocap] = pos
+            self.data.mocap_quat[self.hand_mocap] = quat
 
     def hand_ctrl(self) -> np.ndarray:
         """Current actuator targets (22,) in ``q`` order."""

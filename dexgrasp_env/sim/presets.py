@@ -12,9 +12,13 @@ so the same grasps can be compared with its numbers: 4 ms step, ``implicitfast``
 impratio 10, ``noslip_iterations`` 2, friction 0.6 / 0.02 with condim 4 on every geom; every
 hand geom (pads included, no priority) solimp (0.5, 0.99, 1e-4, 0.5, 2) and solref (0.005, 1),
 every other geom MuJoCo's defaults (solref 0.02 1, solimp 0.9 0.95 0.001 0.5 2); finger position
-servos kp 5 N m / rad and finger joint damping 0.1 N m s / rad. Kept from our hand: the
-+-0.7 N m finger force range, armature 0.001 and the wrist's joint servos (DexGraspBench welds a
-free root to a mocap body).
+servos kp 5 N m / rad and finger joint damping 0.1 N m s / rad; the hand root welded to a mocap
+body as DexGraspBench's (solimp 0.9 0.95 0.001 0.5 2, solref 0.02 1; the wrist joints become a
+passive free root, :mod:`dexgrasp_env.sim.mocap_root`), so the hand follows its wrist targets
+through that soft weld, not through the stiff wrist servos. Kept from our hand: the +-0.7 N m
+finger force range and the finger armature 0.001 (on the 147 certified records of
+docs/protocols.md, with the weld, removing the force range changed no verdict; finger armature
+0 lost 10 tabletop and 10 fc agreements).
 
 The preset's name is stored in the compiled model (custom text ``dexgrasp_physics``) and read
 back with :func:`model_preset`, so execution can follow the preset's protocol conventions.
@@ -28,6 +32,7 @@ import mujoco
 
 from dexgrasp_env.errors import unknown_name
 from dexgrasp_env.hand.layout import FINGER_JOINTS, TIP_GEOMS
+from dexgrasp_env.sim.mocap_root import weld_hand_root
 
 PHYSICS_PRESETS = ("default", "dexgraspbench")
 PRESET_TEXT = "dexgrasp_physics"
@@ -54,6 +59,7 @@ class _Preset:
     other_contact: tuple[tuple[float, ...], tuple[float, ...]]  # object, table, floor
     finger_kp: float | None = None  # N m / rad; None = the hand model's
     finger_damping: float | None = None  # N m s / rad; None = the hand model's
+    mocap_root: bool = False  # the hand root welded to a mocap body (else the wrist servos)
 
 
 _PRESETS = {
@@ -61,7 +67,7 @@ _PRESETS = {
                        (STIFF_SOLREF, STIFF_SOLIMP)),
     "dexgraspbench": _Preset(0.004, (0.6, 0.02, 1e-4), 2, False,
                              (DGB_HAND_SOLREF, DGB_HAND_SOLIMP), (MUJOCO_SOLREF, MUJOCO_SOLIMP),
-                             finger_kp=5.0, finger_damping=0.1),
+                             finger_kp=5.0, finger_damping=0.1, mocap_root=True),
 }
 
 
@@ -87,6 +93,8 @@ def apply_physics_preset(spec: mujoco.MjSpec, name: str) -> None:
     for geom in spec.geoms:
         _set_contact(geom, preset, in_hand=id(geom) in hand, is_pad=geom.name in TIP_GEOMS)
     _set_finger_servos(spec, preset)
+    if preset.mocap_root:
+        weld_hand_root(spec)
     spec.add_text(name=PRESET_TEXT, data=name)
 
 
