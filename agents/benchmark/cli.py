@@ -49,6 +49,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--default-density", type=float, default=None,
                    help="kg/m^3 for mesh-folder objects missing from masses.json (default 500)")
     p.add_argument("--no-render", action="store_true", help="skip the rendered images")
+    p.add_argument("--video", action="store_true",
+                   help="also record each planner's first trial per object as a short video")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
@@ -66,7 +68,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             backend=args.backend, point_cloud=args.point_cloud, point_noise=args.point_noise,
             n_points=args.n_points, rejected_trials=args.rejected_trials,
             export_dir=args.export_dexgraspbench, default_density=args.default_density,
-            render=not args.no_render, progress=not args.quiet)
+            render=not args.no_render, video=args.video, progress=not args.quiet)
     except DexGraspError as err:
         print(f"dexgrasp-bench: error: {err}", file=sys.stderr)
         return 2

@@ -35,7 +35,8 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
                   point_cloud: str = "cameras", point_noise: float = 0.0, n_points: int = 1024,
                   rejected_trials: int = 0, export_dir: str | Path | None = None,
                   default_density: float | None = None, render: bool = True,
-                  progress: bool = True, report: bool = True) -> BenchmarkResult:
+                  video: bool = False, progress: bool = True,
+                  report: bool = True) -> BenchmarkResult:
     """Run every trial of every planner on every object; write the report with ``out_dir``.
 
     Args:
@@ -56,7 +57,8 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
         export_dir: also write every executed plan as a DexGraspBench grasp file there.
         default_density: kg/m^3 for mesh-folder objects without a ``masses.json`` entry.
         render: render each (planner, object)'s first trial and every success on the diversity
-            object (needs ``out_dir``).
+            object (needs ``out_dir``); video: also record each (planner, object)'s first
+            trial as a video next to its image (slower: every trial renders frames).
 
     Raises:
         UnknownNameError: an unknown planner, protocol, physics, point cloud or object.
@@ -79,6 +81,7 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
     settings = dict(protocol=protocol, physics=physics, seed=int(seed), point_cloud=point_cloud,
                     point_noise=float(point_noise), n_points=int(n_points),
                     render=bool(render and out_dir is not None), render_all=[DIVERSITY_OBJECT],
+                    video=bool(video and render and out_dir is not None),
                     export_dir=str(Path(export_dir).resolve()) if export_dir else None)
     keys = trial_keys(labels, [s.name for s in specs], counts, rejected)
     root = Path(out_dir).resolve() if out_dir is not None else None

@@ -30,7 +30,8 @@ class Job:
         planner: the planner label; instance: a planner object (in-process runs only) or None.
         obj: the object; keys: the trials to run (all of ``planner`` and ``obj``).
         settings: run settings (:data:`~.store.RESULT_SETTINGS`, ``render``, ``render_all``
-            (object names whose every successful trial is rendered), ``export_dir``, ``hand``).
+            (object names whose every successful trial is rendered), ``video`` (record trial 0
+            of each planner and object next to its image, mp4 or gif), ``export_dir``, ``hand``).
         out_dir: the run folder (trial files, images) or None (results only returned).
     """
 
@@ -62,7 +63,8 @@ class _WorkerCache:
                 "DexGrasp-v0", protocol=settings["protocol"], physics=settings["physics"],
                 point_cloud_mode=settings["point_cloud"], point_noise=settings["point_noise"],
                 n_points=settings["n_points"], hand=settings.get("hand", "builtin"),
-                render_mode="rgb_array" if settings.get("render") else None, **obj.env_kwargs())
+                render_mode="rgb_array" if settings.get("render") else None,
+                record_video=bool(settings.get("video")), **obj.env_kwargs())
             self.env_key = key
         return self.env
 
@@ -161,6 +163,8 @@ def _finish(env: Any, job: Job, key: TrialKey, result: TrialResult) -> TrialResu
         (Path(job.out_dir) / rel).parent.mkdir(parents=True, exist_ok=True)
         iio.imwrite(Path(job.out_dir) / rel, env.unwrapped.render_object_view())
         result = replace(result, image=str(rel))
+        if settings.get("video") and key.mode == "plan" and key.index == 0:
+            env.unwrapped.save_video(str(Path(job.out_dir) / rel.with_suffix(".mp4")))
     if settings.get("export_dir") and result.plan is not None and result.info:
         from dexgrasp_agents.benchmark.export import export_trial
 

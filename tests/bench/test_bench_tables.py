@@ -59,14 +59,15 @@ def test_table3_splits_by_certificate_outcome_and_mode():
 
 def test_table5_reads_the_planner_timings():
     t = table5(_result())
-    assert t.header[2:] == ["cvae time (s)", "cvae repeats", "ik time (s)", "ik repeats",
-                            "total time (s)", "plan() wall time (s, measured)"]
+    assert t.header[2:] == ["cvae time (s)", "ik time (s)", "ik repeats", "total time (s)",
+                            "plan() wall time (s, measured)"]
     novel = t.rows[0]
     assert novel[:2] == ["bilevel (sim)", "novel"]
-    assert novel[2] == "0.35 (0.18, 0.53)" and novel[3] == "-" and novel[5] == "2.00 (2.00, 2.00)"
-    assert novel[6] == "4.50 (2.75, 6.25)" and novel[7] == "5.500 (3.750, 7.250)"
+    assert novel[2] == "0.35 (0.18, 0.53)" and novel[3] == "-" and novel[4] == "2.0 (2.0, 2.0)"
+    assert novel[5] == "4.50 (2.75, 6.25)" and novel[6] == "5.500 (3.750, 7.250)"
     paper = [r for r in t.rows if r[0].startswith("Ours (paper") and r[1] == "overall"][0]
-    assert paper[6] == "14.40 (5.67, 34.71)"
+    assert paper[2:] == ["0.95 (0.93, 0.97)", "9.81 (2.16, 20.07)", "2.0 (1.0, 4.0)",
+                         "14.40 (5.67, 34.71)", "-"]
 
 
 def test_clusters_are_complete_linkage_at_2cm():

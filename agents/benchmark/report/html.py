@@ -30,6 +30,13 @@ def _figure(src: str, caption: str) -> str:
             f"</a><figcaption>{escape(caption)}</figcaption></figure>")
 
 
+def _videos(result: BenchmarkResult, image: str) -> list[str]:
+    """The video files recorded next to a trial's image (mp4, or the gif fallback)."""
+    stem = Path(image).with_suffix("")
+    return [f"{stem}{ext}" for ext in (".mp4", ".gif")
+            if result.out_dir is not None and (result.out_dir / f"{stem}{ext}").is_file()]
+
+
 def write_index(result: BenchmarkResult, tables: list[Table], diversity: list[dict],
                 path: Path) -> None:
     """Write the page: settings, tables, plots, diversity grids, the per-trial images, files."""
@@ -59,6 +66,11 @@ def write_index(result: BenchmarkResult, tables: list[Table], diversity: list[di
         figs = [_figure(t.image, f"{t.object} #{t.trial}: {'success' if t.success else 'failure'}")
                 for t in result.select(p) if t.image and t.trial == 0]
         parts.append(f"<h3>{escape(p)}</h3><div class='imgs'>{''.join(figs) or 'none'}</div>")
+        videos = [v for t in result.select(p) if t.image and t.trial == 0
+                  for v in _videos(result, t.image)]
+        if videos:
+            parts.append("<p>Videos: " + " · ".join(
+                f'<a href="{escape(v)}">{escape(Path(v).stem)}</a>' for v in videos) + "</p>")
     files = ["report.md", "results.json", "trials.csv", "run.json"]
     parts.append("<h2>Files</h2><p>" + " · ".join(f'<a href="{f}">{f}</a>' for f in files)
                  + "</p></body></html>")

@@ -18,48 +18,54 @@ STAGES = ("cvae", "ik", "refine")
 """The paper's stages, in its column order."""
 
 
-def stage_names(result: BenchmarkResult) -> list[str]:
-    """The stages present in the run's timings: :data:`STAGES` first, then others, ``total`` last."""
-    seen = {k for t in result.trials for k in (t.metadata.get("timings") or {})}
-    seen |= {k for t in result.trials for k in (t.metadata.get("repeats") or {})}
+def stage_names(result: BenchmarkResult) -> tuple[list[str], set[str]]:
+    """The stages present in the run's timings (:data:`STAGES` first, then others, ``total``
+    last) and the stages that have repeats."""
+    timed = {k for t in result.trials for k in (t.metadata.get("timings") or {})}
+    repeated = {k for t in result.trials for k in (t.metadata.get("repeats") or {})}
+    seen = timed | repeated
     extra = sorted(seen - set(STAGES) - {"total"})
-    return [*[s for s in STAGES if s in seen], *extra, *(["total"] if "total" in seen else [])]
+    order = [*[s for s in STAGES if s in seen], *extra, *(["total"] if "total" in seen else [])]
+    return order, repeated - {"total"}
+
+
+def _cells(stages: list[str], repeated: set[str], times, repeats) -> list[str]:
+    """Per stage its time spread and, for stages with repeats, the repeats spread."""
+    out = []
+    for s in stages:
+        out.append(fmt_spread(times(s)))
+        if s in repeated:
+            out.append(fmt_spread(repeats(s), 1))
+    return out
 
 
 def table5(result: BenchmarkResult) -> Table:
     """Per planner and set (and overall), each stage's time and repeats and the total."""
-    stages = stage_names(result)
+    stages, repeated = stage_names(result)
     header = ["Method", "Set"]
     for s in stages:
-        header += [f"{s} time (s)"] + ([f"{s} repeats"] if s != "total" else [])
+        header += [f"{s} time (s)"] + ([f"{s} repeats"] if s in repeated else [])
     header.append("plan() wall time (s, measured)")
     rows = []
     for p in result.planners():
         for cat in [*result.categories(), "overall"]:
             trials = [t for t in result.select(p, category=None if cat == "overall" else cat)
                       if t.plan_time is not None]
-            row: list[object] = [f"{p} (sim)", cat]
-            for s in stages:
-                row.append(fmt_spread(spread((t.metadata.get("timings") or {}).get(s)
-                                             for t in trials)))
-                if s != "total":
-                    row.append(fmt_spread(spread((t.metadata.get("repeats") or {}).get(s)
-                                                 for t in trials)))
-            row.append(fmt_spread(spread(t.plan_time for t in trials), 3))
-            rows.append(row)
+            stage = lambda key, s: spread((t.metadata.get(key) or {}).get(s) for t in trials)  # noqa: E731
+            rows.append([f"{p} (sim)", cat, *_cells(stages, repeated,
+                                                    lambda s: stage("timings", s),
+                                                    lambda s: stage("repeats", s)),
+                         fmt_spread(spread(t.plan_time for t in trials), 3)])
             if p == "bilevel" and cat in PAPER_TIMING:
                 paper = PAPER_TIMING[cat]
-                prow: list[object] = ["Ours (paper, hardware PC)", cat]
-                for s in stages:
-                    prow.append(fmt_spread(paper.get(s)))
-                    if s != "total":
-                        prow.append(fmt_spread(paper.get(f"{s}_repeats")))
-                prow.append(fmt_spread(paper["total"]))
-                rows.append(prow)
+                rows.append(["Ours (paper, hardware PC)", cat,
+                             *_cells(stages, repeated, paper.get,
+                                     lambda s: paper.get(f"{s}_repeats")), "-"])
     note = ("Stage times and repeats from plan.metadata['timings'] / ['repeats'] (the planner's "
-            "own clock); the last column is the benchmark's clock around planner.plan, in the "
-            f"worker processes of this run ({result.settings.get('workers', 1)} worker(s) on a "
-            "shared machine: compare ratios within a run). Failed plans count where they ran.")
+            "own clock; the paper's BO is 'refine'); the last column is the benchmark's clock "
+            "around planner.plan, in the worker processes of this run "
+            f"({result.settings.get('workers', 1)} worker(s) on a shared machine: compare ratios "
+            "within a run). Failed plans count where they ran.")
     return Table("table5", "Table 5: timing per grasp", header, rows, note)
 
 
