@@ -92,20 +92,20 @@ def perceive(obs: dict, config: RobotConfig, out: Path, mass: float | None, log:
 
 def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path: Path,
                         start_q: np.ndarray, config: RobotConfig, log: DecisionLog,
-                        rng: np.random.Generator, seed: int) -> tuple[Trajectory | None, int]:
-    """Step 4: the trajectory of the first plan that passed the gate (None if none did) and
-    the number of plans tried."""
+                        rng: np.random.Generator, seed: int) -> tuple[Trajectory | None, int, str]:
+    """Step 4: the trajectory of the first plan that passed the gate (None if none did), the
+    number of plans tried, and why the search stopped."""
     seen: list[np.ndarray] = []
     for attempt in range(config.max_plans):
         try:
             plan = planner.plan({"point_cloud": points}, rng)
         except DexGraspError as err:
             log.write("plan", attempt=attempt, error=f"{type(err).__name__}: {err}")
-            return None, attempt
+            return None, attempt, f"the planner found no further plan ({type(err).__name__})"
         if any(np.allclose(plan.q, q) for q in seen):
             log.write("plan", attempt=attempt, duplicate=True, note="the planner returned a "
                       "plan already tried; no further plans")
-            return None, attempt
+            return None, attempt, "the planner returned a plan already tried"
         seen.append(plan.q)
         log.write("plan", attempt=attempt, planner=plan.planner, q=plan.q,
                   certified=plan.certificate.certified, has_pregrasp=plan.pregrasp is not None)
@@ -114,8 +114,8 @@ def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path:
         log.write("sim_validation", attempt=attempt, passed=gate.passed, reasons=gate.reasons,
                   executor=gate.executor, stream=gate.stream)
         if gate.passed:
-            return gate.trajectory, attempt + 1
-    return None, config.max_plans
+            return gate.trajectory, attempt + 1, "passed"
+    return None, config.max_plans, f"the limit of {config.max_plans} plans was reached"
 
 
 def execute(robot: Robot, trajectory: Trajectory, config: RobotConfig, log: DecisionLog,
@@ -164,12 +164,12 @@ def run_pipeline(robot: Robot, planner: Any, config: RobotConfig, out_dir: str |
                 except DexGraspError as err:
                     return _abort(log, EXIT_NOT_VALIDATED, f"perception failed: {err}", 0)
                 start_q = q_from_action(obs, invert(config.T_base_world))
-                trajectory, tried = find_validated_plan(planner, points, model, mesh_path,
-                                                        start_q, config, log, rng, seed)
+                trajectory, tried, why = find_validated_plan(planner, points, model, mesh_path,
+                                                             start_q, config, log, rng, seed)
                 if trajectory is None:
                     return _abort(log, EXIT_NOT_VALIDATED, f"no plan passed the simulation "
-                                  f"gate ({tried} tried, limit {config.max_plans}); nothing "
-                                  "was sent to the robot", tried)
+                                  f"gate ({tried} tried; {why}); nothing was sent to the "
+                                  "robot", tried)
                 sent, outcome = execute(robot, trajectory, config, log, realtime)
         except RobotError as err:
             sent = sum(e["event"] == "command" for e in log.events)

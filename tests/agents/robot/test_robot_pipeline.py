@@ -93,3 +93,35 @@ def test_dry_run_validates_and_transmits_nothing(sugar_box_observation, tmp_path
     events = decisions(tmp_path)
     assert robot.commands == [] and events[-1]["event"] == "dry_run_complete"
     assert all(e["dry_run"] for e in events if e["event"] == "command")
+
+
+class SequencePlanner:
+    """Plans the hardcoded grasp with the wrist moved by each offset (m) in turn."""
+
+    name = "sequence"
+
+    def __init__(self, offsets):
+        self.offsets = list(offsets)
+
+    def plan(self, observation, rng):
+        return OffsetPlanner(tuple(self.offsets.pop(0))).plan(observation, rng)
+
+
+def test_the_next_plan_is_tried_after_a_rejection(sugar_box_observation, tmp_path):
+    robot = _recording(sugar_box_observation)
+    planner = SequencePlanner([(0.2, 0.0, 0.0), (0.0, 0.0, 0.0)])
+    result = run_pipeline(robot, planner, RobotConfig(), tmp_path)
+    assert result.exit_code == EXIT_EXECUTED and result.plans_tried == 2
+    gates = [e["passed"] for e in decisions(tmp_path) if e["event"] == "sim_validation"]
+    assert gates == [False, True] and len(robot.commands) == result.ticks_sent
+
+
+def test_the_search_stops_at_the_plan_limit(sugar_box_observation, tmp_path):
+    robot = _recording(sugar_box_observation)
+    planner = SequencePlanner([(0.2, 0.0, 0.0), (-0.2, 0.0, 0.0), (0.0, 0.2, 0.0), (0, 0, 0)])
+    config = RobotConfig(max_plans=3)
+    result = run_pipeline(robot, planner, config, tmp_path)
+    assert result.exit_code == EXIT_NOT_VALIDATED and robot.commands == []
+    events = decisions(tmp_path)
+    assert sum(e["event"] == "sim_validation" for e in events) == 3
+    assert "limit of 3 plans" in events[-1]["reason"]
