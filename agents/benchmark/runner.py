@@ -90,7 +90,7 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
         write_json_atomic(root / "run.json", {
             "settings": settings, "planners": labels, "trials": counts, "rejected": rejected,
             "rejected_skipped": skipped, "objects": [vars(s) for s in specs]})
-    jobs = _jobs(keys, done, specs, settings, root, instances)
+    jobs = _jobs(keys, done, specs, settings, root, instances, int(workers))
     if export_dir and jobs:
         from dexgrasp_agents.benchmark.export import write_object_folders
 
@@ -166,14 +166,19 @@ def _resume(root: Path | None, keys: list[TrialKey], settings: dict) -> dict[Tri
 
 
 def _jobs(keys: list[TrialKey], done: dict, specs: list[ObjectSpec], settings: dict,
-          root: Path | None, instances: dict[str, Any]) -> list[Job]:
+          root: Path | None, instances: dict[str, Any], workers: int) -> list[Job]:
+    """The pending trials as jobs of one planner and object each; a (planner, object) with many
+    trials is split so that every worker gets work (about two jobs per worker at least)."""
     by_name = {s.name: s for s in specs}
     groups: dict[tuple[str, str], list[TrialKey]] = {}
     for k in keys:
         if k not in done:
             groups.setdefault((k.object, k.planner), []).append(k)
-    return [Job(p, by_name[o], ks, settings, str(root) if root else None, instances.get(p))
-            for (o, p), ks in groups.items()]
+    pending = sum(map(len, groups.values()))
+    size = max(1, -(-pending // (2 * workers))) if workers > 1 else max(1, pending)
+    return [Job(p, by_name[o], ks[i:i + size], settings, str(root) if root else None,
+                instances.get(p))
+            for (o, p), ks in groups.items() for i in range(0, len(ks), size)]
 
 
 def _execute(jobs: list[Job], workers: int, backend: str, progress: bool,

@@ -41,6 +41,7 @@ def write_json_atomic(path: Path, doc: Any) -> None:
     try:
         with os.fdopen(fd, "w") as fh:
             json.dump(doc, fh, allow_nan=False)
+        os.chmod(tmp, 0o644)  # mkstemp creates 0600; the run folder is meant to be shared
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
