@@ -48,6 +48,17 @@ class GenerateConfig:
             (see :mod:`dexgrasp_dataset.pipeline.wrist_seeds`).
         check_margin: safety margin (m) inside the IK tolerance and the pad band, so that a
             record still verifies after its float32 round trip.
+        reach_samples, reach_seed: size and seed of the hand's pad-triangle table
+            (:mod:`dexgrasp_dataset.pipeline.reach`); reach_max_distance: assignments whose
+            descriptor distance to the table exceeds this are pruned before the IK (a measured
+            rule; None keeps all); reach_bin: within each chunk of ``reach_chunk`` assignments
+            of the seeded order, assignments go to the IK by distance bins of this width (nearest
+            first, the seeded order within a bin).
+        max_ik_attempts: per-task budget of IK attempts (one assignment from one wrist seed);
+            a task that spends it stops with the reason recorded in its counts (None: no
+            budget); hopeless_attempts: a task that has kept no record after this many IK
+            attempts stops (None: never); max_candidates: only the first this many
+            assignments of the seeded order are used (None: all; bounded audits).
         certify: keep only records whose :class:`~dexgrasp_env.certificate.Certifier`
             certificate holds (their forces become the load QP's squeeze and they carry a
             certified pre-grasp); False keeps every kinematically feasible record (the paper's
@@ -83,6 +94,14 @@ class GenerateConfig:
     seed_curl: tuple[float, ...] = (1.0, 0.7, 1.25)
     seed_direction_weight: float = 0.3
     check_margin: float = 1e-5
+    reach_samples: int = 30000
+    reach_seed: int = 0
+    reach_max_distance: float | None = 4.0
+    reach_bin: float = 1.0
+    reach_chunk: int = 16384
+    max_ik_attempts: int | None = 12000
+    hopeless_attempts: int | None = 4000
+    max_candidates: int | None = None
     certify: bool = True
     certificate: CertificateConfig = field(default_factory=CertificateConfig)
 
@@ -93,7 +112,8 @@ class GenerateConfig:
         if not isinstance(self.certificate, CertificateConfig):
             raise InvalidArgumentError(
                 f"certificate must be a CertificateConfig or its dict, got {type(self.certificate).__name__}")
-        for name in ("rest_poses", "n_drops", "ik_iters", "seeds_per_grasp", "batch"):
+        for name in ("rest_poses", "n_drops", "ik_iters", "seeds_per_grasp", "batch",
+                     "reach_samples", "reach_chunk"):
             if int(getattr(self, name)) < 1:
                 raise InvalidArgumentError(f"{name} must be >= 1, got {getattr(self, name)}")
         if self.points < 8:
@@ -107,6 +127,12 @@ class GenerateConfig:
         if not lo < -self.pad_depth < hi <= 0:
             raise InvalidArgumentError(
                 f"pad_band {self.pad_band} m must bracket -pad_depth = {-self.pad_depth} m")
+        if not self.reach_bin > 0:
+            raise InvalidArgumentError(f"reach_bin must be > 0, got {self.reach_bin}")
+        for name in ("reach_max_distance", "max_ik_attempts", "hopeless_attempts", "max_candidates"):
+            value = getattr(self, name)
+            if value is not None and not value > 0:
+                raise InvalidArgumentError(f"{name} must be > 0 or None, got {value}")
         if self.max_grasps_per_pose is not None and self.max_grasps_per_pose < 1:
             raise InvalidArgumentError(
                 f"max_grasps_per_pose must be >= 1 or None, got {self.max_grasps_per_pose}")

@@ -4,7 +4,8 @@ Each kinematically feasible record first gets the paper's contact forces (the in
 re-verified from its float32 values). With ``config.certify`` the record is then completed and
 certified by :class:`dexgrasp_env.certificate.Certifier` at the task's rest pose: its forces become
 the load QP's squeeze, it gets a certified pre-grasp, and it is kept only when every check holds;
-the failed checks are counted per name.
+the failed checks are counted per name (``failed``, a record may fail several) and by the first
+check that failed (``first_failed``, one per record).
 """
 
 from __future__ import annotations
@@ -44,7 +45,9 @@ class RecordStage:
         self.cloud, self.cfg, self.length, self.certifier = cloud, config, length, certifier
         self.rows: list[dict[str, np.ndarray]] = []
         self.failed: Counter[str] = Counter()
+        self.first_failed: Counter[str] = Counter()
         self.force_rejects = 0
+        self.evaluated = 0
 
     def keep(self, asg: np.ndarray, qs: np.ndarray) -> np.ndarray:
         """(B,) mask of the records (assignments (B, 3), q (B, 22)) kept; their columns are
@@ -85,8 +88,10 @@ class RecordStage:
             return row
         plan = self.certifier.prepare(GraspPlan(q=q, contacts=contacts, normals=normals))
         cert = plan.certificate
+        self.evaluated += 1
         if not cert.certified:
             self.failed.update(cert.failed)
+            self.first_failed[cert.failed[0] if cert.failed else "unknown"] += 1
             return None
         probe = self.certifier.probe.probe(plan.q)
         row.update(forces=plan.forces, residual=cert.residual, certified=True,

@@ -29,15 +29,22 @@ from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX, GRASP_FINGERS
 from dexgrasp_env.kinematics import HandKinematics
 
 
+LOSS_STAGES = ("lost_no_clear_seed", "lost_ik_residual", "lost_collision", "lost_pad_band")
+"""Why an assignment found no kinematic record, by the furthest check any of its seeds passed:
+every seed screened out, the IK missed a target or a limit, MuJoCo reported a forbidden contact,
+a pad's signed distance left the band."""
+
+
 @dataclass
 class StageTimes:
     """Seconds spent per stage of the kinematic filter."""
 
+    seeds: float = 0.0
     ik: float = 0.0
     checks: float = 0.0
     collision: float = 0.0
     attempts: int = 0
-    counts: dict[str, int] = field(default_factory=dict)
+    counts: dict[str, int] = field(default_factory=dict)  # LOSS_STAGES -> assignments
 
 
 def round_q(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
@@ -104,11 +111,14 @@ class KinematicFilter:
         """
         b = len(targets)
         cfg = self.cfg
+        t_seed = time.perf_counter()
         seeds = wrist_seeds(self.kin, targets, normals, centre, cfg.seeds_per_grasp,
                             swing_deg=cfg.seed_swing_deg, curl=cfg.seed_curl,
                             direction_weight=cfg.seed_direction_weight)
+        self.times.seeds += time.perf_counter() - t_seed
         q_out = np.zeros((b, 22), np.float32)
         done = np.zeros(b, bool)
+        reached = np.zeros(b, np.int64)  # furthest check any seed passed, index into LOSS_STAGES
         for s in range(seeds.shape[1]):
             todo = np.flatnonzero(~done)
             t0 = time.perf_counter()
@@ -116,19 +126,24 @@ class KinematicFilter:
             self.times.collision += time.perf_counter() - t0
             if len(todo) == 0:
                 continue
+            reached[todo] = np.maximum(reached[todo], 1)
             q32 = self._ik(targets[todo], seeds[todo, s], normals[todo])
             t0 = time.perf_counter()
             ok, pads = self._cheap_checks(q32, targets[todo])
             t1 = time.perf_counter()
+            reached[todo[ok]] = np.maximum(reached[todo[ok]], 2)
             for k in np.flatnonzero(ok):
                 ok[k] = self.checker.contacts_ok(q32[k].astype(np.float64))
             t2 = time.perf_counter()
+            reached[todo[ok]] = np.maximum(reached[todo[ok]], 3)
             if ok.any():
                 ok[ok] = self._band(pads[ok])
             self.times.checks += (t1 - t0) + (time.perf_counter() - t2)
             self.times.collision += t2 - t1
             done[todo[ok]] = True
             q_out[todo[ok]] = q32[ok]
+        for i, name in enumerate(LOSS_STAGES):
+            self.times.counts[name] = self.times.counts.get(name, 0) + int((reached[~done] == i).sum())
         return done, q_out
 
     def _ik(self, targets: np.ndarray, q0: np.ndarray, normals: np.ndarray) -> np.ndarray:
@@ -144,4 +159,4 @@ class KinematicFilter:
         return round_q(res.q.numpy(), self.lower, self.upper)
 
 
-__all__ = ["KinematicFilter", "StageTimes", "pad_targets", "round_q"]
+__all__ = ["LOSS_STAGES", "KinematicFilter", "StageTimes", "pad_targets", "round_q"]

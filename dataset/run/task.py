@@ -14,10 +14,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dexgrasp_dataset.caches import cached_asset, cached_kinematics, cached_model
+from dexgrasp_dataset.pipeline.reach import cached_reach
 from dexgrasp_dataset.pipeline.candidates import candidate_assignments
 from dexgrasp_dataset.pipeline.collision import CollisionChecker
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.pipeline.ik_filter import KinematicFilter, pad_targets
+from dexgrasp_dataset.pipeline.order import reach_chunks
 from dexgrasp_dataset.pipeline.sampling import PoseCloud, pose_cloud
 from dexgrasp_dataset.seeding import stream_rng
 from dexgrasp_dataset.pipeline.certify import RecordStage
@@ -87,6 +89,7 @@ def _run_pose(result: PoseResult, pose: dict, cfg: GenerateConfig) -> None:
     t1 = time.perf_counter()
     rng = stream_rng(cfg.seed, asset.name, result.pose_index, "order")
     asg, n_tri = candidate_assignments(cloud.points, cloud.normals, cloud.tangents, cfg, rng)
+    asg = asg[:cfg.max_candidates]
     t2 = time.perf_counter()
     checker = CollisionChecker(cached_model(result.spec, cfg.mesh_density, cfg.hand, cfg.physics))
     checker.set_object(position, quat)
@@ -96,43 +99,80 @@ def _run_pose(result: PoseResult, pose: dict, cfg: GenerateConfig) -> None:
     certifier = (Certifier(asset, np.r_[position, quat], cfg.certificate, hand=cfg.hand)
                  if cfg.certify else None)
     stage = RecordStage(cloud, cfg, length, certifier)
-    kinematic = _solve_in_batches(kf, cloud, asg, cfg, stage)
+    table = cached_reach(cfg.hand, cfg.reach_samples, cfg.reach_seed)
+    t_reach = time.perf_counter()
+    loop = _solve_in_batches(kf, cloud, asg, cfg, stage, table)
     t3 = time.perf_counter()
     result.columns = {"object": np.array(asset.name), "rest_pose": np.r_[position, quat],
                       "rest_pose_index": np.array(result.pose_index), "point_cloud": cloud.points,
                       **stage.columns()}
-    kin_time = kf.times.ik + kf.times.checks + kf.times.collision
-    result.times = {"sampling": t1 - t0, "triplets": t2 - t1, "ik": kf.times.ik,
-                    "checks": kf.times.checks, "collision": kf.times.collision,
-                    "forces_and_certificate": t3 - t2 - kin_time, "task": time.perf_counter() - t0}
+    kin_time = kf.times.seeds + kf.times.ik + kf.times.checks + kf.times.collision
+    result.times = {"sampling": t1 - t0, "triplets": t2 - t1, "reach": loop.pop("reach_seconds"),
+                    "seeds": kf.times.seeds, "ik": kf.times.ik, "checks": kf.times.checks, "collision": kf.times.collision,
+                    "task": time.perf_counter() - t0}
+    result.times["forces_and_certificate"] = (t3 - t_reach) - kin_time - result.times["reach"]
+    result.times["setup"] = t_reach - t2
     result.counts = {"points": len(cloud.points), "feasible_triplets": n_tri,
-                     "candidates": len(asg), "ik_attempts": kf.times.attempts,
-                     "kinematic_records": kinematic, "dropped_by_force_check": stage.force_rejects,
-                     "dropped_by_certificate": dict(stage.failed), "records": len(stage.rows)}
+                     "candidates": len(asg), "ik_attempts": kf.times.attempts, **loop,
+                     **kf.times.counts, "dropped_by_force_check": stage.force_rejects,
+                     "dropped_by_certificate": dict(stage.failed),
+                     "certificate_first_failure": dict(stage.first_failed),
+                     "certificates_evaluated": stage.evaluated, "records": len(stage.rows)}
+
+
+STOP_REASONS = ("cap", "no_record_in_budget", "ik_attempt_budget", "candidates_exhausted")
+"""Why a task stopped: it reached ``max_grasps_per_pose``; it had kept no record after
+``hopeless_attempts`` IK attempts (reported as such, not searched further); it spent
+``max_ik_attempts``; or every candidate was tried."""
 
 
 def _solve_in_batches(kf: KinematicFilter, cloud: PoseCloud, asg: np.ndarray,
-                      cfg: GenerateConfig, stage: RecordStage) -> int:
-    """Run the candidates through IK and the record stage until the cap; returns how many were
-    kinematically feasible (the kept records are in ``stage.rows``, in candidate order).
+                      cfg: GenerateConfig, stage: RecordStage, table) -> dict:
+    """Run the candidates through the reach order, IK and the record stage until the cap or the
+    budget; returns the loop's counts (the kept records are in ``stage.rows``, in IK order).
 
     Candidates go in blocks of ``cfg.batch`` (smaller while a cap is close: 16 per missing
     record, at least 64); block sizes depend only on the task's own progress, so the result
     does not depend on the worker count."""
-    cap = cfg.max_grasps_per_pose
-    feasible, start = 0, 0
-    while start < len(asg) and (cap is None or len(stage.rows) < cap):
-        size = cfg.batch if cap is None else min(cfg.batch, max(64, 16 * (cap - len(stage.rows))))
-        block = asg[start:start + size]
-        p, n = cloud.points[block], cloud.normals[block]
-        ok, q = kf.solve(pad_targets(p, n, cfg.pad_depth), n, cloud.position)
-        feasible += int(ok.sum())
-        for k in np.flatnonzero(ok):  # one at a time, so the cap stops at exactly cap records
+    cap, budget, hopeless = cfg.max_grasps_per_pose, cfg.max_ik_attempts, cfg.hopeless_attempts
+    out = {"reach_scored": 0, "pruned_by_reach": 0, "ik_candidates": 0, "kinematic_records": 0,
+           "stopped_by": "candidates_exhausted", "attempts_to_first_record": -1,
+           "reach_seconds": 0.0}
+    t0 = time.perf_counter()
+    for chunk, pruned in reach_chunks(asg, cloud, cfg, table):
+        out["reach_seconds"] += time.perf_counter() - t0
+        out["pruned_by_reach"] += pruned
+        out["reach_scored"] += pruned + len(chunk)
+        start = 0
+        while start < len(chunk):
             if cap is not None and len(stage.rows) >= cap:
+                out["stopped_by"] = "cap"
                 break
-            stage.keep(block[k:k + 1], q[k:k + 1])
-        start += size
-    return feasible
+            if hopeless is not None and not stage.rows and kf.times.attempts >= hopeless:
+                out["stopped_by"] = "no_record_in_budget"
+                break
+            if budget is not None and kf.times.attempts >= budget:
+                out["stopped_by"] = "ik_attempt_budget"
+                break
+            size = cfg.batch if cap is None else min(cfg.batch, max(64, 16 * (cap - len(stage.rows))))
+            block = chunk[start:start + size]
+            p, n = cloud.points[block], cloud.normals[block]
+            ok, q = kf.solve(pad_targets(p, n, cfg.pad_depth), n, cloud.position)
+            out["kinematic_records"] += int(ok.sum())
+            out["ik_candidates"] += len(block)
+            for k in np.flatnonzero(ok):  # one at a time, so the cap stops at exactly cap records
+                if cap is not None and len(stage.rows) >= cap:
+                    break
+                stage.keep(block[k:k + 1], q[k:k + 1])
+                if stage.rows and out["attempts_to_first_record"] < 0:
+                    out["attempts_to_first_record"] = kf.times.attempts
+            start += size
+        if out["stopped_by"] != "candidates_exhausted":
+            break
+        t0 = time.perf_counter()
+    if cap is not None and len(stage.rows) >= cap:
+        out["stopped_by"] = "cap"
+    return out
 
 
-__all__ = ["ObjectPlan", "PoseResult", "plan_object", "run_pose"]
+__all__ = ["STOP_REASONS", "ObjectPlan", "PoseResult", "plan_object", "run_pose"]
