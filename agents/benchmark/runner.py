@@ -201,6 +201,10 @@ def _execute(jobs: list[Job], workers: int, backend: str, progress: bool,
                 out[TrialKey(r.planner, r.object, r.mode, r.trial)] = r
             bar.update(len(docs))
             bar.set_postfix(ok=sum(r.success for r in out.values()))
+    except BaseException:  # interrupted: stop the workers now (finished trials are on disk)
+        if hasattr(pool, "terminate"):
+            pool.terminate()
+        raise
     finally:
         bar.close()
         pool.close()

@@ -80,3 +80,13 @@ def test_diverged_trials_are_no_measurement():
     result = BenchmarkResult(trials)
     assert result.counts() == (1, 2) and result.counts("p", "sugar_box") == (1, 2)
     assert "1 diverged trial(s) left out of every count: p/sugar_box#2" in summary_table(result).note
+
+
+def test_ray_backend_without_ray_says_how_to_get_it():
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        with pytest.raises(InvalidArgumentError, match=r"backend 'ray' needs the optional extra"):
+            run_benchmark("hardcoded", "sugar_box", 1, backend="ray", progress=False)
+    else:
+        pytest.skip("ray is installed: the missing-extra error cannot occur")

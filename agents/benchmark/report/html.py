@@ -56,8 +56,10 @@ def write_index(result: BenchmarkResult, tables: list[Table], diversity: list[di
                  + _figure("success_per_object.png", "success per object") + "</div>")
     parts.append('<h2 id="diversity">Diversity (Fig. 4)</h2>')
     for d in diversity:
+        plural = "" if d["distinct"] == 1 else "s"
         parts.append(f"<p>{escape(d['planner'])} on {escape(d['object'])}: <b>{d['distinct']}"
-                     f"</b> distinct grasps (contacts clustered at {d['radius_m'] * 100:.0f} cm) "
+                     f"</b> distinct grasp{plural} (contacts clustered at "
+                     f"{d['radius_m'] * 100:.0f} cm) "
                      f"among {d['successes']} successes.</p>")
         if d.get("image"):
             parts.append(f'<div class="imgs">{_figure(d["image"], "distinct grasps")}</div>')

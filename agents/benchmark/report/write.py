@@ -89,7 +89,8 @@ def _settings_line(result: BenchmarkResult) -> str:
 
 def _diversity_line(d: dict) -> str:
     img = f" ![grid]({d['image']})" if d.get("image") else ""
-    return (f"{d['planner']} on {d['object']}: **{d['distinct']} distinct grasps** (contacts "
+    plural = "" if d["distinct"] == 1 else "s"
+    return (f"{d['planner']} on {d['object']}: **{d['distinct']} distinct grasp{plural}** (contacts "
             f"clustered at {d['radius_m'] * 100:.0f} cm) among {d['successes']} successes.{img}")
 
 
