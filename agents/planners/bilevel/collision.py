@@ -4,10 +4,11 @@ Every collision geom of the hand (``contype`` or ``conaffinity`` set) becomes sp
 
 * a box with half-sizes ``h`` and smallest half-size ``r`` becomes spheres of radius ``r`` centred
   on a grid of its mid-plane spanning ``|y| <= h_y - r, |z| <= h_z - r`` (the two larger axes),
-  spacing at most ``r / 2``: the union is the box with every edge rounded by radius ``r``. Its faces
-  are exact (the dips between neighbouring spheres are at most 0.03 r deep, 0.3 mm on the finger
-  links); near an edge it misses up to ``(sqrt(2) - 1) r`` (4 mm on the finger links, 8 mm on the
-  palm), which the refinement's ``clearance`` margin and the certificate's exact MuJoCo test cover.
+  spacing at most ``r / 2``: the union is the box with every edge rounded by radius ``r``. Its
+  faces are nearly exact (between sphere centres the thin faces dip by at most 0.07 r: 0.7 mm on
+  the finger links, 1.3 mm on the palm); near an edge it misses up to ``(sqrt(2) - 1) r`` (4 mm on
+  the finger links, 8 mm on the palm), which the refinement's ``clearance`` margin (1 mm) partly
+  covers and the certificate's exact MuJoCo test checks.
 * a capsule of radius ``r`` becomes spheres of radius ``r`` along its segment, spacing <= r / 2.
 
 Sphere centres move with their bodies; their positions and Jacobians come from one FK pass of

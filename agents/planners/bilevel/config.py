@@ -41,9 +41,10 @@ class RefineConfig:
         feasibility_tol: slack (m; N^2 for J relative to tol) accepted when judging ``success``.
         lm_iters: iterations of the batched Levenberg-Marquardt pass of ``refine_batch``.
         prune_reach: the solver keeps the rows of the spheres within this gap (m) of the object
-            or the table at the seeds (and all pad spheres); None keeps all. The result is
-            judged on every sphere, and a solve whose answer breaks a pruned row is rerun with
-            all of them.
+            or the table at the seeds (and all pad spheres), and the self-collision pairs within
+            a third of it; None keeps all (about 37,000 self pairs: slow). The result is judged
+            on every row, and a solve whose answer breaks a pruned row is rerun once with the
+            rows near that answer added.
     """
 
     band: tuple[float, float] = PAD_BAND

@@ -11,7 +11,9 @@ normals as constants; in the refinement they follow q, so here the contact frame
 * ``"envelope"``: daqp solves the QP and the envelope theorem gives ``dJ/dM = 2 (M y*) y*^T``
   (:class:`dexgrasp_env.grasp.lower_level.EnvelopeQP`);
 * ``"cvxpylayers"``: the same problem as a differentiable convex layer (the paper's OptNet role;
-  diffcp with Clarabel, :class:`dexgrasp_env.grasp.lower_level.WrenchResidual`'s layer).
+  diffcp with Clarabel, :class:`dexgrasp_env.grasp.lower_level.WrenchResidual`'s layer). It is
+  also the fallback of ``"envelope"`` when daqp fails on a degenerate triple (seen once, exit
+  flag -4, at a wild SNOPT trial point).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from dexgrasp_env.errors import unknown_name
+from dexgrasp_env.errors import SolverError, unknown_name
 from dexgrasp_env.grasp.frame_torch import frame_matrix_t
 from dexgrasp_env.grasp.lower_level import EnvelopeQP, cached_wrench_residual
 
@@ -67,9 +69,11 @@ def lower_level(points: np.ndarray, normals: np.ndarray, mu: float, f_min: float
     c = torch.tensor(np.asarray(points, dtype=np.float64), requires_grad=True)
     n = torch.tensor(np.asarray(normals, dtype=np.float64), requires_grad=True)
     m = frame_matrix_t(c, frames_of_normals(n), length_scale)
-    if method == "envelope":
-        j = EnvelopeQP.apply(m, mu, f_min)
-    else:
+    try:
+        j = EnvelopeQP.apply(m, mu, f_min) if method == "envelope" else None
+    except SolverError:  # daqp stalls on rare degenerate frames (e.g. two contacts coinciding)
+        j = None
+    if j is None:
         (y,) = cached_wrench_residual(mu, f_min, length_scale).layer(m)
         j = torch.sum(torch.einsum("bij,bj->bi", m, y) ** 2, dim=-1)
     d_c, d_n = torch.autograd.grad(j.sum(), (c, n))

@@ -121,7 +121,8 @@ def pruned(model: RowModel, q: np.ndarray, reach: float | None) -> RowModel:
 
 def _solve_pruned(model: RowModel, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray,
                   config: RefineConfig, judge_model: RowModel) -> SolveOutcome:
-    """Solve on the pruned rows; rerun on all rows when the answer breaks a pruned one."""
+    """Solve on the rows pruned around the seed; when the answer breaks a row that was pruned,
+    solve once more on the rows pruned around both the seed and that answer."""
     small = pruned(model, q0[None], config.prune_reach)
     outcome = _solve(small, q0, lower, upper, config)
     if small is model or judge(judge_model(outcome.q[None], jacobian=False), judge_model,
@@ -129,10 +130,11 @@ def _solve_pruned(model: RowModel, q0: np.ndarray, lower: np.ndarray, upper: np.
         return outcome
     if not judge(small(outcome.q[None], jacobian=False), small, config)[0]:
         return outcome  # it failed on the rows it had: more rows will not help
-    again = _solve(model, outcome.q, lower, upper, config)
+    wider = pruned(model, np.stack([q0, outcome.q]), config.prune_reach)
+    again = _solve(wider, outcome.q, lower, upper, config)
     return replace(again, iterations=outcome.iterations + again.iterations,
-                   message=f"{outcome.message}; broke a pruned sphere row, re-solved on all: "
-                           f"{again.message}")
+                   message=f"{outcome.message}; broke a pruned row, re-solved with the rows near "
+                           f"it too: {again.message}")
 
 
 def refine(q0: np.ndarray, surface: MeshSurface, kinematics: HandKinematics,
