@@ -12,7 +12,12 @@
   (``dexgrasp-plan``). docs/robot.md.
 """
 
-from dexgrasp_agents.robot.action import ACTION_FEATURES, STATE_FEATURES, action_from_q, q_from_action
+from dexgrasp_agents.robot.action import (
+    ACTION_FEATURES,
+    STATE_FEATURES,
+    action_from_q,
+    q_from_action,
+)
 from dexgrasp_agents.robot.base import Robot
 from dexgrasp_agents.robot.cameras import DepthFrame, Intrinsics, fuse_depth_frames
 from dexgrasp_agents.robot.config import FrankaAllegroConfig, RobotConfig, load_config

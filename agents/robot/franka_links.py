@@ -127,9 +127,9 @@ class CameraLinks:
 
     def connect(self) -> None:
         for cam in self.calibration.cameras:
+            what = f"RealSense camera {cam.name!r} ({cam.serial})"
             self.pipelines.append(call_with_timeout(lambda c=cam: self._start(c),
-                                                    self.config.connect_timeout,
-                                                    f"RealSense camera {cam.name!r} ({cam.serial})"))
+                                                    self.config.connect_timeout, what))
 
     def _start(self, cam: Any) -> tuple[Any, Intrinsics, float]:
         rs = self.rs

@@ -76,7 +76,8 @@ def perceive(obs: dict, config: RobotConfig, out: Path, mass: float | None, log:
                             plane_tol=config.table_tolerance)
     points = smooth_cloud(points, config.smoothing_neighbours)
     log.write("segmentation", **_summary(points), table_height=config.table_height,
-              table_tolerance=config.table_tolerance, crop=config.crop, smoothing_neighbours=config.smoothing_neighbours)
+              table_tolerance=config.table_tolerance, crop=config.crop,
+              smoothing_neighbours=config.smoothing_neighbours)
     mass = mass if mass is not None else config.assumed_object_mass
     plane = table_plane(cloud, config.table_height, rng, config.table_tolerance)
     hull_points = points if plane is None else add_table_footprint(points, *plane)

@@ -6,7 +6,8 @@ s), the targets moving linearly from the previous setpoint to the new one over t
 physics steps, as a robot's own servo loop interpolates between streamed setpoints (stepped
 targets make the 20 Hz lift jerk the object in the grasp: measured on the hardcoded sugar box
 grasp, seed 0, the object rose 14.3 cm of the wrist's 20.9 cm with targets stepped at 20 Hz,
-19.5 cm stepped at 50 Hz (the executor's own run: 19.4 cm), 21.0 cm interpolated at 20 Hz). Observations come from the scene's four depth cameras rendered raw (table included,
+19.5 cm stepped at 50 Hz (the executor's own run: 19.4 cm), 21.0 cm interpolated at 20 Hz).
+Observations come from the scene's four depth cameras rendered raw (table included,
 :mod:`dexgrasp_agents.robot.sim_cameras`) and fused by the same code as the real cameras, with
 optional Gaussian point noise, so the pipeline segments a simulated cloud exactly as a real one.
 The base frame is the env's world frame mapped by ``t_base_world`` (identity by default).
