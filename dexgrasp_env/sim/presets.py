@@ -16,9 +16,9 @@ servos kp 5 N m / rad and finger joint damping 0.1 N m s / rad; the hand root we
 body as DexGraspBench's (solimp 0.9 0.95 0.001 0.5 2, solref 0.02 1; the wrist joints become a
 passive free root, :mod:`dexgrasp_env.sim.mocap_root`), so the hand follows its wrist targets
 through that soft weld, not through the stiff wrist servos. Kept from our hand: the +-0.7 N m
-finger force range and the finger armature 0.001 (on the 147 certified records of
-docs/protocols.md, with the weld, removing the force range changed no verdict; finger armature
-0 lost 10 tabletop and 10 fc agreements).
+finger force range and the finger armature 0.001 (docs/protocols.md: the armature accounts for
+the 6 fc records of 147 where we still disagree with its evaluator, yet our scene without it
+agreed on 10 tabletop and 10 fc records fewer).
 
 The preset's name is stored in the compiled model (custom text ``dexgrasp_physics``) and read
 back with :func:`model_preset`, so execution can follow the preset's protocol conventions.
