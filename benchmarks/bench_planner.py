@@ -28,7 +28,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
-from dexgrasp_env.errors import InfeasibleError
+from dexgrasp_env.errors import DexGraspError
 from dexgrasp_env.hand.layout import PAD_BAND
 
 SETS = ("seen", "familiar", "novel")
@@ -90,32 +90,55 @@ def run_trials(args: argparse.Namespace, names: list[str]) -> tuple[list[dict], 
                 cat = category(tuple(env.unwrapped.asset.sets))
                 rng = np.random.default_rng([seed, t])
                 t0 = time.perf_counter()
+                error = None
                 try:
                     if label == "bilevel":
                         out, _ = planner.attempt(obs, rng)
                         plan, rejected = out.plan, out.rejected
+                        error = None if plan else f"no certified plan: {dict(out.reasons)}"
                     else:
                         plan, rejected = planner.plan(obs, rng), []
-                except InfeasibleError:
+                except DexGraspError as err:  # InfeasibleError: the budget ran out
                     plan, rejected = None, []
+                    error = f"{type(err).__name__}: {err}"
                 seconds = time.perf_counter() - t0
                 if plan is None:
                     records.append({"planner": label, "object": name, "set": cat, "trial": t,
                                     "rejected": False, "certified": False, "lift": None,
-                                    "seconds": seconds, "infeasible": True})
+                                    "seconds": seconds, "infeasible": True, "error": error})
                 else:
                     records.append(_record(label, name, cat, t, plan, _execute(env, plan), seconds))
-                    if figure is None and label == "bilevel" and (args.figure_object in (None, name)):
-                        figure = {"object": name, "seed": seed, "plan": plan,
+                    moved = _moved(plan)
+                    if (label == "bilevel" and args.figure_object in (None, name)
+                            and (figure is None or moved > figure["moved"])):
+                        figure = {"object": name, "seed": seed, "plan": plan, "moved": moved,
                                   "cloud": np.asarray(obs["point_cloud"])}
                 for rej in rejected[:1]:
                     _observe(env, name, seed, False)  # the same placement again
                     records.append(_record(label, name, cat, t, rej, _execute(env, rej), seconds,
                                            rejected=True))
                 bar.update()
+                if args.json:
+                    _write_json(records, args.json)
     bar.close()
     env.close()
     return records, figure
+
+
+def _moved(plan) -> float:
+    """Largest distance (m) a contact moved from the projected CVAE placement to the plan."""
+    before = plan.metadata.get("projected_contacts")
+    if before is None:
+        return -1.0
+    return float(np.linalg.norm(np.asarray(before) - plan.contacts, axis=1).max())
+
+
+def _write_json(records: list[dict], path: str) -> None:
+    """All records so far, written atomically (a temporary file, then ``os.replace``)."""
+    tmp = f"{path}.tmp"
+    with open(tmp, "w") as f:
+        json.dump(records, f, indent=1, default=float)
+    os.replace(tmp, path)
 
 
 def _spread(values) -> str:
@@ -184,16 +207,14 @@ def main() -> None:
     p.add_argument("--max-seconds", type=float, default=20.0)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--figure", default=None, help="write the Fig. 2c-d PNG here")
-    p.add_argument("--figure-object", default=None, help="object of the figure (default: the first certified)")
+    p.add_argument("--figure-object", default=None,
+                   help="object of the figure (default: the certified plan whose contacts moved most)")
     p.add_argument("--json", default=None, help="write every record here")
     args = p.parse_args()
     from dexgrasp_agents.benchmark.objects import resolve_objects
 
     records, figure = run_trials(args, resolve_objects(args.objects))
     print_tables(records, args.model_source)
-    if args.json:
-        with open(args.json, "w") as f:
-            json.dump(records, f, indent=1, default=float)
     if args.figure and figure is not None:
         from plot_refinement import plot_before_after
 

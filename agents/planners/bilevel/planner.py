@@ -32,6 +32,7 @@ from dexgrasp_agents.planners.bilevel.refine import refine_batch
 from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
                                               single_threaded)
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
+from dexgrasp_env.errors import SolverError
 from dexgrasp_env.plan import GraspPlan
 from dexgrasp_env.validation import check_positive
 
@@ -54,7 +55,10 @@ class BilevelPlanner:
     Args:
         options: scene modelling (model source, density, IK seeding, certificate thresholds).
         budget: latents per batch, latents and seconds at most.
-        refine_config: the refinement's settings (default ``RefineConfig(max_iter=40)``: on 32
+        refine_config: the refinement's settings (default ``RefineConfig(max_iter=40,
+            clearance=0.003)``; the clearance margin of the hand spheres: their box edges miss
+            up to 4-8 mm and the certificate's MuJoCo check rejected many refined plans for
+            clearance at the 1 mm default; max_iter: on 32
             seeds of a mustard bottle and a soup can, 27 were feasible after the LM pass, the SQP
             solves that succeeded took 2 and 35 iterations, and the three that failed ran to the
             limit of 100, about 7 s each).
@@ -62,6 +66,7 @@ class BilevelPlanner:
         seed_max_residual: IK seeds farther than this (m) from their targets are not refined.
         keep_rejected: how many rejected plans :meth:`attempt` keeps (for studies).
         execute_rejected: ``plan`` returns the first rejected plan instead of a certified one.
+        quick_sqp_iters: SQP iterations of the quick first refinement pass.
         cvae_path: CVAE checkpoint (None: the shipped one).
     """
 
@@ -70,14 +75,15 @@ class BilevelPlanner:
     def __init__(self, options: SceneOptions | None = None, budget: LatentBudget | None = None,
                  refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
                  seed_max_residual: float = 0.01, keep_rejected: int = 0,
-                 execute_rejected: bool = False, cvae_path: str | None = None, **scene: Any) -> None:
+                 execute_rejected: bool = False, quick_sqp_iters: int = 1, cvae_path: str | None = None, **scene: Any) -> None:
         self.options = options or SceneOptions(**scene)
         self.budget = budget or LatentBudget()
-        self.refine_config = refine_config or RefineConfig(max_iter=40)
+        self.refine_config = refine_config or RefineConfig(max_iter=40, clearance=0.003)
         check_positive("seeds_per_latent", seeds_per_latent, integer=True)
         check_positive("seed_max_residual", seed_max_residual)
         self.seeds_per_latent, self.seed_max_residual = int(seeds_per_latent), float(seed_max_residual)
         self.execute_rejected = bool(execute_rejected)
+        self.quick_sqp_iters = int(check_positive("quick_sqp_iters", quick_sqp_iters, integer=True))
         self.keep_rejected = max(int(keep_rejected), int(self.execute_rejected))
         self.models = Models(cvae_path, self.options.hand)
         self._spheres = None
@@ -129,40 +135,57 @@ class BilevelPlanner:
         return pairs
 
     def _batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts) -> bool:
-        """Seeds for the batch at once, then refinement and certificate latent by latent (a
-        failing SQP solve costs seconds, a converging one tens of ms: stopping at the first
-        certified latent saves the rest)."""
+        """Seeds for the batch at once, then two refinement passes, latent by latent, each
+        stopping at the first certified plan: a quick pass (the LM cascade and at most
+        ``quick_sqp_iters`` SQP iterations; most seeds that refine at all are feasible after the
+        LM), then the full SQP from where the quick pass ended on the seeds it left infeasible
+        (a failing SQP solve costs seconds, a converging LM tens of ms)."""
         with clock("ik"):
             seeds = scene.seeder.solve(batch.contacts, batch.normals)
         k_all = seeds.q.shape[1]
         pairs = self._candidates(seeds)
         out.reasons["not_refined"] += len(batch) * k_all - len(pairs)
-        for b in range(len(batch)):
-            if clock.elapsed() >= self.budget.max_seconds:
-                out.latents += b
-                out.seeds += b * k_all
-                return False
-            mine = [k for bb, k in pairs if bb == b]
-            if mine and self._latent(scene, batch, seeds, b, mine, clock, out):
-                out.latents += b + 1
-                out.seeds += (b + 1) * k_all
-                if out.plan is not None:
-                    out.plan.metadata.update(latents_tried=out.latents, ik_seeds_tried=out.seeds,
-                                             refinements=out.refined)
-                return True
-        out.latents += len(batch)
-        out.seeds += len(batch) * k_all
+        quick = replace(self.refine_config, max_iter=self.quick_sqp_iters)
+        todo = {b: [(k, seeds.q[b, k]) for bb, k in pairs if bb == b] for b in range(len(batch))}
+        for config, final in ((quick, False), (self.refine_config, True)):
+            for b in range(len(batch)):
+                tried = len(batch) if final else b  # the final pass follows a full quick pass
+                if clock.elapsed() >= self.budget.max_seconds:
+                    self._count(out, tried, k_all)
+                    return False
+                if todo[b] and self._latent(scene, batch, seeds, b, todo, config, final, clock, out):
+                    self._count(out, tried if final else b + 1, k_all)
+                    return True
+        self._count(out, len(batch), k_all)
         return False
 
-    def _latent(self, scene: PlanningScene, batch, seeds, b: int, ks: list[int],
-                clock: StageClock, out: Attempts) -> bool:
-        """Refine and certify the seeds ``ks`` of placement ``b``; True once one certifies."""
+    def _count(self, out: Attempts, latents: int, k_all: int) -> None:
+        out.latents += latents
+        out.seeds += latents * k_all
+        if out.plan is not None:
+            out.plan.metadata.update(latents_tried=out.latents, ik_seeds_tried=out.seeds,
+                                     refinements=out.refined)
+
+    def _latent(self, scene: PlanningScene, batch, seeds, b: int, todo: dict, config: RefineConfig,
+                final: bool, clock: StageClock, out: Attempts) -> bool:
+        """Refine (``config``) and certify the pending seeds of placement ``b``; True once one
+        certifies (or, with ``execute_rejected``, once one is rejected). Seeds whose
+        refinement fails stay in ``todo[b]`` (from their end point) for the final pass."""
+        ks, q0s = [k for k, _ in todo[b]], np.stack([q for _, q in todo[b]])
+        todo[b] = []
         with clock("refine"):
-            results = refine_batch(np.stack([seeds.q[b, k] for k in ks]), scene.surface,
-                                   scene.seeder.kin, self.refine_config,
-                                   table_height=self._table_height(), spheres=self._spheres)
+            try:
+                results = refine_batch(q0s, scene.surface, scene.seeder.kin, config,
+                                       table_height=self._table_height(), spheres=self._spheres)
+            except SolverError:  # a lower-level QP the solver could not finish: reject the latent
+                out.refined += len(ks)
+                out.reasons["refine:solver_error"] += len(ks)
+                return False
         for k, res in zip(ks, results):
             out.refined += 1
+            if not res.success and not final:
+                todo[b].append((k, res.q))
+                continue
             if not res.success and len(out.rejected) >= self.keep_rejected:
                 out.reasons["refine"] += 1  # a failed refinement is only certified for studies
                 continue
