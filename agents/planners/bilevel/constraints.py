@@ -51,6 +51,7 @@ class RowSettings:
     f_min: float
     lower_level: str
     table_height: float
+    wrench: bool = True  # False: the wrench row is the constant 1 (the geometric phase)
 
 
 @dataclass(frozen=True)
@@ -139,12 +140,13 @@ class RowModel:
         dj_dp = (np.einsum("bix,bixy->biy", ll.d_points, dcdp)
                  + np.einsum("bix,bixy->biy", ll.d_normals, dndp))
         dj_dq = np.einsum("biy,biyq->bq", dj_dp, jp)
-        zero = ll.j < J_ZERO
+        zero = (ll.j < J_ZERO) | (not s.wrench)
         root = np.sqrt(np.where(zero, 0.0, ll.j))
         d_root = np.where(zero[:, None], 0.0, dj_dq / (2.0 * np.where(zero, 1.0, root)[:, None]))
         g = np.concatenate([GEOM_SCALE * (d_pad - lo), GEOM_SCALE * (hi - d_pad),
                             GEOM_SCALE * d_obj, GEOM_SCALE * d_tab, GEOM_SCALE * d_self,
-                            WRENCH_SCALE * (np.sqrt(s.tol) - root)[:, None]], axis=1)
+                            (WRENCH_SCALE * (np.sqrt(s.tol) - root) if s.wrench
+                             else np.ones(b))[:, None]], axis=1)
         jac = None
         if jacobian:
             grad_self = np.einsum("bpx,bpxq->bpq", diff / dist[..., None], jc[:, i] - jc[:, j])

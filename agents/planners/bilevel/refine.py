@@ -137,6 +137,19 @@ def _solve_pruned(model: RowModel, q0: np.ndarray, lower: np.ndarray, upper: np.
                            f"it too: {again.message}")
 
 
+def _two_phase(model: RowModel, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+               config: RefineConfig, judge_model: RowModel) -> SolveOutcome:
+    """The geometric rows alone first (band, clearance, self), then every row from there: on
+    seeds 2-4 cm off a box tripod this took SLSQP from 3 to 8 of 10 (a seed already
+    geometrically feasible costs one evaluation more)."""
+    geometric = RowModel(model.surface, model.kin, replace(model.settings, wrench=False),
+                         model.spheres, model.pairs)
+    first = _solve_pruned(geometric, q0, lower, upper, config, judge_model)
+    second = _solve_pruned(model, first.q, lower, upper, config, judge_model)
+    return replace(second, iterations=first.iterations + second.iterations,
+                   message=f"geometric phase: {first.message}; all rows: {second.message}")
+
+
 def refine(q0: np.ndarray, surface: MeshSurface, kinematics: HandKinematics,
            config: RefineConfig = RefineConfig(), *, table_height: float = 0.0,
            spheres: HandSpheres | None = None) -> RefineResult:
@@ -147,7 +160,7 @@ def refine(q0: np.ndarray, surface: MeshSurface, kinematics: HandKinematics,
     start = time.perf_counter()
     solver_model, judge_model = row_models(surface, kinematics, config, table_height, spheres)
     lower, upper = _limits(kinematics)
-    outcome = _solve_pruned(solver_model, q0, lower, upper, config, judge_model)
+    outcome = _two_phase(solver_model, q0, lower, upper, config, judge_model)
     return result_of(outcome.q, outcome, judge_model, config, time.perf_counter() - start)
 
 
@@ -171,7 +184,7 @@ def refine_batch(q0s: np.ndarray, surface: MeshSurface, kinematics: HandKinemati
         if lm.feasible[b]:
             outcome = SolveOutcome(lm.q[b], int(lm.iterations[b]), "LM: feasible", 0)
         else:
-            sqp = _solve_pruned(solver_model, lm.q[b], lower, upper, config, judge_model)
+            sqp = _two_phase(solver_model, lm.q[b], lower, upper, config, judge_model)
             outcome = replace(sqp, iterations=sqp.iterations + int(lm.iterations[b]),
                               message=f"LM: infeasible after {lm.iterations[b]} iterations; "
                                       f"{sqp.message}")

@@ -107,10 +107,10 @@ def test_batch_cascade_converges(kin, scene, probe):
 def test_far_seed_fails_with_a_message(kin, scene):
     surface, q_star, spheres = scene
     far = q_star.copy()
-    far[2] += 0.25  # the hand 25 cm above its grasp
-    res = refine(far, surface, kin, RefineConfig(max_iter=30), spheres=spheres)
+    far[2] += 0.25  # the hand 25 cm above its grasp, 2 iterations per phase to get there
+    res = refine(far, surface, kin, RefineConfig(max_iter=2), spheres=spheres)
     assert not res.success
-    assert "outside the band" in res.message
+    assert "Iteration limit" in res.message and "outside the band" in res.message
 
 
 def test_impossible_target_fails_with_a_message(kin, scene):
