@@ -113,3 +113,19 @@ def test_resolve_objects():
     assert resolve_objects("pear, sugar_box,pear") == ["pear", "sugar_box"]
     with pytest.raises(UnknownNameError, match=r"'teapot'.*novel.*sugar_box"):
         resolve_objects("teapot")
+
+
+
+def test_recorded_videos_are_linked(tmp_path):
+    """A video next to a trial's image (what --video writes) is linked from index.html."""
+    from dexgrasp_agents.benchmark.report.html import write_index
+    from dexgrasp_agents.benchmark.results import BenchmarkResult, TrialResult
+
+    (tmp_path / "images" / "p").mkdir(parents=True)
+    for name in ("pear-plan-000.png", "pear-plan-000.gif"):
+        (tmp_path / "images" / "p" / name).write_bytes(b"x")
+    trial = TrialResult("p", "pear", "novel", 0, 0, True, image="images/p/pear-plan-000.png")
+    write_index(BenchmarkResult([trial], out_dir=tmp_path), [], [], tmp_path / "index.html")
+    parser = _Links()
+    parser.feed((tmp_path / "index.html").read_text())
+    assert "images/p/pear-plan-000.gif" in parser.links and "images/p/pear-plan-000.mp4" not in parser.links
