@@ -10,7 +10,8 @@ exactly as given. Checks, each named in ``Certificate.failed`` when it fails:
   ``max_pad_offset`` of the planned contact;
 - ``clearance``: every other hand geom at least ``clearance`` from the object and the table, the
   pads from the table, and no hand self-penetration;
-- ``wrench``: the three real contacts are wrench-feasible at ``mu`` (exact test) and the squeeze is
+- ``wrench``: the three real contacts are wrench-feasible at ``closure_margin x mu`` (exact test;
+  a friction margin against the simulator's contacts) and the squeeze is
   balanced (zero net wrench) inside the pyramids with normal forces in ``[f_min, f_max]``;
 - ``load``: that squeeze carries every load case with the finger joint torques inside the
   actuators' range x ``torque_margin`` (:mod:`dexgrasp_env.certificate.load`);
@@ -146,7 +147,8 @@ class Certifier:
             if "wrench" not in failed:
                 failed.append("wrench")
             return {"critical_mu": float("nan")}
-        if not bool(is_wrench_feasible(points[None], normals[None], self.config.mu)[0]):
+        closure_mu = self.config.closure_margin * self.config.mu
+        if not bool(is_wrench_feasible(points[None], normals[None], closure_mu)[0]):
             failed.append("wrench")
         r = points - points.mean(axis=0)
         res = float(np.sum(forces.sum(0) ** 2) + np.sum((np.cross(r, forces).sum(0) / self.length) ** 2))

@@ -33,6 +33,15 @@ class CertificateConfig:
             set, 1.0 and 0.6).
         friction_margin: each check uses the square pyramid inscribed in its simulator's cone
             (``mu = friction / sqrt(2)``) shrunk by this factor.
+        closure_margin: the ``wrench`` check asks the three contacts to be wrench-feasible
+            (force closure, exact test) at ``closure_margin x mu``: the grasp must resist
+            every wrench with this fraction of the friction the simulator offers (so the
+            certificate's ``critical_mu`` is at most ``closure_margin x mu``). 0.5, because the
+            point-contact load model under-predicts the friction MuJoCo's compliant contacts
+            use: before each lift failure of 147 certified records one pad's elliptic cone was
+            saturated (torsion often most of it) while the model's totals used 20-60 % of it;
+            a grasp that needs little friction to close is what kept them (docs/certificate.md,
+            "Friction margin"). 1 = the former check at ``mu``.
         f_min: smallest normal force (N) of the commanded squeeze (3 N: with 1 N, 9 of 16
             certified records of a 120-record sample lifted; with 3 N, 15 of 17).
         f_max: largest normal force (N) of any contact in any load case.
@@ -58,6 +67,7 @@ class CertificateConfig:
     default_friction: float = field(default_factory=lambda: preset_friction("default"))
     dexgraspbench_friction: float = field(default_factory=lambda: preset_friction("dexgraspbench"))
     friction_margin: float = 0.9
+    closure_margin: float = 0.5
     f_min: float = 3.0
     f_max: float = 15.0
     torque_margin: float = 0.8
@@ -76,9 +86,9 @@ class CertificateConfig:
     path_samples: int = 10
 
     def __post_init__(self) -> None:
-        for name in ("default_friction", "dexgraspbench_friction", "friction_margin", "f_min",
-                     "f_max", "torque_margin", "max_pad_offset", "gravity", "load_factor",
-                     "push_accel", "dexgraspbench_mass"):
+        for name in ("default_friction", "dexgraspbench_friction", "friction_margin",
+                     "closure_margin", "f_min", "f_max", "torque_margin", "max_pad_offset",
+                     "gravity", "load_factor", "push_accel", "dexgraspbench_mass"):
             check_positive(name, getattr(self, name))
         check_positive("lift_accel", self.lift_accel, allow_zero=True)
         check_positive("path_samples", self.path_samples, integer=True)

@@ -15,7 +15,7 @@ import numpy as np
 
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
-from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, squeeze_targets
+from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, grip_scale, squeeze_targets
 from dexgrasp_env.hand.approach import approach_path, pregrasp_configuration
 from dexgrasp_env.hand.layout import JOINT_NAMES
 from dexgrasp_env.sim.physics import Physics, validate_q
@@ -88,6 +88,9 @@ def form_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray, config: Exec
     runner.ramp("close", approach_end, q, config.close_time, watch_contact)
     if not np.any(forces):
         forces = default_forces(grasp_pads(physics), config.default_force)
+    else:  # the plan's squeeze, scaled up to ExecutionConfig.squeeze_torque_fraction of the range
+        scale = grip_scale(physics, forces, config.squeeze_torque_fraction or 0.0)
+        forces = scale * np.asarray(forces, float)
     record.squeeze_forces = np.asarray(forces, float)
     squeezed, _ = clip_to_limits(physics, squeeze_targets(physics, q, forces, config.squeeze_gain_kp))
     runner.ramp("squeeze", q, squeezed, config.squeeze_time, watch_contact)

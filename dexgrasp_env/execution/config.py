@@ -7,13 +7,15 @@ from dataclasses import dataclass, replace
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 
 PRESET_DEFAULTS: dict[str, dict[str, float | None]] = {
-    "default": {"squeeze_gain_kp": 1.5, "push_mass": None},
-    "dexgraspbench": {"squeeze_gain_kp": 1.0, "push_mass": 0.1},
+    "default": {"squeeze_gain_kp": 1.5, "push_mass": None, "squeeze_torque_fraction": 1.0},
+    "dexgraspbench": {"squeeze_gain_kp": 1.0, "push_mass": 0.1, "squeeze_torque_fraction": 0.0},
 }
 """What ``None`` means for :class:`ExecutionConfig` fields, per physics preset: DexGraspBench's
 squeeze target is ``grasp + J^T f / kp`` (gain 1) and its object weighs 0.1 kg; under
 ``default`` the squeeze gain is 1.5 (calibrated, see :class:`ExecutionConfig`) and the push uses
-the object's real mass (None)."""
+the object's real mass (None); the plan's squeeze is scaled up to the finger actuators' full range
+under ``default`` (``squeeze_torque_fraction`` 1.0) and commanded as given under ``dexgraspbench``
+(0.0, as DexGraspBench does)."""
 
 
 @dataclass(frozen=True)
@@ -40,6 +42,20 @@ class ExecutionConfig:
             it), against 2.43 / 1.96 / 0.60 (torque-limited) at the former 3.5 and 0.91 / 0.76 /
             - / 0.68 at 1; under ``dexgraspbench`` (kp 5, stiff pads) gain 1 gave 1.19 / 1.06 /
             - / 0.99. Pads planned 4 mm inside the object add their preload on top (about 2 N).
+        squeeze_torque_fraction: the plan's (balanced) squeeze is scaled by the largest factor
+            s >= 1 that keeps every grasp-finger joint torque |J^T s f| within this fraction of
+            its actuator's force range (:func:`dexgrasp_env.execution.squeeze.grip_scale`); 0 =
+            command the plan's forces exactly; None = the preset's (1.0 under ``default``, 0.0
+            under ``dexgraspbench``). Scaling a balanced squeeze keeps it balanced and only adds
+            friction margin to every load the certificate checked (cones are convex). Why
+            (docs/certificate.md, "Grip"): the certificate's squeeze is the smallest that carries
+            the load in a rigid point-contact model, but position-servo fingers relax under load
+            (normal forces fell 25-35 % from settle to hold) and MuJoCo's soft contacts share the
+            load unevenly, torsion included; before each of the 21 lift failures of 147
+            certified records one pad's elliptic cone was saturated. Measured on those records
+            (``dexgrasp-dataset validate``, default physics, lift / six_direction): 126 / 123
+            at 0 (the forces as planned), 132 / 129 at 1.0. Not applied to the default squeeze
+            of a plan without forces.
         default_force: magnitude (N) of each pad's push towards the pads' centroid when the plan
             carries no forces. 8 N: with the squeeze now delivering what it is asked, this is
             the force the former 4 N at gain 3.5 delivered (about 2x); the hardcoded baseline
@@ -72,6 +88,7 @@ class ExecutionConfig:
     hold_time: float = 1.0
     pregrasp_backoff: float = 0.1
     squeeze_gain_kp: float | None = None
+    squeeze_torque_fraction: float | None = None
     default_force: float = 8.0
     lift_height: float = 0.43
     lift_ratio: float = 0.8

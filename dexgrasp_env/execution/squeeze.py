@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
 from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS
@@ -49,10 +50,60 @@ def squeeze_targets(physics: Physics, targets: np.ndarray, forces: np.ndarray,
     return out
 
 
+def grip_scale(physics: Physics, forces: np.ndarray, fraction: float) -> float:
+    """The factor s >= 1 that scales a balanced squeeze ``forces`` (3, 3) N (th, ff, mf, world)
+    until its largest finger joint torque ``|J_i^T s f_i|`` reaches ``fraction`` of that joint
+    actuator's force range (N m, read from the model). ``J_i`` is the Jacobian of the point
+    where pad i touches the object now (the deepest contact of its tip geom; the pad site when
+    it touches nothing): the force acts there, so that is the torque the servo must hold.
+
+    Scaling keeps a balanced squeeze balanced and inside every friction cone, and for any load
+    whose totals ``f + d`` lie inside the cones so do ``s f + d = (s - 1) f + (f + d)`` (cones
+    are convex): the grip only gains friction margin. 1 when ``fraction`` is 0, the forces are
+    zero, or the squeeze already uses that much of the range.
+    """
+    forces = np.asarray(forces, float)
+    if fraction <= 0 or not np.any(forces):
+        return 1.0
+    jac = contact_jacobians(physics)
+    act = physics.index.hand_act
+    limited = physics.model.actuator_forcelimited[act].astype(bool)
+    limit = np.where(limited, np.abs(physics.model.actuator_forcerange[act]).min(axis=1), np.inf)
+    scale = np.inf
+    for row, finger in enumerate(GRASP_FINGERS):
+        cols = FINGER_SLICES[finger]
+        tau = np.abs(jac[row][:, cols].T @ forces[row])
+        with np.errstate(divide="ignore"):
+            scale = min(scale, float(np.min(np.where(tau > 1e-12, fraction * limit[cols] / tau, np.inf))))
+    return max(1.0, scale) if np.isfinite(scale) else 1.0
+
+
+def contact_jacobians(physics: Physics) -> np.ndarray:
+    """(3, 3, 22) positional Jacobians (th, ff, mf) of the point where each grasp pad's tip geom
+    touches the object most deeply, w.r.t. ``q``; the pad site's where it has no contact."""
+    model, data = physics.model, physics.data
+    sites = physics.pad_jacobians()
+    obj = physics.index.masks["object"]
+    out = np.empty((3, 3, sites.shape[2]))
+    full = np.zeros((3, model.nv))
+    n = data.ncon
+    g1, g2, dist = data.contact.geom1[:n], data.contact.geom2[:n], data.contact.dist[:n]
+    for row, finger in enumerate(GRASP_FINGERS):
+        tip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{finger}_tip")
+        rows = np.flatnonzero(((g1 == tip) & obj[g2]) | ((g2 == tip) & obj[g1]))
+        if len(rows) == 0:
+            out[row] = sites[FINGERS.index(finger)]
+            continue
+        point = data.contact.pos[rows[np.argmin(dist[rows])]]
+        mujoco.mj_jac(model, data, full, None, np.asarray(point, float), int(model.geom_bodyid[tip]))
+        out[row] = full[:, physics.index.hand_dof]
+    return out
+
+
 def grasp_pads(physics: Physics) -> np.ndarray:
     """World positions (3, 3) of the grasp fingers' pad sites, order (th, ff, mf)."""
     tips = physics.fingertip_positions()
     return tips[[FINGERS.index(f) for f in GRASP_FINGERS]]
 
 
-__all__ = ["default_forces", "grasp_pads", "squeeze_targets"]
+__all__ = ["contact_jacobians", "default_forces", "grasp_pads", "grip_scale", "squeeze_targets"]

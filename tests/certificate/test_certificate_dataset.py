@@ -93,3 +93,19 @@ def test_certified_records_lift_in_the_simulator(certified):
         info = execute_plan(physics, plan.q, plan.forces, protocol="lift", pregrasp=plan.pregrasp)
         outcomes.append(bool(info["is_success"]) and not info.get("diverged", False))
     assert all(outcomes), f"certified records that did not lift: {np.flatnonzero(~np.array(outcomes))}"
+
+
+def test_the_wrench_check_keeps_the_closure_friction_margin(certified):
+    """Every certified record closes with ``closure_margin x mu`` of the friction (its stored
+    ``critical_mu`` is within it); demanding closure at a friction just below a record's
+    critical mu fails its ``wrench`` check, and the same record with no margin (1) passes."""
+    rows, _ = certified
+    cfg = CONFIG.certificate
+    crit = np.asarray(rows["critical_mu"], float)
+    assert np.all(crit <= cfg.closure_margin * cfg.mu * (1 + 1e-3)), (crit, cfg.closure_margin * cfg.mu)
+    k = int(np.argmax(crit))
+    assert crit[k] > 0.01, "need a record that uses friction to close"
+    plan = _plan(rows, k)
+    strict = _certifier(rows, replace(cfg, closure_margin=0.9 * crit[k] / cfg.mu))
+    assert "wrench" in strict.certify(plan).failed
+    assert _certifier(rows, replace(cfg, closure_margin=1.0)).certify(plan).certified

@@ -5,7 +5,10 @@ Setting (the calibration of ``ExecutionConfig.squeeze_gain_kp``): the sugar box 
 top-down pinch with the pads on its faces (``inset=0``: thumb on -x, index and middle on +x),
 planned forces thumb +F x, index and middle -F/2 x each (balanced). After the approach, close,
 squeeze and settle, each pad's contacts with the object are summed in the world frame; their
-component along the planned direction (the face normal) must be within 30% of the plan.
+component along the planned direction (the face normal) must be within 30% of the plan. The
+calibration commands the plan's forces exactly (``squeeze_torque_fraction=0``); the default grip,
+which scales the plan's squeeze up to the finger actuators' range, is tested against what it
+commands (``GraspRecord.squeeze_forces``).
 Measured (2026-12): default preset, gain 1.5: 1.22 / 1.06 / 0.98 x the plan at F = 2 / 4 / 8 N;
 dexgraspbench preset, gain 1 (its ``grasp + J^T f / kp``): 1.19 / 1.06 / 0.99. The former
 default gain 3.5 gave 2.43 / 1.96 / 0.60 and fails this test.
@@ -22,10 +25,13 @@ from dexgrasp_env.execution import ExecutionConfig
 from dexgrasp_env.execution.approach import GraspRecord, form_grasp
 from dexgrasp_env.execution.bench import floating_object
 from dexgrasp_env.execution.phases import PhaseRunner
+from dexgrasp_env.execution.squeeze import contact_jacobians
+from dexgrasp_env.hand.layout import FINGER_SLICES
 from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.presets import model_preset
 
 TOLERANCE = 0.30
+EXACT = ExecutionConfig(squeeze_torque_fraction=0.0)
 
 
 def pad_forces(phys) -> np.ndarray:
@@ -48,11 +54,11 @@ def pad_forces(phys) -> np.ndarray:
     return out
 
 
-def squeeze_and_measure(phys, q, forces, config):
+def squeeze_and_measure(phys, q, forces, config, record=None):
     config = config.for_preset(model_preset(phys.model))
+    record = GraspRecord() if record is None else record
     with floating_object(phys, None, table=False):
-        form_grasp(phys, q, forces, config, PhaseRunner(phys, config.control_period),
-                   GraspRecord())
+        form_grasp(phys, q, forces, config, PhaseRunner(phys, config.control_period), record)
         return pad_forces(phys)
 
 
@@ -64,7 +70,7 @@ def test_squeeze_delivers_the_planned_normal_forces(make_physics, box_pinch, pre
     place(phys, asset, yaw=np.pi / 2)
     q = box_pinch(phys, asset, inset=0.0)
     planned = np.array([[thumb_force, 0, 0], [-thumb_force / 2, 0, 0], [-thumb_force / 2, 0, 0]])
-    measured = squeeze_and_measure(phys, q, planned, ExecutionConfig())
+    measured = squeeze_and_measure(phys, q, planned, EXACT)
     direction = planned / np.linalg.norm(planned, axis=1, keepdims=True)
     normal = np.einsum("ij,ij->i", measured, direction)
     ratio = normal / np.linalg.norm(planned, axis=1)
@@ -77,5 +83,40 @@ def test_the_former_gain_over_squeezes(make_physics, box_pinch):
     place(phys, asset, yaw=np.pi / 2)
     q = box_pinch(phys, asset, inset=0.0)
     planned = np.array([[2.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0]])
-    measured = squeeze_and_measure(phys, q, planned, ExecutionConfig(squeeze_gain_kp=3.5))
+    measured = squeeze_and_measure(phys, q, planned, ExecutionConfig(squeeze_gain_kp=3.5, squeeze_torque_fraction=0.0))
     assert measured[0, 0] > (1 + TOLERANCE) * planned[0, 0]
+
+
+@pytest.mark.parametrize("preset", ["default", "dexgraspbench"])
+def test_the_grip_scales_the_squeeze_to_the_actuator_range_and_delivers_it(make_physics, box_pinch,
+                                                                           preset):
+    """Under ``default`` the plan's 2 N squeeze is commanded scaled by s > 1 (still balanced), its
+    largest finger joint torque at the pads' contacts is exactly the actuator's range, and the
+    pads deliver that commanded squeeze within the tolerance; ``dexgraspbench`` commands the
+    plan's forces as given."""
+    asset, phys = make_physics("sugar_box", preset)
+    place(phys, asset, yaw=np.pi / 2)
+    q = box_pinch(phys, asset, inset=0.0)
+    planned = np.array([[2.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0]])
+    record = GraspRecord()
+    with floating_object(phys, None, table=False):
+        config = ExecutionConfig().for_preset(model_preset(phys.model))
+        runner = PhaseRunner(phys, config.control_period)
+        form_grasp(phys, q, planned, config, runner, record)
+        measured = pad_forces(phys)
+        jac = contact_jacobians(phys)
+    commanded = record.squeeze_forces
+    scale = np.linalg.norm(commanded) / np.linalg.norm(planned)
+    assert np.allclose(commanded, scale * planned)  # same directions: balanced as planned
+    if preset == "dexgraspbench":
+        assert scale == pytest.approx(1.0)
+        return
+    assert scale > 1.5, scale
+    act = phys.index.hand_act
+    limit = np.abs(phys.model.actuator_forcerange[act]).min(axis=1)
+    used = max(np.max(np.abs(jac[i][:, FINGER_SLICES[f]].T @ commanded[i]) / limit[FINGER_SLICES[f]])
+               for i, f in enumerate(GRASP_FINGERS))
+    assert used == pytest.approx(1.0, rel=0.05), used  # measured at the settled state, not the ramp's
+    direction = commanded / np.linalg.norm(commanded, axis=1, keepdims=True)
+    ratio = np.einsum("ij,ij->i", measured, direction) / np.linalg.norm(commanded, axis=1)
+    assert np.all(np.abs(ratio - 1.0) < TOLERANCE), (ratio, measured, commanded)
