@@ -60,18 +60,20 @@ def test_tables_count_per_planner_object_category_and_overall():
     trials = [_trial("hardcoded", "sugar_box", "seen", t, t < 2) for t in range(3)]
     trials += [_trial("hardcoded", "chips_can", "familiar", t, t == 0) for t in range(3)]
     trials += [_trial("mine", "sugar_box", "seen", t, True) for t in range(2)]
+    trials += [_trial("mine", "sugar_box", "seen", 2, False, error="plan: InfeasibleError: none")]
     trials += [_trial("mine", "sugar_box", "seen", 0, False, mode="rejected")]
     result = BenchmarkResult(trials)
-    assert result.counts("hardcoded") == (3, 6) and result.counts("mine") == (2, 2)
+    assert result.counts("hardcoded") == (3, 6) and result.counts("mine") == (2, 3)
     assert result.counts("mine", mode="rejected") == (0, 1)
     text = format_report(result)
-    assert "| sugar_box      | 2/3 (66.7%)     | 3/3 (100.0%)      | 2/2 (100.0%) | -" in text
+    assert "| sugar_box      | 2/3 (66.7%)     | 3/3 (100.0%)      | 2/3 (66.7%) | -" in text
     assert "Familiar objects grasp statistics" in text
     rows = {r[0]: r for r in summary_table(result).rows}
     # paper totals over the run's objects: sugar box 3/3 (seen), chips can 2/3 (familiar)
     assert rows["hardcoded (Hardcoded)"][1:] == ["2/3 (66.7%)", "3/3 (100.0%)", "1/3 (33.3%)",
-                                                 "2/3 (66.7%)", "3/6 (50.0%)", "5/6 (83.3%)"]
-    assert rows["mine"][1:3] == ["2/2 (100.0%)", "-"]
+                                                 "2/3 (66.7%)", "3/6 (50.0%)", "5/6 (83.3%)",
+                                                 "0/6"]
+    assert rows["mine"][1:3] == ["2/3 (66.7%)", "-"] and rows["mine"][-1] == "1/3"
 
 
 def test_diverged_trials_are_no_measurement():

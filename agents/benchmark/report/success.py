@@ -57,6 +57,7 @@ def summary_table(result: BenchmarkResult) -> Table:
     header = ["Planner"] + [f"{c.capitalize()} ({len(result.objects(c))}) {w}"
                             for c in cats for w in ("sim", "paper")]
     header += [f"Overall ({len(result.objects())}) {w}" for w in ("sim", "paper")]
+    header.append("No plan (sim)")
     rows = []
     for p in result.planners():
         row: list[object] = [p if p not in PAPER_METHODS else f"{p} ({PAPER_METHODS[p]})"]
@@ -65,8 +66,11 @@ def summary_table(result: BenchmarkResult) -> Table:
                     _paper_cell(_paper(p, c, False, result.objects(c)))]
         row += [_sim_cell(*result.counts(p)),
                 _paper_cell(_paper(p, "overall", False, result.objects()))]
+        trials = result.select(p)
+        row.append(frac(sum(bool(t.error and t.error.startswith("plan:")) for t in trials),
+                        len(trials)))
         rows.append(row)
-    note = SOURCE
+    note = SOURCE + " 'No plan': trials whose planner raised (e.g. InfeasibleError); they count as failures."
     bad = result.diverged()
     if bad:
         note += (f" {len(bad)} diverged trial(s) left out of every count: "
