@@ -47,7 +47,7 @@ def success_per_object(result: BenchmarkResult, path: Path) -> None:
                  loc="left")
     ax.legend(fontsize=7, ncol=4, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -70,9 +70,9 @@ def success_per_set(result: BenchmarkResult, path: Path) -> None:
     ax.set_ylim(0, 105)
     ax.set_ylabel("success (%)")
     ax.set_title("Table 1: success per set", fontsize=9, loc="left")
-    ax.legend(fontsize=7, ncol=2, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
+    ax.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
 
 
