@@ -5,8 +5,8 @@ Scenes: a tripod on a box (6 x 8 x 8 cm) and on a can (r 3.3 cm), each found by 
 direction and every angle perturbed (N(0, 0.01) rad near, N(0, 0.05) far). Success = every
 constraint met (pads in the band, clearance, J <= tol; ``RefineResult.success``). Rows:
 SLSQP with the envelope lower level (the default), SLSQP with cvxpylayers, SNOPT (when pydrake
-imports), and the cascade ``refine_batch`` (batched LM, then SLSQP on the rest; time = its
-share of the LM pass plus its own SLSQP solve). ``cpu ms/seed`` is this process's CPU time per
+imports), and the cascade ``refine_batch`` (batched LM, then SLSQP from the seed on the rest; time
+= its share of the LM pass plus its own SLSQP solve). ``cpu ms/seed`` is this process's CPU time per
 seed (the wall times include waiting for the shared cores).
 
 Run: ``python benchmarks/bench_refine.py [--n 10] [--seed 0]`` (N seeds per scene and distance).

@@ -1,15 +1,17 @@
 """The paper's bilevel refinement (Sec. 3.3, Eqs. 4-6): from a seed q0, find q with
 
 * each grasping pad's signed distance in the band [d_min, d_max] (Eq. 5),
-* no other hand geom in the object, no hand geom in the table (spheres, see
-  :mod:`~dexgrasp_agents.planners.bilevel.collision`), q within the joint limits,
+* no other hand geom in the object, no hand geom in the table, no two fingers overlapping
+  (spheres, see :mod:`~dexgrasp_agents.planners.bilevel.collision`), q within the joint limits,
 * the lower-level wrench residual J(q) <= tol (Eq. 6), J the QP at the pads' contact points
   (closest surface points) and the surface normals there, both following q,
 
 with exact gradients (FK Jacobians, the surface's closest-point and normal Jacobians, the
-envelope theorem or cvxpylayers for J). :func:`refine` runs one SQP solve (SLSQP, or SNOPT with
-the ``snopt`` extra); :func:`refine_batch` first runs a batched Levenberg-Marquardt pass over all
-seeds and the SQP solve only on the seeds it leaves infeasible.
+envelope theorem or cvxpylayers for J). :func:`refine` runs the SQP solver (SLSQP, or SNOPT with
+the ``snopt`` extra) in two phases, the geometric rows first, then all rows, each on the rows of
+the spheres near the hand's configuration (``RefineConfig.prune_reach``); the answer is judged on
+every row. :func:`refine_batch` first runs a batched Levenberg-Marquardt pass over all seeds and
+the SQP solve (from their seeds) only on the seeds it leaves infeasible.
 """
 
 from __future__ import annotations
@@ -168,9 +170,10 @@ def refine_batch(q0s: np.ndarray, surface: MeshSurface, kinematics: HandKinemati
                  config: RefineConfig = RefineConfig(), *, table_height: float = 0.0,
                  spheres: HandSpheres | None = None) -> list[RefineResult]:
     """Refine (B, 22) seeds: one batched Levenberg-Marquardt pass over all of them
-    (``config.lm_iters`` iterations), then the SQP solve from the LM's end point on each seed
-    the pass left infeasible. A result's ``seconds`` is its share of the LM pass plus its own
-    SQP solve."""
+    (``config.lm_iters`` iterations), then the two-phase SQP solve of :func:`refine`, from the
+    seed itself, on each seed the pass left infeasible (from the LM's end point instead, 7 of 10
+    seeds 2-4 cm off a box or a can tripod certified, against 9 and 10 of 10 from the seeds). A
+    result's ``seconds`` is its share of the LM pass plus its own SQP solve."""
     q0s = _check_q(np.atleast_2d(q0s), "q0s")
     start = time.perf_counter()
     solver_model, judge_model = row_models(surface, kinematics, config, table_height, spheres)
@@ -184,10 +187,10 @@ def refine_batch(q0s: np.ndarray, surface: MeshSurface, kinematics: HandKinemati
         if lm.feasible[b]:
             outcome = SolveOutcome(lm.q[b], int(lm.iterations[b]), "LM: feasible", 0)
         else:
-            sqp = _two_phase(solver_model, lm.q[b], lower, upper, config, judge_model)
+            sqp = _two_phase(solver_model, q0s[b], lower, upper, config, judge_model)
             outcome = replace(sqp, iterations=sqp.iterations + int(lm.iterations[b]),
                               message=f"LM: infeasible after {lm.iterations[b]} iterations; "
-                                      f"{sqp.message}")
+                                      f"from the seed: {sqp.message}")
         results.append(result_of(outcome.q, outcome, judge_model, config,
                                  share + time.perf_counter() - t0))
     return results
