@@ -34,24 +34,35 @@ STAGES = ("sampling", "triplets", "setup", "reach", "seeds", "ik", "checks", "co
 KINEMATIC_LOSSES = ("lost_no_clear_seed", "lost_ik_residual", "lost_collision", "lost_pad_band")
 
 
-def _run(objects: str, cfg: GenerateConfig, workers: int, root: Path) -> RunSummary:
+def _cpu_seconds() -> float:
+    """User + system CPU seconds of this process and its finished children."""
+    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def _run(objects: str, cfg: GenerateConfig, workers: int, root: Path) -> tuple[RunSummary, float]:
+    """The run's summary and the CPU seconds it used (the machine is shared: wall time includes
+    waiting for a core, CPU time does not)."""
     out = root / f"w{workers}"
     (out / "meta").mkdir(parents=True)
     for f in (root / "warm" / "meta").glob("object-*.json"):  # reuse the rest poses
         shutil.copy(f, out / "meta" / f.name)
-    return generate(objects, out, cfg, workers=workers, progress=False)
+    cpu = _cpu_seconds()
+    summary = generate(objects, out, cfg, workers=workers, progress=False)
+    return summary, _cpu_seconds() - cpu
 
 
 def _stage_table(summary: RunSummary) -> str:
     head = (f"{'object':<18}{'pose':>5}{'cand':>8}{'reach-':>8}{'to IK':>7}{'IK att':>8}{'kin':>6}"
-            f"{'recs':>6}  {'stopped by':<20}")
+            f"{'recs':>6}{'att@1st':>8}  {'stopped by':<20}")
     head += "".join(f"{s[:9]:>10}" for s in STAGES) + f"{'task s':>9}"
     lines = [head]
     for t in sorted(summary.tasks, key=lambda t: (t["object"], t["pose_index"])):
         c, tm = t["counts"], t["times"]
         row = (f"{t['object']:<18}{t['pose_index']:>5}{c['candidates']:>8}"
                f"{c.get('pruned_by_reach', 0):>8}{c.get('ik_candidates', 0):>7}{c['ik_attempts']:>8}"
-               f"{c['kinematic_records']:>6}{c['records']:>6}  {c.get('stopped_by', '?'):<20}")
+               f"{c['kinematic_records']:>6}{c['records']:>6}{c.get('attempts_to_first_record', -1):>8}"
+               f"  {c.get('stopped_by', '?'):<20}")
         row += "".join(f"{tm.get(s, 0.0):>10.3f}" for s in STAGES) + f"{tm['task']:>9.2f}"
         lines.append(row)
     mean = {s: np.mean([t["times"].get(s, 0.0) for t in summary.tasks]) for s in STAGES}
@@ -163,7 +174,8 @@ def main(argv: list[str] | None = None) -> int:
         generate(a.objects, root / "warm", GenerateConfig(rest_poses=a.rest_poses, points=16,
                  seed=a.seed, max_grasps_per_pose=1), workers=1, progress=False)  # caches, poses
         warm = time.perf_counter() - t0
-        runs = {w: _run(a.objects, cfg, w, root) for w in a.workers}
+        timed = {w: _run(a.objects, cfg, w, root) for w in a.workers}
+        runs = {w: s for w, (s, _) in timed.items()}
         same = len(runs) < 2 or all(_same_records(root / f"w{a.workers[0]}", root / f"w{w}")
                                     for w in a.workers[1:])
         terms = _record_terms(root / f"w{a.workers[0]}")
@@ -178,9 +190,11 @@ def main(argv: list[str] | None = None) -> int:
     print("\nfraction lost at each check (summed over the tasks):")
     print(_loss_table(first))
     print(terms)
-    print(f"\n{'workers':>8}{'records':>9}{'wall s':>9}{'records/min':>13}")
-    for w, s in runs.items():
-        print(f"{w:>8}{s.records:>9}{s.seconds:>9.1f}{60 * s.records / s.seconds:>13.1f}")
+    print(f"\n{'workers':>8}{'records':>9}{'wall s':>9}{'records/min':>13}{'CPU s':>9}"
+          f"{'records/CPU-min':>17}")
+    for w, (s, cpu) in timed.items():
+        print(f"{w:>8}{s.records:>9}{s.seconds:>9.1f}{60 * s.records / s.seconds:>13.1f}{cpu:>9.1f}"
+              f"{60 * s.records / max(cpu, 1e-9):>17.1f}")
     if 1 in runs and 2 in runs:
         print(f"speedup 2 workers / 1 worker: {runs[1].seconds / runs[2].seconds:.2f}x "
               f"(goal >= 1.7x); identical records: {same}")
