@@ -3,9 +3,10 @@
 Per batch of latents (:mod:`dexgrasp_agents.planners.sampling`): the CVAE's placements are
 projected onto the observed model, six IK seeds per placement are solved in one batch
 (:mod:`dexgrasp_agents.planners.seeding`), the best ``seeds_per_latent`` seeds of each placement
-whose IK residual is at most ``seed_max_residual`` are refined together
-(:func:`~dexgrasp_agents.planners.bilevel.refine.refine_batch`), and each successful refinement,
-in latent order, is completed and certified by the :class:`~dexgrasp_env.certificate.Certifier`
+whose IK residual is at most ``seed_max_residual`` are refined latent by latent
+(:func:`~dexgrasp_agents.planners.bilevel.refine.refine_batch`; a quick pass of the LM cascade
+and ``quick_sqp_iters`` SQP iterations over the batch, then the full SQP on what it left
+infeasible), and each successful refinement is completed and certified by the :class:`~dexgrasp_env.certificate.Certifier`
 on the same model (forces = the load QP's squeeze, a clear pre-grasp). The first certified plan is
 returned; the latent is rejected when none of its seeds certifies, and ``InfeasibleError`` is
 raised when the budget runs out. ``plan.metadata`` records the latents and IK seeds tried, the
