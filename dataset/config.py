@@ -10,6 +10,17 @@ from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand.layout import PAD_BAND
 
 
+def dataset_certificate() -> CertificateConfig:
+    """The certificate dataset records must pass: every load case (``lift``, the real-mass
+    ``push`` of our ``six_direction`` and DexGraspBench's tests) with the finger actuators' whole
+    force range (``torque_margin`` 1, the range the executor's squeeze is scaled to).
+
+    A record is evaluated under every protocol, so it must carry all of their loads; on the 147
+    records of docs/certificate.md this kept 81 that lift 77/81 and pass ``six_direction`` 79/81,
+    where the lift-only default kept 125 that lift 116 and pass 118."""
+    return CertificateConfig(load=("lift", "push", "dexgraspbench"), torque_margin=1.0)
+
+
 @dataclass(frozen=True)
 class GenerateConfig:
     """Generation parameters (SI units).
@@ -64,7 +75,7 @@ class GenerateConfig:
             certified pre-grasp); False keeps every kinematically feasible record (the paper's
             dataset, with its internal-force QP forces).
         certificate: the certificate's thresholds (also accepted as a dict, as stored in
-            ``meta/info.json``).
+            ``meta/info.json``); default :func:`dataset_certificate`.
     """
 
     rest_poses: int = 4
@@ -103,7 +114,7 @@ class GenerateConfig:
     hopeless_attempts: int | None = 4000
     max_candidates: int | None = None
     certify: bool = True
-    certificate: CertificateConfig = field(default_factory=CertificateConfig)
+    certificate: CertificateConfig = field(default_factory=lambda: dataset_certificate())
 
     def __post_init__(self) -> None:
         if isinstance(self.certificate, dict):
@@ -146,4 +157,4 @@ class GenerateConfig:
         return out
 
 
-__all__ = ["GenerateConfig"]
+__all__ = ["GenerateConfig", "dataset_certificate"]
