@@ -13,6 +13,7 @@ from dexgrasp_env.validation import check_positive
 from dexgrasp_agents.planners.bilevel.lower_level import LOWER_LEVELS
 
 SOLVERS = ("slsqp", "snopt")
+CONTACTS = ("pad_geom", "site")
 
 
 @dataclass(frozen=True)
@@ -45,6 +46,11 @@ class RefineConfig:
             a third of it; None keeps all (about 37,000 self pairs: slow). The result is judged
             on every row, and a solve whose answer breaks a pruned row is rerun once with the
             rows near that answer added.
+        contact: where the lower level (and ``RefineResult.points``) puts each pad's contact:
+            ``"pad_geom"`` (default), the closest surface point of the pad capsule's deepest
+            sphere, where MuJoCo's contact and so the certificate's ``wrench`` and ``load``
+            checks are; ``"site"``, the pad site's closest surface point (4-9 mm away on the
+            capsule).
     """
 
     band: tuple[float, float] = PAD_BAND
@@ -60,6 +66,7 @@ class RefineConfig:
     feasibility_tol: float = 1e-5
     lm_iters: int = 40
     prune_reach: float | None = 0.03
+    contact: str = "pad_geom"
 
     def __post_init__(self) -> None:
         lo, hi = self.band
@@ -75,6 +82,8 @@ class RefineConfig:
         check_positive("lm_iters", self.lm_iters, integer=True, allow_zero=True)
         if self.prune_reach is not None:
             check_positive("prune_reach", self.prune_reach)
+        if self.contact not in CONTACTS:
+            raise unknown_name("refinement contact", self.contact, CONTACTS)
         if self.solver not in SOLVERS:
             raise unknown_name("refinement solver", self.solver, SOLVERS)
         if self.lower_level not in LOWER_LEVELS:
@@ -110,4 +119,4 @@ class RefineResult:
     normals: np.ndarray
 
 
-__all__ = ["SOLVERS", "RefineConfig", "RefineResult"]
+__all__ = ["CONTACTS", "SOLVERS", "RefineConfig", "RefineResult"]

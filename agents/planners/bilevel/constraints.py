@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from dexgrasp_env.hand import GRASP_FINGER_INDEX, PAD_SITES
+from dexgrasp_env.hand import GRASP_FINGER_INDEX, PAD_SITES, TIP_GEOMS
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_agents.planners.bilevel.collision import (HandSpheres, cross_pairs, hand_spheres,
                                                         point_jacobians)
@@ -52,6 +52,7 @@ class RowSettings:
     lower_level: str
     table_height: float
     wrench: bool = True  # False: the wrench row is the constant 1 (the geometric phase)
+    contact: str = "pad_geom"  # where the lower level's contacts are: see RefineConfig.contact
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,9 @@ class RowModel:
         self.pairs = cross_pairs(self.spheres) if pairs is None else np.asarray(pairs, np.int64)
         pads = [kinematics.tree.index(PAD_SITES[i]) for i in GRASP_FINGER_INDEX]
         self._pads = np.asarray(pads, dtype=np.int64)
+        tips = [TIP_GEOMS[i] for i in GRASP_FINGER_INDEX]  # pad capsules, fingers th, ff, mf
+        self._tip_spheres = [np.flatnonzero(np.array([g == t for g in self.spheres.geom]))
+                             for t in tips]
         self.n_rows = 6 + 2 * len(self.spheres.radius) + len(self.pairs) + 1
 
     def with_spheres(self, spheres: HandSpheres, pairs: np.ndarray) -> RowModel:
@@ -134,12 +138,11 @@ class RowModel:
         diff = centres[:, i] - centres[:, j]  # (B, P, 3)
         dist = np.maximum(np.linalg.norm(diff, axis=-1), 1e-12)
         d_self = dist - sph.radius[i] - sph.radius[j]
-        ll = lower_level(pq.closest.reshape(b, 3, 3), n_pad, s.mu, s.f_min, s.lower_level)
-        dcdp = pq.d_closest.reshape(b, 3, 3, 3)
-        dndp = pq.d_normals.reshape(b, 3, 3, 3)
+        points, normals, dcdp, dndp, jcon = self._contacts(pq, cq, d_obj, jp, jc, b, k)
+        ll = lower_level(points, normals, s.mu, s.f_min, s.lower_level)
         dj_dp = (np.einsum("bix,bixy->biy", ll.d_points, dcdp)
                  + np.einsum("bix,bixy->biy", ll.d_normals, dndp))
-        dj_dq = np.einsum("biy,biyq->bq", dj_dp, jp)
+        dj_dq = np.einsum("biy,biyq->bq", dj_dp, jcon)
         zero = (ll.j < J_ZERO) | (not s.wrench)
         root = np.sqrt(np.where(zero, 0.0, ll.j))
         d_root = np.where(zero[:, None], 0.0, dj_dq / (2.0 * np.where(zero, 1.0, root)[:, None]))
@@ -155,7 +158,25 @@ class RowModel:
                                   GEOM_SCALE * grad_self, -WRENCH_SCALE * d_root[:, None]], axis=1)
         clear_obj = np.where(sph.pad, np.inf, d_obj + s.clearance).min(axis=1)
         clearance = np.minimum(clear_obj, (d_tab + s.clearance).min(axis=1))
-        return Rows(g, jac, d_pad, clearance, ll.j, pq.closest.reshape(b, 3, 3), n_pad)
+        return Rows(g, jac, d_pad, clearance, ll.j, points, normals)
+
+    def _contacts(self, pq, cq, d_obj: np.ndarray, jp: np.ndarray, jc: np.ndarray, b: int, k: int):
+        """The lower level's contacts (B, 3, 3), normals (B, 3, 3), d contact / d point and
+        d normal / d point (B, 3, 3, 3) and the Jacobians (B, 3, 3, 22) of the points queried.
+        ``"site"``: the pad sites' closest surface points. ``"pad_geom"``: per pad, the closest
+        surface point of its tip capsule's deepest sphere (the smallest ``D - r``), which is
+        where MuJoCo's pad contact (the certificate's ``wrench`` and ``load`` contact) is: the
+        site is 4-9 mm from it."""
+        shape = (b, 3, 3, 3)
+        if self.settings.contact == "site" or any(len(t) == 0 for t in self._tip_spheres):
+            return (pq.closest.reshape(b, 3, 3), pq.normals.reshape(b, 3, 3),
+                    pq.d_closest.reshape(shape), pq.d_normals.reshape(shape), jp)
+        sel = np.stack([t[np.argmin(d_obj[:, t], axis=1)] for t in self._tip_spheres], axis=1)
+        flat = (np.arange(b)[:, None] * k + sel).ravel()  # rows of cq (B * K points)
+        rows = np.arange(b)[:, None]
+        return (cq.closest[flat].reshape(b, 3, 3), cq.normals[flat].reshape(b, 3, 3),
+                cq.d_closest[flat].reshape(shape), cq.d_normals[flat].reshape(shape),
+                jc[rows, sel])
 
 
 __all__ = ["GEOM_SCALE", "WRENCH_SCALE", "RowModel", "RowSettings", "Rows"]

@@ -79,7 +79,9 @@ class BilevelPlanner:
                  execute_rejected: bool = False, quick_sqp_iters: int = 1, cvae_path: str | None = None, **scene: Any) -> None:
         self.options = options or SceneOptions(**scene)
         self.budget = budget or LatentBudget()
-        self.refine_config = refine_config or RefineConfig(max_iter=40, clearance=0.003)
+        cert = self.options.certificate
+        self.refine_config = refine_config or RefineConfig(
+            max_iter=40, clearance=0.003, mu=cert.closure_margin * cert.mu)
         check_positive("seeds_per_latent", seeds_per_latent, integer=True)
         check_positive("seed_max_residual", seed_max_residual)
         self.seeds_per_latent, self.seed_max_residual = int(seeds_per_latent), float(seed_max_residual)

@@ -45,7 +45,8 @@ def row_models(surface: MeshSurface, kinematics: HandKinematics, config: RefineC
     def settings(shrink: float, lower: str) -> RowSettings:
         return RowSettings(band=(lo + shrink, hi - shrink), clearance=config.clearance + shrink,
                            tol=config.tol, mu=config.mu, f_min=config.f_min,
-                           lower_level=lower, table_height=float(table_height))
+                           lower_level=lower, table_height=float(table_height),
+                           contact=config.contact)
 
     pairs = cross_pairs(spheres)
     return (RowModel(surface, kinematics, settings(m, config.lower_level), spheres, pairs),

@@ -107,3 +107,16 @@ def test_planners_run_through_the_benchmark(name):
         assert trial.plan is not None and trial.plan["planner"] == name
     else:  # only a spent budget may stop a CVAE planner
         assert "InfeasibleError" in trial.error and name != "cvae_only"
+
+
+def test_bilevel_refines_at_the_certificates_closure_friction():
+    """The refinement's lower level asks for equilibrium at the friction the certificate's
+    ``wrench`` check grants (closure_margin x mu), not at the full pyramid mu: a refinement
+    feasible only at the full mu is a plan the certificate rejects."""
+    from dexgrasp_env.certificate import CertificateConfig
+    from dexgrasp_agents.planners.context import SceneOptions
+
+    for cert in (CertificateConfig(), CertificateConfig(closure_margin=0.8)):
+        planner = BilevelPlanner(SceneOptions(certificate=cert))
+        assert planner.refine_config.mu == pytest.approx(cert.closure_margin * cert.mu)
+        assert planner.refine_config.contact == "pad_geom"
