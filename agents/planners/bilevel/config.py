@@ -27,6 +27,11 @@ class RefineConfig:
         clearance: margin (m) every other hand sphere keeps from the object, and every sphere
             (pads included) from the table. The spheres round the hand's boxes at their edges
             (see :mod:`~dexgrasp_agents.planners.bilevel.collision`); 1 mm by default.
+        self_clearance: margin (m) every pair of spheres on different fingers keeps (the
+            ``self`` rows). 0 by default; the spheres miss up to ``(sqrt(2) - 1) r`` (4 mm on the
+            finger links) at each box edge, so two links meeting edge to edge can overlap by up
+            to 8 mm in MuJoCo while their spheres are clear (the bilevel planner uses 5 mm: one
+            edge's miss and 1 mm; the certificate catches the rarer edge-to-edge overlaps).
         inner_margin: the solver enforces the band shrunk by this much on both sides and the
             clearance grown by it (m), so that a solution is strictly inside what ``success``
             checks (round-off, the certificate's own geometry).
@@ -55,6 +60,7 @@ class RefineConfig:
 
     band: tuple[float, float] = PAD_BAND
     clearance: float = 0.001
+    self_clearance: float = 0.0
     inner_margin: float = 1e-4
     tol: float = 1e-6
     mu: float = field(default_factory=lambda: CertificateConfig().mu)
@@ -76,7 +82,7 @@ class RefineConfig:
             raise InvalidArgumentError(f"inner_margin {self.inner_margin} m leaves no band inside {self.band}")
         for name in ("tol", "mu", "f_min"):
             check_positive(name, getattr(self, name))
-        for name in ("clearance", "inner_margin", "objective_weight", "feasibility_tol"):
+        for name in ("clearance", "self_clearance", "inner_margin", "objective_weight", "feasibility_tol"):
             check_positive(name, getattr(self, name), allow_zero=True)
         check_positive("max_iter", self.max_iter, integer=True)
         check_positive("lm_iters", self.lm_iters, integer=True, allow_zero=True)

@@ -8,7 +8,7 @@ Rows, in this order (geometric rows in millimetres, i.e. metres x ``GEOM_SCALE``
    :mod:`dexgrasp_agents.planners.bilevel.collision`), except the grasping pads' tip capsules,
    which get ``D(c_k) - r_k - d_min`` (no point of a pad deeper than the band);
 3. ``table`` (K): ``z(c_k) - r_k - table_height - clearance`` for every sphere;
-4. ``self`` (P): ``|c_i - c_j| - r_i - r_j`` for sphere pairs on different fingers (and the palm
+4. ``self`` (P): ``|c_i - c_j| - r_i - r_j - self_clearance`` for sphere pairs on different fingers (and the palm
    against the fingers beyond their bases), no hand self-penetration;
 5. ``wrench`` (1): ``WRENCH_SCALE (sqrt(tol) - sqrt(J))``, J (N^2) the lower level at the pads'
    contact points (closest surface points) with the surface normals there, both following q. The
@@ -53,6 +53,7 @@ class RowSettings:
     table_height: float
     wrench: bool = True  # False: the wrench row is the constant 1 (the geometric phase)
     contact: str = "pad_geom"  # where the lower level's contacts are: see RefineConfig.contact
+    self_clearance: float = 0.0  # margin (m) of the self rows: see RefineConfig.self_clearance
 
 
 @dataclass(frozen=True)
@@ -137,7 +138,7 @@ class RowModel:
         i, j = self.pairs.T
         diff = centres[:, i] - centres[:, j]  # (B, P, 3)
         dist = np.maximum(np.linalg.norm(diff, axis=-1), 1e-12)
-        d_self = dist - sph.radius[i] - sph.radius[j]
+        d_self = dist - sph.radius[i] - sph.radius[j] - s.self_clearance
         points, normals, dcdp, dndp, jcon = self._contacts(pq, cq, d_obj, jp, jc, b, k)
         ll = lower_level(points, normals, s.mu, s.f_min, s.lower_level)
         dj_dp = (np.einsum("bix,bixy->biy", ll.d_points, dcdp)

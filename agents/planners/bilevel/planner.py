@@ -81,7 +81,8 @@ class BilevelPlanner:
         self.budget = budget or LatentBudget()
         cert = self.options.certificate
         self.refine_config = refine_config or RefineConfig(
-            max_iter=40, clearance=0.003, mu=cert.closure_margin * cert.mu)
+            max_iter=40, clearance=0.003, self_clearance=0.005,
+            mu=cert.closure_margin * cert.mu)
         check_positive("seeds_per_latent", seeds_per_latent, integer=True)
         check_positive("seed_max_residual", seed_max_residual)
         self.seeds_per_latent, self.seed_max_residual = int(seeds_per_latent), float(seed_max_residual)

@@ -46,7 +46,8 @@ def row_models(surface: MeshSurface, kinematics: HandKinematics, config: RefineC
         return RowSettings(band=(lo + shrink, hi - shrink), clearance=config.clearance + shrink,
                            tol=config.tol, mu=config.mu, f_min=config.f_min,
                            lower_level=lower, table_height=float(table_height),
-                           contact=config.contact)
+                           contact=config.contact,
+                           self_clearance=config.self_clearance + shrink)
 
     pairs = cross_pairs(spheres)
     return (RowModel(surface, kinematics, settings(m, config.lower_level), spheres, pairs),

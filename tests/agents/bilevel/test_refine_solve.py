@@ -189,3 +189,27 @@ def test_contacts_are_where_mujoco_touches(kin, scene, probe):
     assert geom.success and site.success, (geom.message, site.message)
     assert _tangential_offsets(geom, probe).max() < 1e-3
     assert _tangential_offsets(site, probe).max() > 2.5e-3
+
+
+# A refined grasp of the pill bottle that the certificate rejected: the index finger's medial
+# link and the middle finger's distal link meet edge to edge (MuJoCo: 6 mm deep) while their
+# spheres are 0.1 mm clear.
+EDGE_OVERLAP_Q = np.array([0.04808, -0.09803, 0.05683, 0.82322, 0.02416, 1.0615, 0.02726, 0.92005,
+                           0.00577, 1.5998, 0.39453, 0.36202, 1.70793, -0.22117, -0.00379, -0.19498,
+                           -0.00218, -0.00038, 1.26034, 0.09372, 0.5481, 0.67816])
+
+
+def test_self_clearance_covers_the_spheres_edge_miss(kin, scene, probe):
+    """Without a margin the self rows pass a configuration MuJoCo finds self-penetrating; the
+    bilevel planner's ``self_clearance`` flags it (rows < 0, ``judge`` names the overlap)."""
+    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+    from dexgrasp_agents.planners.bilevel.refine import judge, row_models
+
+    surface, _, spheres = scene
+    assert probe.probe(EDGE_OVERLAP_Q).self_penetration > 0.003
+    planner_config = BilevelPlanner().refine_config
+    for config, flagged in ((CONFIG, False), (planner_config, True)):
+        _, model = row_models(surface, kin, config, -1.0, spheres)  # table out of reach
+        rows = model(EDGE_OVERLAP_Q[None], jacobian=False)
+        assert (rows.g[0, model.slices()["self"]].min() < 0.0) == flagged
+        assert ("overlap" in judge(rows, model, config)[1]) == flagged
