@@ -52,9 +52,9 @@ class RefineConfig:
             on every row, and a solve whose answer breaks a pruned row is rerun once with the
             rows near that answer added.
         contact: where the lower level (and ``RefineResult.points``) puts each pad's contact:
-            ``"pad_geom"`` (default), the closest surface point of the pad capsule's deepest
-            sphere, where MuJoCo's contact and so the certificate's ``wrench`` and ``load``
-            checks are; ``"site"``, the pad site's closest surface point (4-9 mm away on the
+            ``"pad_geom"`` (default), MuJoCo's contact point of the pad capsule's deepest sphere
+            (midway between its closest surface point and its deepest point), where the
+            certificate's ``wrench`` and ``load`` checks put the contact; ``"site"``, the pad site's closest surface point (4-9 mm away on the
             capsule).
     """
 
@@ -109,7 +109,9 @@ class RefineResult:
             object and of all spheres from the table (negative = penetration).
         iterations: solver iterations (LM iterations for a seed the LM pass solved).
         seconds: wall time of this refinement. message: what the solver said, and why it failed.
-        points: (3, 3) contact points (closest surface points of the pads). normals: (3, 3)
+        points: (3, 3) contact points (``contact="pad_geom"``: MuJoCo's pad contact points, half
+            the pad's depth inside the surface; ``"site"``: the pad sites' closest surface
+            points). normals: (3, 3)
             outward unit surface normals there.
     """
 

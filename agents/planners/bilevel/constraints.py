@@ -164,20 +164,28 @@ class RowModel:
     def _contacts(self, pq, cq, d_obj: np.ndarray, jp: np.ndarray, jc: np.ndarray, b: int, k: int):
         """The lower level's contacts (B, 3, 3), normals (B, 3, 3), d contact / d point and
         d normal / d point (B, 3, 3, 3) and the Jacobians (B, 3, 3, 22) of the points queried.
-        ``"site"``: the pad sites' closest surface points. ``"pad_geom"``: per pad, the closest
-        surface point of its tip capsule's deepest sphere (the smallest ``D - r``), which is
-        where MuJoCo's pad contact (the certificate's ``wrench`` and ``load`` contact) is: the
-        site is 4-9 mm from it."""
+        ``"site"``: the pad sites' closest surface points. ``"pad_geom"``: per pad, MuJoCo's
+        contact point (the certificate's ``wrench`` and ``load`` contact) of its tip capsule's
+        deepest sphere (the smallest ``D - r``): midway between the sphere's closest surface
+        point and its deepest point, with the surface normal there. The site is 4-9 mm from it;
+        the surface point alone, half the depth (1.6-3.4 mm) off, left refined tripods at the
+        closure friction needing 5-15% more friction at MuJoCo's points."""
         shape = (b, 3, 3, 3)
         if self.settings.contact == "site" or any(len(t) == 0 for t in self._tip_spheres):
             return (pq.closest.reshape(b, 3, 3), pq.normals.reshape(b, 3, 3),
                     pq.d_closest.reshape(shape), pq.d_normals.reshape(shape), jp)
         sel = np.stack([t[np.argmin(d_obj[:, t], axis=1)] for t in self._tip_spheres], axis=1)
         flat = (np.arange(b)[:, None] * k + sel).ravel()  # rows of cq (B * K points)
+        n, dn = cq.normals[flat], cq.d_normals[flat]
+        half = 0.5 * (self.spheres.radius[sel.ravel()] - cq.distance[flat])  # half the depth
+        # MuJoCo's contact point: midway between the surface point and the capsule's deepest
+        # point, i.e. the closest point moved half the penetration inward along the normal.
+        points = cq.closest[flat] - half[:, None] * n
+        d_points = (cq.d_closest[flat] + 0.5 * n[:, :, None] * n[:, None, :]
+                    - half[:, None, None] * dn)
         rows = np.arange(b)[:, None]
-        return (cq.closest[flat].reshape(b, 3, 3), cq.normals[flat].reshape(b, 3, 3),
-                cq.d_closest[flat].reshape(shape), cq.d_normals[flat].reshape(shape),
-                jc[rows, sel])
+        return (points.reshape(b, 3, 3), n.reshape(b, 3, 3), d_points.reshape(shape),
+                dn.reshape(shape), jc[rows, sel])
 
 
 __all__ = ["GEOM_SCALE", "WRENCH_SCALE", "RowModel", "RowSettings", "Rows"]

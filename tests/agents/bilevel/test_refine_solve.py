@@ -55,8 +55,9 @@ def _check_certified(res, surface, kin, probe) -> None:
     d = surface.signed_distance(pads)
     np.testing.assert_allclose(d, res.signed_distances, atol=1e-12)
     assert np.all(d >= lo - ftol) and np.all(d <= hi + ftol), d
-    points, normals = res.points, res.normals  # pad_geom contacts: on the surface
-    np.testing.assert_allclose(surface.signed_distance(points), 0.0, atol=1e-9)
+    points, normals = res.points, res.normals  # pad_geom: MuJoCo's points, half the depth in
+    depth = -surface.signed_distance(points)
+    assert np.all(depth >= 0.0) and np.all(depth <= -lo / 2 + 1e-9), depth
     np.testing.assert_allclose(surface.closest(points)[1], normals, atol=1e-9)
     j = wrench_residual_envelope(torch.as_tensor(points[None]), normals[None], CONFIG.mu,
                                  CONFIG.f_min).numpy()[0]
@@ -170,25 +171,23 @@ def test_self_collision_rows_agree_with_mujoco(kin, scene, probe):
         assert (probe.probe(q).self_penetration > 0.0) == overlapping
 
 
-def _tangential_offsets(res, probe) -> np.ndarray:
-    """(3,) distance (m) along the surface between each refined contact and MuJoCo's pad contact
-    (MuJoCo's point sits half the penetration inside, along the normal: that part is removed)."""
+def _offsets(res, probe) -> np.ndarray:
+    """(3,) distance (m) between each refined contact and MuJoCo's pad contact point."""
     seen = np.stack([p.point for p in probe.probe(res.q).pads])
-    v = seen - res.points
-    return np.linalg.norm(v - np.sum(v * res.normals, axis=1, keepdims=True) * res.normals, axis=1)
+    return np.linalg.norm(seen - res.points, axis=1)
 
 
 def test_contacts_are_where_mujoco_touches(kin, scene, probe):
     """The lower level's contacts (``contact="pad_geom"``) are MuJoCo's pad contacts, the ones
-    the certificate's wrench and load checks use, within 1 mm along the surface; the pad sites'
-    closest points (``"site"``) are 2.5 mm or more off."""
+    the certificate's wrench and load checks use, within 0.5 mm; the pad sites' closest points
+    (``"site"``) are 2.5 mm or more off."""
     surface, q_star, spheres = scene
     q0 = seeds_near(q_star, np.random.default_rng(3), 1)[0]
     geom = refine(q0, surface, kin, CONFIG, spheres=spheres)
     site = refine(q0, surface, kin, RefineConfig(contact="site"), spheres=spheres)
     assert geom.success and site.success, (geom.message, site.message)
-    assert _tangential_offsets(geom, probe).max() < 1e-3
-    assert _tangential_offsets(site, probe).max() > 2.5e-3
+    assert _offsets(geom, probe).max() < 5e-4
+    assert _offsets(site, probe).max() > 2.5e-3
 
 
 # A refined grasp of the pill bottle that the certificate rejected: the index finger's medial
