@@ -57,7 +57,13 @@ class BilevelPlanner:
         options: scene modelling (model source, density, IK seeding, certificate thresholds).
         budget: latents per batch, latents and seconds at most.
         refine_config: the refinement's settings (default ``RefineConfig(max_iter=40,
-            clearance=0.003)``; the clearance margin of the hand spheres: their box edges miss
+            clearance=0.003, self_clearance=0.005, mu=closure_margin x mu)`` of
+            ``options.certificate``: the lower level asks for equilibrium at the friction the
+            certificate's ``wrench`` check grants (at the full mu, 404 of the refined plans
+            of 20 objects failed that check); self_clearance: two finger links meeting at a
+            box edge overlap in MuJoCo by up to 4 mm per edge while their spheres are clear;
+            the contacts are MuJoCo's pad contact points, ``RefineConfig.contact``;
+            clearance: the margin of the hand spheres from the object: their box edges miss
             up to 4-8 mm and the certificate's MuJoCo check rejected many refined plans for
             clearance at the 1 mm default; max_iter: on 32
             seeds of a mustard bottle and a soup can, 27 were feasible after the LM pass, the SQP
