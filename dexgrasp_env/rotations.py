@@ -119,6 +119,27 @@ def canonical_yaw(rotation: np.ndarray) -> np.ndarray:
     return rot_z(-yaw) @ rotation
 
 
+def slerp(quat0: np.ndarray, quat1: np.ndarray, t: float) -> np.ndarray:
+    """Spherical linear interpolation (4,) between unit quaternions ``quat0`` (t = 0) and
+    ``quat1`` (t = 1), along the shorter arc; normalised."""
+    q0, q1 = np.asarray(quat0, float), np.asarray(quat1, float)
+    dot = float(np.dot(q0, q1))
+    if dot < 0.0:
+        q1, dot = -q1, -dot
+    if dot > 1.0 - 1e-9:
+        out = q0 + t * (q1 - q0)
+    else:
+        angle = np.arccos(dot)
+        out = (np.sin((1.0 - t) * angle) * q0 + np.sin(t * angle) * q1) / np.sin(angle)
+    return out / np.linalg.norm(out)
+
+
+def quat_angle(quat0: np.ndarray, quat1: np.ndarray) -> float:
+    """Angle (rad, in [0, pi]) of the rotation between unit quaternions ``quat0`` and ``quat1``
+    (4,), sign-folded (q and -q are the same rotation)."""
+    return float(2.0 * np.arccos(min(1.0, abs(float(np.dot(quat0, quat1))))))
+
+
 __all__ = ["axis_angle_matrices", "canonical_yaw", "kabsch", "mat_to_quat", "quat_about_axis",
-           "quat_pointing_down", "quat_to_mat", "random_quats", "rot_x", "rot_y", "rot_z",
-           "yaw_quat"]
+           "quat_angle", "quat_pointing_down", "quat_to_mat", "random_quats", "rot_x", "rot_y",
+           "rot_z", "slerp", "yaw_quat"]

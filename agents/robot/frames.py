@@ -68,24 +68,5 @@ def transform_to_pose(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t[:3, 3].copy(), (q if q[0] >= 0 else -q)
 
 
-def rotation_angle(q0: np.ndarray, q1: np.ndarray) -> float:
-    """Angle (rad, in [0, pi]) of the rotation between unit quaternions ``q0`` and ``q1`` (4,)."""
-    dot = abs(float(np.dot(q0, q1)))
-    return float(2.0 * np.arccos(min(1.0, dot)))
-
-
-def slerp(q0: np.ndarray, q1: np.ndarray, s: float) -> np.ndarray:
-    """Spherical interpolation (4,) from unit quaternion ``q0`` (s = 0) to ``q1`` (s = 1)."""
-    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
-    dot = float(np.dot(q0, q1))
-    if dot < 0.0:
-        q1, dot = -q1, -dot
-    if dot > 0.9995:
-        out = q0 + s * (q1 - q0)
-        return out / np.linalg.norm(out)
-    theta = np.arccos(dot)
-    return (np.sin((1 - s) * theta) * q0 + np.sin(s * theta) * q1) / np.sin(theta)
-
-
-__all__ = ["as_transform", "invert", "make_transform", "pose_to_transform", "rotation_angle",
-           "slerp", "transform_points", "transform_to_pose"]
+__all__ = ["as_transform", "invert", "make_transform", "pose_to_transform", "transform_points",
+           "transform_to_pose"]

@@ -24,10 +24,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dexgrasp_agents.robot.errors import LimitViolationError
-from dexgrasp_agents.robot.frames import rotation_angle, slerp
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.hand import joint_limits
 from dexgrasp_env.hand.layout import FINGER_JOINTS
+from dexgrasp_env.rotations import quat_angle, slerp
 
 ON_VIOLATION = ("clip", "raise")
 
@@ -110,7 +110,7 @@ class SafetyLimits:
         pos = self._clip_position(action["wrist_position"], previous["wrist_position"],
                                   wrist_step, violations)
         quat = np.asarray(action["wrist_quaternion"], float)
-        angle = rotation_angle(previous["wrist_quaternion"], quat)
+        angle = quat_angle(previous["wrist_quaternion"], quat)
         if angle > rot_step + 1e-12:
             quat = slerp(previous["wrist_quaternion"], quat, rot_step / angle)
             violations.append("wrist_rotation_step")

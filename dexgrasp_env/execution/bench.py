@@ -30,7 +30,7 @@ from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, squeeze_targets
 from dexgrasp_env.hand.pose import palm_pose_from_q, q_wrist_from_palm_pose
-from dexgrasp_env.rotations import quat_to_mat
+from dexgrasp_env.rotations import quat_to_mat, slerp
 from dexgrasp_env.sim.physics import Physics
 
 
@@ -99,21 +99,6 @@ def form_bench_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray,
     return squeezed
 
 
-def slerp(quat0: np.ndarray, quat1: np.ndarray, t: float) -> np.ndarray:
-    """Spherical linear interpolation (4,) between unit quaternions (w, x, y, z) at ``t`` in
-    [0, 1], along the shorter arc."""
-    q0, q1 = np.asarray(quat0, float), np.asarray(quat1, float)
-    dot = float(np.dot(q0, q1))
-    if dot < 0.0:
-        q1, dot = -q1, -dot
-    if dot > 1.0 - 1e-9:
-        out = q0 + t * (q1 - q0)
-    else:
-        angle = np.arccos(dot)
-        out = (np.sin((1.0 - t) * angle) * q0 + np.sin(t * angle) * q1) / np.sin(angle)
-    return out / np.linalg.norm(out)
-
-
 def stage_targets(start: np.ndarray, end: np.ndarray, n_stages: int = 10) -> np.ndarray:
     """DexGraspBench's interpolation targets (n_stages, 22) from ``start`` to ``end`` (22,),
     excluding ``start``: stage i (1..n) is ``i / n`` of the way, linear in the wrist position
@@ -155,4 +140,4 @@ def pose_error(pos0: np.ndarray, quat0: np.ndarray, pos: np.ndarray,
 
 
 __all__ = ["bench_stages", "floating_object", "form_bench_grasp", "planned_squeeze",
-           "pose_error", "pregrasp_penetration", "slerp", "stage_targets"]
+           "pose_error", "pregrasp_penetration", "stage_targets"]
