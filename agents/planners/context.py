@@ -23,24 +23,24 @@ from dexgrasp_agents.planners.bilevel.surface import MeshSurface
 from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
 from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.grasp.mesh_distance import serial_queries
 from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX
 from dexgrasp_env.plan import GraspPlan
 
 
 @contextmanager
 def single_threaded() -> Iterator[None]:
-    """One numba thread and one torch intra-op thread inside the block (restored after)."""
-    import numba
+    """One numba thread (:func:`~dexgrasp_env.grasp.mesh_distance.serial_queries`) and one torch
+    intra-op thread inside the block (restored after)."""
     import torch
 
-    saved = numba.get_num_threads(), torch.get_num_threads()
-    numba.set_num_threads(1)
+    saved = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
-        yield
+        with serial_queries():
+            yield
     finally:
-        numba.set_num_threads(saved[0])
-        torch.set_num_threads(saved[1])
+        torch.set_num_threads(saved)
 
 
 def observed_cloud(observation: Mapping[str, Any]) -> np.ndarray:

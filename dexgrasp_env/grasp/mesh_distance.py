@@ -10,6 +10,10 @@ meshes (negative volume) are handled by flipping the pseudo-normals.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+import numba
 import numpy as np
 import trimesh
 from numpy.typing import ArrayLike
@@ -37,6 +41,20 @@ def pseudo_normals(vertices: np.ndarray, faces: np.ndarray, face_edges: np.ndarr
     vert_n = np.zeros((len(vertices), 3))
     np.add.at(vert_n, faces.ravel(), (angle[:, :, None] * fn[:, None, :]).reshape(-1, 3))
     return np.concatenate([fn[:, None], edge_n[face_edges], vert_n[faces]], axis=1)
+
+
+@contextmanager
+def serial_queries() -> Iterator[None]:
+    """Run the distance kernels on one numba thread inside the block (numba's setting is per
+    calling thread; restored on exit). For small queries (a few hundred points) on busy cores:
+    waking numba's thread pool cost 15 ms per 300-point query against 0.3 ms serial, and its
+    spinning workers slowed torch in the same process 10-20x (docs/planners.md)."""
+    previous = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(previous)
 
 
 class MeshDistance:

@@ -12,17 +12,14 @@ point of ``p`` is ``c = p - D(p) n(p)``. Their Jacobians in ``p`` are exact:
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 import trimesh
 from numpy.typing import ArrayLike
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.grasp.mesh_distance import MeshDistance
+from dexgrasp_env.grasp.mesh_distance import MeshDistance, serial_queries
 from dexgrasp_env.grasp.sdf_kernel import EDGE_AB, EDGE_BC, EDGE_CA, FACE
 from dexgrasp_env.validation import as_array
 
@@ -48,19 +45,6 @@ class SurfaceQuery:
     d_normals: np.ndarray
 
 
-@contextmanager
-def one_numba_thread() -> Iterator[None]:
-    """Run the distance kernels on one numba thread (numba's setting is per calling thread and is
-    restored on exit): the refinement's queries are a few hundred points, where waking numba's
-    thread pool on 2 busy cores cost 15 ms per query against 0.3 ms serial."""
-    previous = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        yield
-    finally:
-        numba.set_num_threads(previous)
-
-
 class MeshSurface:
     """A watertight triangle mesh in the WORLD frame (m), queried exactly (BVH, float64).
 
@@ -80,7 +64,7 @@ class MeshSurface:
 
     def signed_distance(self, points: ArrayLike) -> np.ndarray:
         """(N, 3) points, m -> (N,) signed distance, m (negative inside)."""
-        with one_numba_thread():
+        with serial_queries():
             return self._distance.signed_distance(points)
 
     def closest(self, points: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
@@ -91,7 +75,7 @@ class MeshSurface:
     def query(self, points: ArrayLike) -> SurfaceQuery:
         """Signed distance, closest points, normals and their Jacobians at (N, 3) points (m)."""
         p = as_array("points", points, (3,), lead=1)
-        with one_numba_thread():
+        with serial_queries():
             closest, tri, feat, pseudo = self._distance.closest_features(p)
             _, sign = self._distance.distance_and_sign(p)
         dist = sign * np.linalg.norm(p - closest, axis=1)
