@@ -20,6 +20,7 @@ import numpy as np
 
 from dexgrasp_agents.perception import DEFAULT_DENSITY, ObjectModel, build_model, segment_object
 from dexgrasp_agents.planners.bilevel.surface import MeshSurface
+from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig, attach
 from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
 from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.errors import InvalidArgumentError
@@ -67,6 +68,9 @@ class SceneOptions:
         table_height: known table height (m) for the segmentation; None fits the plane.
         seeds: the IK seeding parameters. certificate: the certificate's thresholds.
         hand: hand source.
+        screen: the placement screen's thresholds
+            (:class:`~dexgrasp_agents.planners.screening.ScreenConfig`) applied to every batch of
+            latents sampled on the scene; None: no screen (every placement is solved and refined).
     """
 
     model_source: str = "convex_hull"
@@ -75,18 +79,21 @@ class SceneOptions:
     seeds: SeedConfig = field(default_factory=SeedConfig)
     certificate: CertificateConfig = field(default_factory=CertificateConfig)
     hand: str = "builtin"
+    screen: ScreenConfig | None = field(default_factory=ScreenConfig)
 
 
 @dataclass(frozen=True, eq=False)
 class PlanningScene:
     """The observed cloud (segmented), the model, its surface (for projection and refinement),
-    its seeder and its certifier."""
+    its seeder, its certifier and its placement screen (None: unscreened; bound to ``surface``,
+    see :func:`~dexgrasp_agents.planners.screening.attach`)."""
 
     cloud: np.ndarray
     model: ObjectModel
     surface: MeshSurface
     seeder: GraspSeeder
     certifier: Certifier
+    screen: PlacementScreen | None = None
 
     @classmethod
     def from_observation(cls, observation: Mapping[str, Any], options: SceneOptions, kinematics,
@@ -101,7 +108,9 @@ class PlanningScene:
         seeder = GraspSeeder(model, surface, kinematics, options.seeds, hand=options.hand)
         certifier = Certifier(model.asset, model.pose, options.certificate,
                               mass=model.assumed_mass, hand=options.hand)
-        return cls(cloud, model, surface, seeder, certifier)
+        screen = None if options.screen is None else PlacementScreen(certifier, seeder, options.screen)
+        attach(surface, screen)
+        return cls(cloud, model, surface, seeder, certifier, screen)
 
     def pad_signed_distances(self, q: np.ndarray) -> np.ndarray:
         """(3,) signed distances (m) of the pads (thumb, index, middle) of ``q`` (22,) to the model."""

@@ -6,7 +6,8 @@ the outward normal of the model there; the IK then aims each pad ``pad_depth`` i
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 import torch
@@ -21,15 +22,36 @@ class Proposals:
     Attributes:
         raw: (B, 3, 3) the CVAE's points. contacts: (B, 3, 3) their projections on the model.
         normals: (B, 3, 3) outward unit normals there. latents: (B, d) the latents that gave them.
+        sampled: latents drawn for this batch (B, or more when a screen rejected some).
+        indices: (B,) each placement's index among the ``sampled``.
+        screen: the :class:`~dexgrasp_agents.planners.screening.ScreenResult` of the ``sampled``
+            placements, or None when unscreened.
     """
 
     raw: np.ndarray
     contacts: np.ndarray
     normals: np.ndarray
     latents: np.ndarray
+    sampled: int | None = None
+    indices: np.ndarray | None = None
+    screen: Any = None
+
+    def __post_init__(self) -> None:
+        if self.sampled is None:
+            object.__setattr__(self, "sampled", len(self.raw))
+        if self.indices is None:
+            object.__setattr__(self, "indices", np.arange(len(self.raw)))
 
     def __len__(self) -> int:
         return len(self.raw)
+
+    def subset(self, rows, screen: Any = None) -> Proposals:
+        """The placements ``rows`` (indices into this batch, in that order), the same
+        ``sampled``; ``screen`` replaces the screen result when given."""
+        r = np.asarray(rows, dtype=int).reshape(-1)
+        return replace(self, raw=self.raw[r], contacts=self.contacts[r], normals=self.normals[r],
+                       latents=self.latents[r], indices=self.indices[r],
+                       screen=self.screen if screen is None else screen)
 
 
 def torch_generator(rng: np.random.Generator) -> torch.Generator:

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dexgrasp_agents.planners.proposals import Proposals, propose, torch_generator
+from dexgrasp_agents.planners.screening import PlacementScreen, attached
 from dexgrasp_env.errors import InfeasibleError
 from dexgrasp_env.validation import check_positive
 
@@ -38,16 +39,27 @@ class LatentBudget:
 
 
 def latent_batches(cvae, cloud: np.ndarray, surface, budget: LatentBudget, rng: np.random.Generator,
-                   clock) -> Iterator[Proposals]:
+                   clock, screen: PlacementScreen | None = None) -> Iterator[Proposals]:
     """Batches of projected proposals until the budget is spent (``clock`` times the ``cvae``
-    stage and tells the elapsed time)."""
+    stage and tells the elapsed time).
+
+    With a ``screen`` (default: the one :func:`~dexgrasp_agents.planners.screening.attach` bound
+    to ``surface``, as :class:`~dexgrasp_agents.planners.context.PlanningScene` does), each
+    sampled batch is screened (stages ``screen`` and ``ik``) and only its passed placements are
+    yielded, best first (``Proposals.sampled`` counts the latents drawn); a batch the screen
+    rejects entirely is not yielded. ``budget.max_latents`` counts drawn latents."""
     generator = torch_generator(rng)
+    screen = attached(surface) if screen is None else screen
     tried = 0
     while tried < budget.max_latents and clock.elapsed() < budget.max_seconds:
         n = min(budget.latents_per_batch, budget.max_latents - tried)
         with clock("cvae"):
             batch = propose(cvae, cloud, surface, n, generator)
         tried += n
+        if screen is not None:
+            batch = screen.select(batch, clock)
+            if len(batch) == 0:
+                continue
         yield batch
 
 

@@ -13,7 +13,7 @@ the model in the band.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import torch
@@ -91,6 +91,13 @@ class Seeds:
         """(B, K) all kinematic checks hold: IK residual, limits, collisions, band."""
         return (self.residual <= self.ik_tol) & self.within_limits & self.collision_free & self.in_band
 
+    def subset(self, rows) -> Seeds:
+        """The placements ``rows`` (indices, in that order) of these seeds."""
+        r = np.asarray(rows, dtype=int).reshape(-1)
+        return replace(self, q=self.q[r], targets=self.targets[r], residual=self.residual[r],
+                       signed_distances=self.signed_distances[r], within_limits=self.within_limits[r],
+                       collision_free=self.collision_free[r])
+
     def order(self, b: int) -> np.ndarray:
         """Seed indices of placement ``b``, best first: feasible, then collision-free, then by
         IK residual."""
@@ -116,15 +123,29 @@ class GraspSeeder:
         self.checker = CollisionChecker(build_scene(model.asset, SceneConfig(hand=hand)))
         self.checker.set_object(model.pose[:3], model.pose[3:])
         self.lower, self.upper = kinematics.lower.numpy(), kinematics.upper.numpy()
+        self._remembered: tuple[np.ndarray, np.ndarray, Seeds] | None = None
+
+    def remember(self, contacts: np.ndarray, normals: np.ndarray, seeds: Seeds) -> None:
+        """Keep ``seeds`` (already solved, e.g. by a placement screen) as the answer of the next
+        :meth:`solve` of exactly these ``contacts`` and ``normals`` (B, 3, 3) without targets."""
+        if seeds.q.shape[0] != len(contacts):
+            raise InvalidArgumentError(f"seeds of {seeds.q.shape[0]} placements for {len(contacts)} contacts")
+        self._remembered = (np.array(contacts, float), np.array(normals, float), seeds)
 
     def solve(self, contacts: np.ndarray, normals: np.ndarray,
               targets: np.ndarray | None = None) -> Seeds:
         """Seeds for placements ``contacts`` (B, 3, 3) with outward ``normals`` (B, 3, 3) (world,
-        m); ``targets`` (B, 3, 3) overrides the pad targets (default ``contacts - pad_depth n``)."""
+        m); ``targets`` (B, 3, 3) overrides the pad targets (default ``contacts - pad_depth n``).
+        The seeds given to :meth:`remember` for exactly these placements are returned as they
+        are (once)."""
         cfg = self.config
         c, n = np.asarray(contacts, float), np.asarray(normals, float)
         if c.ndim != 3 or c.shape[1:] != (3, 3) or n.shape != c.shape:
             raise InvalidArgumentError(f"contacts and normals must be (B, 3, 3), got {c.shape}, {n.shape}")
+        kept, self._remembered = self._remembered, None
+        if (kept is not None and targets is None and kept[0].shape == c.shape
+                and np.array_equal(kept[0], c) and np.array_equal(kept[1], n)):
+            return kept[2]
         t = c - cfg.pad_depth * n if targets is None else np.asarray(targets, float)
         b, k = len(c), cfg.orientations
         q0 = wrist_seeds(self.kin, t, n, self.model.centre, k, swing_deg=cfg.swing_deg,

@@ -1,0 +1,243 @@
+"""The placement screen of the CVAE planners: time to the first certified plan with and without
+it, certified grasps per second when every latent of a budget is solved, and what it rejected.
+
+Run: ``python benchmarks/bench_planner_rate.py [--objects seen,familiar,novel] [--mode compare]
+[--max-seconds 20] [--json out.json]``.
+
+- ``--mode compare``: per object (the camera observation of ``env.reset(seed=seed)``, the planner's
+  rng ``default_rng([seed, 0])``, as ``bench_planner.py`` does), ``bilevel`` plans once with the
+  screen off (``SceneOptions(screen=None)``) and once with it on (the default
+  :class:`~dexgrasp_agents.planners.screening.ScreenConfig`), alternating which goes first. Printed:
+  certified counts, time to the certified plan (s, median / p25 / p75 over each variant's
+  certified objects, and the per-object ratio on the objects both certified), latents drawn and
+  the placements the screen rejected.
+- ``--mode rate``: per object, ``--rate-latents`` latents in batches of ``--latents-per-batch``,
+  every placement solved as the bilevel planner would (its best ``seeds_per_latent`` IK seeds
+  within ``seed_max_residual``, the quick refinement pass, the full SQP on what it left
+  infeasible, the certificate's ``prepare``) without stopping at the first certified plan. Each
+  placement is also screened; printed: certified placements per second of the whole pipeline
+  unscreened and screened (the screened time = the screen + the kept placements' solves), and how
+  many placements the screen rejected that certified (the screen's losses).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from dataclasses import replace
+from unittest import mock
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np
+
+
+def _spread(values) -> str:
+    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], float)
+    if len(v) == 0:
+        return "-"
+    p25, med, p75 = np.percentile(v, [25, 50, 75])
+    return f"{med:.3g} (p25 {p25:.3g}, p75 {p75:.3g}; n={len(v)})"
+
+
+def _observe(env, name: str, seed: int) -> dict:
+    return env.reset(seed=seed, options={"object_name": name})[0]
+
+
+def compare(args, names: list[str]) -> list[dict]:
+    """Screen off / on, one plan each per object."""
+    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+    from dexgrasp_agents.planners.sampling import LatentBudget
+    from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig
+
+    budget = LatentBudget(args.latents_per_batch, args.max_latents, args.max_seconds)
+    planners = {"off": BilevelPlanner(budget=budget, screen=None),
+                "on": BilevelPlanner(budget=budget, screen=ScreenConfig())}
+    select = PlacementScreen.select
+    stats = {"sampled": 0, "rejected": 0}
+
+    def counting(self, batch, clock=None):
+        out = select(self, batch, clock)
+        stats["sampled"] += len(batch)
+        stats["rejected"] += len(batch) - len(out)
+        return out
+
+    import gymnasium as gym
+
+    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
+
+    env = gym.make("DexGrasp-v0", object_name=names[0], protocol="lift")
+    records = []
+    with mock.patch.object(PlacementScreen, "select", counting):
+        for i, name in enumerate(names):
+            obs = _observe(env, name, args.seed)
+            for variant in (("off", "on") if i % 2 == 0 else ("on", "off")):
+                stats.update(sampled=0, rejected=0)
+                t0 = time.perf_counter()
+                out, clock = planners[variant].attempt(obs, np.random.default_rng([args.seed, 0]))
+                wall = time.perf_counter() - t0
+                plan = out.plan
+                rec = {"object": name, "variant": variant, "certified": plan is not None,
+                       "seconds": plan.metadata["timings"]["total"] if plan is not None else None,
+                       "wall": wall, "timings": plan.metadata["timings"] if plan is not None else clock.report(),
+                       "latents_yielded": out.latents, "refined": out.refined,
+                       "screen_sampled": stats["sampled"], "screen_rejected": stats["rejected"],
+                       "reasons": dict(out.reasons)}
+                records.append(rec)
+                print(json.dumps({k: rec[k] for k in ("object", "variant", "certified", "seconds",
+                                                      "latents_yielded", "screen_sampled",
+                                                      "screen_rejected")}), flush=True)
+                if args.json:
+                    _write(records, args.json)
+    env.close()
+    _print_compare(records)
+    return records
+
+
+def _print_compare(records: list[dict]) -> None:
+    by = {v: {r["object"]: r for r in records if r["variant"] == v} for v in ("off", "on")}
+    print("\nbilevel, time to the first certified plan (s; timings['total'])")
+    for v in ("off", "on"):
+        rows = by[v].values()
+        print(f"  screen {v:3s}: certified {sum(r['certified'] for r in rows)}/{len(rows)}, "
+              f"seconds {_spread(r['seconds'] for r in rows if r['certified'])}")
+    both = [o for o in by["off"] if o in by["on"] and by["off"][o]["certified"] and by["on"][o]["certified"]]
+    if both:
+        ratio = [by["on"][o]["seconds"] / by["off"][o]["seconds"] for o in both]
+        print(f"  on / off on the {len(both)} objects both certified: {_spread(ratio)}")
+        for v in ("off", "on"):
+            print(f"    screen {v}: {_spread(by[v][o]['seconds'] for o in both)}")
+    on = list(by["on"].values())
+    print(f"  screen on: placements screened {sum(r['screen_sampled'] for r in on)}, rejected "
+          f"{sum(r['screen_rejected'] for r in on)}; wall s over all objects: off "
+          f"{sum(r['wall'] for r in by['off'].values()):.1f}, on {sum(r['wall'] for r in on):.1f}")
+    lost = [o for o in by["off"] if by["off"][o]["certified"] and not by["on"].get(o, {}).get("certified")]
+    gained = [o for o in by["on"] if by["on"][o]["certified"] and not by["off"].get(o, {}).get("certified")]
+    print(f"  certified only without the screen: {lost}; only with it: {gained}")
+
+
+def rate(args, names: list[str]) -> list[dict]:
+    """Every latent of the budget solved; the screen's decisions alongside."""
+    import gymnasium as gym
+
+    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
+    from dexgrasp_agents.planners.bilevel.collision import hand_spheres
+    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+    from dexgrasp_agents.planners.bilevel.refine import refine_batch
+    from dexgrasp_agents.planners.context import PlanningScene, StageClock, single_threaded
+    from dexgrasp_agents.planners.proposals import propose, torch_generator
+    from dexgrasp_env.errors import SolverError
+    from dexgrasp_env.plan import GraspPlan
+
+    planner = BilevelPlanner()  # its settings: refinement, seeds_per_latent, seed_max_residual
+    env = gym.make("DexGrasp-v0", object_name=names[0], protocol="lift")
+    records = []
+    with single_threaded():
+        kin, cvae = planner.models.kinematics, planner.models.cvae
+        spheres = hand_spheres(kin)
+        quick = replace(planner.refine_config, max_iter=planner.quick_sqp_iters)
+        for name in names:
+            obs = _observe(env, name, args.seed)
+            rng = np.random.default_rng([args.seed, 0])
+            scene = PlanningScene.from_observation(obs, planner.options, kin, rng)
+            generator = torch_generator(rng)
+            for bi in range(int(np.ceil(args.rate_latents / args.latents_per_batch))):
+                t0 = time.perf_counter()
+                batch = propose(cvae, scene.cloud, scene.surface, args.latents_per_batch, generator)
+                t_cvae = time.perf_counter() - t0
+                clock = StageClock()
+                t0 = time.perf_counter()
+                result, _ = scene.screen.evaluate(batch, clock)
+                t_screen = time.perf_counter() - t0  # its wrench tests, IK (kept rows) and load QPs
+                t0 = time.perf_counter()
+                seeds = scene.seeder.solve(batch.contacts, batch.normals)
+                t_ik = time.perf_counter() - t0
+                for b in range(len(batch)):
+                    ks = [int(k) for k in seeds.order(b) if seeds.residual[b, k] <= planner.seed_max_residual]
+                    ks = ks[: planner.seeds_per_latent]
+                    t0 = time.perf_counter()
+                    certified = 0
+                    for config in (quick, planner.refine_config):
+                        if not ks:
+                            break
+                        try:
+                            res = refine_batch(np.stack([seeds.q[b, k] for k in ks]), scene.surface, kin,
+                                               config, table_height=0.0, spheres=spheres)
+                        except SolverError:
+                            break
+                        again = []
+                        for k, r in zip(ks, res):
+                            if not r.success:
+                                again.append(k)
+                                continue
+                            plan = scene.certifier.prepare(
+                                GraspPlan(q=r.q, contacts=r.points, normals=r.normals, planner="bilevel"))
+                            certified += bool(plan.certificate.certified)
+                        ks = again
+                    rec = {"object": name, "batch": bi, "b": b, "certified": certified,
+                           "solve_seconds": time.perf_counter() - t0,
+                           "passed": bool(result.passed[b]), "mu_ratio": float(result.mu_ratio[b]),
+                           "kinematic": bool(result.kinematic[b]), "load": bool(result.load[b]),
+                           "rank": int(np.flatnonzero(result.ranking() == b)[0]) if result.passed[b] else None,
+                           "batch_cvae": t_cvae, "batch_ik": t_ik, "batch_screen": t_screen}
+                    records.append(rec)
+                    if args.json:
+                        _write(records, args.json)
+                print(name, bi, sum(r["certified"] > 0 for r in records if r["object"] == name), flush=True)
+    env.close()
+    _print_rate(records, args.latents_per_batch)
+    return records
+
+
+def _print_rate(records: list[dict], per_batch: int) -> None:
+    batches = {(r["object"], r["batch"]): r for r in records}
+    base = sum(r["batch_cvae"] + r["batch_ik"] for r in batches.values())
+    t_off = base + sum(r["solve_seconds"] for r in records)
+    t_on = sum(r["batch_cvae"] + r["batch_screen"] for r in batches.values()) + sum(
+        r["solve_seconds"] for r in records if r["passed"])
+    c_off = sum(r["certified"] for r in records)
+    c_on = sum(r["certified"] for r in records if r["passed"])
+    lat_off = sum(r["certified"] > 0 for r in records)
+    lat_on = sum(r["certified"] > 0 and r["passed"] for r in records)
+    rej = [r for r in records if not r["passed"]]
+    print(f"\n{len(records)} placements on {len({r['object'] for r in records})} objects, batches of {per_batch}")
+    print(f"  unscreened: {c_off} certified grasps ({lat_off} latents) in {t_off:.1f} s = {c_off / t_off:.3f} /s")
+    print(f"  screened:   {c_on} certified grasps ({lat_on} latents) in {t_on:.1f} s = {c_on / t_on:.3f} /s")
+    print(f"  the screen rejected {len(rej)} placements, of which {sum(r['certified'] > 0 for r in rej)} "
+          f"certified (objects {sorted({r['object'] for r in rej if r['certified']})})")
+    firsts = [r for r in records if r["passed"] and r["rank"] == 0]
+    print(f"  ranked-first placements that certified: {sum(r['certified'] > 0 for r in firsts)}/{len(firsts)}; "
+          f"all kept: {lat_on}/{sum(r['passed'] for r in records)}")
+
+
+def _write(records: list[dict], path: str) -> None:
+    tmp = f"{path}.tmp"
+    with open(tmp, "w") as f:
+        json.dump(records, f, indent=1, default=float)
+    os.replace(tmp, path)
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--objects", default="seen,familiar,novel")
+    p.add_argument("--mode", default="compare", choices=("compare", "rate"))
+    p.add_argument("--latents-per-batch", type=int, default=8)
+    p.add_argument("--max-latents", type=int, default=32)
+    p.add_argument("--max-seconds", type=float, default=20.0)
+    p.add_argument("--rate-latents", type=int, default=16, help="latents per object (--mode rate)")
+    p.add_argument("--part", default="0/1", help="i/n: every n-th object from the i-th (split runs)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", default=None, help="write every record here")
+    args = p.parse_args()
+    from dexgrasp_agents.benchmark.objects import resolve_objects
+
+    i, n = (int(x) for x in args.part.split("/"))
+    names = resolve_objects(args.objects)[i::n]
+    (compare if args.mode == "compare" else rate)(args, names)
+
+
+if __name__ == "__main__":
+    main()
