@@ -40,13 +40,15 @@ def test_mu_ratio_is_the_smallest_ratio_at_which_the_exact_test_passes():
             assert c <= g * (1 + 1e-5) and (not smaller or c > smaller[-1] * (1 - 1e-5))
 
 
-def test_ranking_puts_closure_then_kinematics_then_load_then_friction_first():
-    res = ScreenResult(mu_ratio=np.array([1.5, 1.0, 0.5, 1.0, 3.0, np.inf]), closure_mu=0.19,
-                       kinematic=np.array([True, False, True, True, True, True]),
-                       best_residual=np.zeros(6), load=np.array([True, True, False, True, True, True]),
-                       passed=np.array([True, True, True, True, True, False]))
-    # closure first (1, 2, 3), among them kinematic (2, 3) before not (1), load (3) before not (2)
-    assert res.ranking().tolist() == [3, 2, 1, 0, 4]
+def test_ranking_puts_load_then_kinematics_then_friction_first():
+    res = ScreenResult(mu_ratio=np.array([1.5, 1.0, 0.5, 1.0, 3.0, np.inf, 2.0]), closure_mu=0.19,
+                       kinematic=np.array([True, False, True, True, True, True, False]),
+                       best_residual=np.zeros(7),
+                       load=np.array([True, True, False, True, True, True, False]),
+                       passed=np.array([True, True, True, True, True, False, True]))
+    # load (0, 1, 3, 4; 5 did not pass) before not (2, 6); kinematic (3, 0, 4) before not (1);
+    # then the smaller friction ratio
+    assert res.ranking().tolist() == [3, 0, 4, 1, 2, 6]
 
 
 def test_config_errors_name_the_bad_value():
