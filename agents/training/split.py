@@ -7,6 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+import pyarrow.parquet as pq
 
 from dexgrasp_env.errors import InvalidArgumentError
 
@@ -45,8 +46,13 @@ def split_keys(keys: Sequence[Key], test_per_object: int = 1, min_poses: int = 3
 
 def split_shards(shards: Sequence[Path], test_per_object: int = 1, min_poses: int = 3,
                  seed: int = 0) -> tuple[list[Path], list[Path]]:
-    """:func:`split_keys` applied to shard files."""
-    keys = {shard_key(s): Path(s) for s in shards}
+    """:func:`split_keys` applied to the shard files that hold rows.
+
+    A certified dataset can hold empty shards (a rest pose where no grasp certified: the
+    cracker box's flat poses, every mustard bottle pose); such a pose is not a pose of the data,
+    so it neither counts towards ``min_poses`` nor can be held out (holding one out would leave
+    an empty test side for that object while its only populated pose might be held out too)."""
+    keys = {shard_key(s): Path(s) for s in shards if pq.ParquetFile(s).metadata.num_rows > 0}
     train, test = split_keys(list(keys), test_per_object, min_poses, seed)
     return [keys[k] for k in train], [keys[k] for k in test]
 

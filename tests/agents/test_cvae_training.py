@@ -59,20 +59,21 @@ def test_split_never_puts_a_pose_on_both_sides(data: Path) -> None:
 
 
 def test_a_small_model_overfits_a_small_dataset(data: Path) -> None:
-    """16 grasps of one rest pose: the mean contact error falls below 1 cm in 400 Adam steps
-    (from about 3.5 cm at initialisation; 0.56 cm measured)."""
+    """Up to 16 grasps of one rest pose (13 with mujoco 4.2.0): the mean contact error falls
+    below 1 cm in 400 Adam steps (from about 3.5 cm at initialisation; 0.56 cm measured)."""
     torch.manual_seed(0)
     torch.set_num_threads(1)
     cfg = TEST_CFG.__class__(**{**TEST_CFG.to_dict(), "alpha": 1e-4})
     reader = load(data)
     batch = next(reader.batches(16, shards=reader.shards[:1]))
     local, contacts = prepare(batch, cfg, None)
+    assert len(local) >= 8, len(local)
     model = FingertipCVAE(cfg)
     opt = torch.optim.Adam(model.parameters(), 3e-3)
     gen = torch.Generator().manual_seed(0)
     first = None
     for _ in range(400):
-        out = model.loss(local, contacts, torch.randn(16, cfg.latent_dim, generator=gen))
+        out = model.loss(local, contacts, torch.randn(len(local), cfg.latent_dim, generator=gen))
         first = first if first is not None else out["point_error"].item()
         opt.zero_grad()
         out["loss"].backward()
