@@ -22,7 +22,9 @@ class Proposals:
     Attributes:
         raw: (B, 3, 3) the CVAE's points. contacts: (B, 3, 3) their projections on the model.
         normals: (B, 3, 3) outward unit normals there. latents: (B, d) the latents that gave them.
-        sampled: latents drawn for this batch (B, or more when a screen rejected some).
+        sampled: latents drawn for this batch (B, or more when a screen rejected some;
+            :func:`~dexgrasp_agents.planners.sampling.latent_batches` also counts the batches
+            the screen rejected entirely since the previous yielded one).
         indices: (B,) each placement's index among the ``sampled``.
         screen: the :class:`~dexgrasp_agents.planners.screening.ScreenResult` of the ``sampled``
             placements, or None when unscreened.

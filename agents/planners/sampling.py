@@ -8,7 +8,7 @@ one batched refinement, which costs far less than ``latents_per_batch`` separate
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -46,21 +46,25 @@ def latent_batches(cvae, cloud: np.ndarray, surface, budget: LatentBudget, rng: 
     With a ``screen`` (default: the one :func:`~dexgrasp_agents.planners.screening.attach` bound
     to ``surface``, as :class:`~dexgrasp_agents.planners.context.PlanningScene` does), each
     sampled batch is screened (stages ``screen`` and ``ik``) and only its passed placements are
-    yielded, best first (``Proposals.sampled`` counts the latents drawn); a batch the screen
-    rejects entirely is not yielded. ``budget.max_latents`` counts drawn latents."""
+    yielded, best first; a batch the screen rejects entirely is not yielded, and
+    ``Proposals.sampled`` counts the latents drawn since the previous yielded batch (so the sum
+    over the yielded batches is every latent drawn but those of trailing rejected batches).
+    ``budget.max_latents`` counts drawn latents."""
     generator = torch_generator(rng)
     screen = attached(surface) if screen is None else screen
-    tried = 0
+    tried = drawn = 0  # drawn: since the last yielded batch
     while tried < budget.max_latents and clock.elapsed() < budget.max_seconds:
         n = min(budget.latents_per_batch, budget.max_latents - tried)
         with clock("cvae"):
             batch = propose(cvae, cloud, surface, n, generator)
         tried += n
+        drawn += n
         if screen is not None:
             batch = screen.select(batch, clock)
             if len(batch) == 0:
                 continue
-        yield batch
+        yield replace(batch, sampled=drawn)
+        drawn = 0
 
 
 def exhausted(planner: str, latents: int, seeds: int, seconds: float, budget: LatentBudget,

@@ -118,7 +118,8 @@ def test_latent_batches_yield_only_what_the_screen_passed(scene):
     for batch in latent_batches(cvae, scene.cloud, scene.surface, budget,
                                 np.random.default_rng(3), clock):
         res = batch.screen
-        assert isinstance(res, ScreenResult) and batch.sampled == len(res.passed) == 8
+        assert isinstance(res, ScreenResult) and len(res.passed) == 8
+        assert batch.sampled % 8 == 0 and batch.sampled >= 8  # with any wholly rejected batches
         assert sorted(batch.indices.tolist()) == np.flatnonzero(res.passed).tolist()
         assert batch.indices.tolist() == res.ranking().tolist()
         assert np.all(res.mu_ratio[batch.indices] <= ScreenConfig().max_mu_ratio)
