@@ -10,7 +10,9 @@ Run: ``python benchmarks/bench_planner_rate.py [--objects seen,familiar,novel] [
   :class:`~dexgrasp_agents.planners.screening.ScreenConfig`), alternating which goes first. Printed:
   certified counts, time to the certified plan (s, median / p25 / p75 over each variant's
   certified objects, and the per-object ratio on the objects both certified), latents drawn and
-  the placements the screen rejected.
+  the placements the screen rejected. ``--clock cpu``: the planners' stage times and their
+  ``max_seconds`` budget in the planning thread's CPU seconds (``StageClock.timer``), so that a
+  machine shared with other jobs does not change which latents fit the budget.
 - ``--mode rate``: per object, ``--rate-latents`` latents in batches of ``--latents-per-batch``,
   every placement solved as the bilevel planner would (its best ``seeds_per_latent`` IK seeds
   within ``seed_max_residual``, the quick refinement pass, the full SQP on what it left
@@ -71,7 +73,11 @@ def compare(args, names: list[str]) -> list[dict]:
 
     env = gym.make("DexGrasp-v0", object_name=names[0], protocol="lift")
     records = []
-    with mock.patch.object(PlacementScreen, "select", counting):
+    from dexgrasp_agents.planners.context import StageClock
+
+    timer = time.thread_time if args.clock == "cpu" else time.perf_counter
+    with mock.patch.object(PlacementScreen, "select", counting), \
+            mock.patch.object(StageClock, "timer", staticmethod(timer)):
         for i, name in enumerate(names):
             obs = _observe(env, name, args.seed)
             for variant in (("off", "on") if i % 2 == 0 else ("on", "off")):
@@ -230,6 +236,9 @@ def main() -> None:
     p.add_argument("--rate-latents", type=int, default=16, help="latents per object (--mode rate)")
     p.add_argument("--part", default="0/1", help="i/n: every n-th object from the i-th (split runs)")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--clock", default="wall", choices=("wall", "cpu"),
+                   help="compare: the planners' stage times and time budget in wall seconds, or in "
+                        "the planning thread's CPU seconds (a loaded machine)")
     p.add_argument("--json", default=None, help="write every record here")
     args = p.parse_args()
     from dexgrasp_agents.benchmark.objects import resolve_objects

@@ -11,7 +11,8 @@ both cores busy and the torch IK ran 10-20x slower (a 96-problem IK: 0.18 s agai
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+import time
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
@@ -157,12 +158,16 @@ class Models:
 
 
 class StageClock:
-    """Seconds per named stage, accumulated (``with clock("ik"): ...``)."""
+    """Seconds per named stage, accumulated (``with clock("ik"): ...``).
+
+    ``StageClock.timer`` is the clock the stages and the planners' time budgets read: wall time
+    (``time.perf_counter``); a benchmark on a loaded machine may set the planning thread's CPU
+    time (``time.thread_time``; the planners run single-threaded) for every clock made after."""
+
+    timer: Callable[[], float] = staticmethod(time.perf_counter)
 
     def __init__(self) -> None:
-        import time
-
-        self._now = time.perf_counter
+        self._now = type(self).timer
         self.start = self._now()
         self.seconds: dict[str, float] = {}
 
