@@ -139,52 +139,57 @@ def rate(args, names: list[str]) -> list[dict]:
     from dexgrasp_env.plan import GraspPlan
 
     planner = BilevelPlanner()  # its settings: refinement, seeds_per_latent, seed_max_residual
+    now = time.thread_time if args.clock == "cpu" else time.perf_counter
     env = gym.make("DexGrasp-v0", object_name=names[0], protocol="lift")
     records = []
     with single_threaded():
         kin, cvae = planner.models.kinematics, planner.models.cvae
         spheres = hand_spheres(kin)
-        quick = replace(planner.refine_config, max_iter=planner.quick_sqp_iters)
         for name in names:
             obs = _observe(env, name, args.seed)
             rng = np.random.default_rng([args.seed, 0])
             scene = PlanningScene.from_observation(obs, planner.options, kin, rng)
             generator = torch_generator(rng)
+            config = planner.refine_config
+            if getattr(planner, "load_row", False):  # the planner's load-aware refinement
+                from dexgrasp_agents.planners.bilevel.load_level import LoadCases
+
+                config = replace(config, load=LoadCases.from_certifier(scene.certifier))
+            quick = replace(config, max_iter=planner.quick_sqp_iters)
             for bi in range(int(np.ceil(args.rate_latents / args.latents_per_batch))):
-                t0 = time.perf_counter()
+                t0 = now()
                 batch = propose(cvae, scene.cloud, scene.surface, args.latents_per_batch, generator)
-                t_cvae = time.perf_counter() - t0
+                t_cvae = now() - t0
                 clock = StageClock()
-                t0 = time.perf_counter()
+                t0 = now()
                 result, _ = scene.screen.evaluate(batch, clock)
-                t_screen = time.perf_counter() - t0  # its wrench tests, IK (kept rows) and load QPs
-                t0 = time.perf_counter()
+                t_screen = now() - t0  # its wrench tests, IK (kept rows) and load QPs
+                t0 = now()
                 seeds = scene.seeder.solve(batch.contacts, batch.normals)
-                t_ik = time.perf_counter() - t0
+                t_ik = now() - t0
                 for b in range(len(batch)):
                     ks = [int(k) for k in seeds.order(b) if seeds.residual[b, k] <= planner.seed_max_residual]
-                    ks = ks[: planner.seeds_per_latent]
-                    t0 = time.perf_counter()
+                    todo = [seeds.q[b, k] for k in ks[: planner.seeds_per_latent]]
+                    t0 = now()
                     certified = 0
-                    for config in (quick, planner.refine_config):
-                        if not ks:
+                    for passing in (quick, config):  # the full SQP from where the quick pass ended
+                        if not todo:
                             break
                         try:
-                            res = refine_batch(np.stack([seeds.q[b, k] for k in ks]), scene.surface, kin,
-                                               config, table_height=0.0, spheres=spheres)
+                            res = refine_batch(np.stack(todo), scene.surface, kin,
+                                               passing, table_height=0.0, spheres=spheres)
                         except SolverError:
                             break
-                        again = []
-                        for k, r in zip(ks, res):
+                        todo = []
+                        for r in res:
                             if not r.success:
-                                again.append(k)
+                                todo.append(r.q)
                                 continue
                             plan = scene.certifier.prepare(
                                 GraspPlan(q=r.q, contacts=r.points, normals=r.normals, planner="bilevel"))
                             certified += bool(plan.certificate.certified)
-                        ks = again
                     rec = {"object": name, "batch": bi, "b": b, "certified": certified,
-                           "solve_seconds": time.perf_counter() - t0,
+                           "solve_seconds": now() - t0,
                            "passed": bool(result.passed[b]), "mu_ratio": float(result.mu_ratio[b]),
                            "kinematic": bool(result.kinematic[b]), "load": bool(result.load[b]),
                            "rank": int(np.flatnonzero(result.ranking() == b)[0]) if result.passed[b] else None,
@@ -237,7 +242,7 @@ def main() -> None:
     p.add_argument("--part", default="0/1", help="i/n: every n-th object from the i-th (split runs)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--clock", default="wall", choices=("wall", "cpu"),
-                   help="compare: the planners' stage times and time budget in wall seconds, or in "
+                   help="the planners' stage times and time budget in wall seconds, or in "
                         "the planning thread's CPU seconds (a loaded machine)")
     p.add_argument("--json", default=None, help="write every record here")
     args = p.parse_args()

@@ -23,8 +23,8 @@ middle), and on the batch's IK seeds:
 The surviving placements are yielded best first (:meth:`ScreenResult.ranking`: load, kinematics,
 friction), so a planner
 that refines latent by latent and stops at the first certified plan refines the likeliest
-first. The screen runs the batch's IK itself (one batched solve, on the placements the wrench
-test kept) and primes the seeder with the survivors' seeds (:meth:`GraspSeeder.remember`), so
+first. The screen runs the batch's IK itself (one batched solve of the whole batch, skipped when
+the wrench test rejects every placement) and primes the seeder with the survivors' seeds (:meth:`GraspSeeder.remember`), so
 the planner's own ``seeder.solve`` of the yielded placements is not repeated.
 
 :func:`attach` binds a screen to a scene's surface (:class:`~dexgrasp_agents.planners.context.PlanningScene`
@@ -157,8 +157,8 @@ class PlacementScreen:
         self.screened = 0  # placements screened so far
 
     def evaluate(self, batch: Proposals, clock: Any = None) -> tuple[ScreenResult, Any]:
-        """The screen's findings on ``batch`` and the IK seeds of the placements the wrench test
-        kept (:class:`~dexgrasp_agents.planners.seeding.Seeds` of those rows, in batch order);
+        """The screen's findings on ``batch``, and (the rows the wrench test kept, the IK
+        :class:`~dexgrasp_agents.planners.seeding.Seeds` of the whole batch; None when it kept none);
         ``clock`` (a :class:`~dexgrasp_agents.planners.context.StageClock`, optional) times the
         ``screen`` and ``ik`` stages."""
         cfg, b = self.config, len(batch)
@@ -170,15 +170,18 @@ class PlacementScreen:
         load = np.zeros(b, bool)
         seeds = None
         if len(rows):
+            # the whole batch in one IK, as an unscreened planner solves it: the batched LM
+            # couples its problems (a subset's solutions differ by up to 0.1 rad), and the
+            # screen must not change the seeds it passes on
             with timed("ik"):
-                seeds = self.seeder.solve(batch.contacts[rows], batch.normals[rows])
-            kinematic[rows] = seeds.feasible.any(axis=1)
-            best[rows] = seeds.residual.min(axis=1)
+                seeds = self.seeder.solve(batch.contacts, batch.normals)
+            kinematic[rows] = seeds.feasible[rows].any(axis=1)
+            best[rows] = seeds.residual[rows].min(axis=1)
             if cfg.load:
                 with timed("screen"):
-                    for i, r in enumerate(rows):
+                    for r in rows:
                         if best[r] <= cfg.max_residual:
-                            q = seeds.q[i, int(seeds.order(i)[0])]
+                            q = seeds.q[r, int(seeds.order(int(r))[0])]
                             load[r] = self._load_feasible(q, batch.contacts[r], batch.normals[r])
         passed = (ratio <= cfg.max_mu_ratio) & (best <= cfg.max_residual)
         return ScreenResult(ratio, self.closure_mu, kinematic, best, load, passed), (rows, seeds)
@@ -193,8 +196,7 @@ class PlacementScreen:
         self.rejected += len(batch) - len(keep)
         out = batch.subset(keep, screen=result)
         if len(keep) and seeds is not None:
-            where = {int(r): i for i, r in enumerate(rows)}
-            self.seeder.remember(out.contacts, out.normals, seeds.subset([where[int(k)] for k in keep]))
+            self.seeder.remember(out.contacts, out.normals, seeds.subset(keep))
         return out
 
     def _load_feasible(self, q: np.ndarray, points: np.ndarray, normals: np.ndarray) -> bool:

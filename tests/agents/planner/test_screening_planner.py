@@ -103,9 +103,13 @@ def test_screen_rejects_the_placement_no_friction_closes_and_primes_the_seeder(s
     assert len(kept) == 1 and kept.sampled == 2 and kept.indices.tolist() == [0]
     assert np.array_equal(kept.contacts[0], batch.contacts[0]) and kept.screen is not None
     primed = scene.seeder.solve(kept.contacts, kept.normals)  # the screen's seeds, not a new IK
-    fresh = scene.seeder.solve(kept.contacts, kept.normals)  # primed once only: solved again
-    assert primed is not fresh
-    assert np.allclose(primed.q, fresh.q) and np.allclose(primed.residual, fresh.residual)
+    again = scene.seeder.solve(kept.contacts, kept.normals)  # primed once only: solved again
+    assert primed is not again
+    # the seeds are the unscreened planner's: rows of the whole batch's one IK (the batched LM
+    # couples its problems, so a solve of the kept rows alone may differ)
+    whole = scene.seeder.solve(batch.contacts, batch.normals)
+    assert np.array_equal(primed.q, whole.q[kept.indices])
+    assert np.array_equal(primed.residual, whole.residual[kept.indices])
 
 
 def test_latent_batches_yield_only_what_the_screen_passed(scene):
