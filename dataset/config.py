@@ -76,6 +76,11 @@ class GenerateConfig:
             dataset, with its internal-force QP forces).
         certificate: the certificate's thresholds (also accepted as a dict, as stored in
             ``meta/info.json``); default :func:`dataset_certificate`.
+        camera_clouds: fused 4-camera clouds rendered per (object, rest pose) the way
+            DexGrasp-v0 observes, under seeded yaws and shifts (``clouds-<object>-<pose>.parquet``,
+            :mod:`dexgrasp_dataset.run.camera_clouds`); 0 = none. They do not change the grasp
+            records, so this is not among :meth:`parameters` (the clouds' own settings are in
+            ``meta/camera_clouds.json``).
     """
 
     rest_poses: int = 4
@@ -115,6 +120,7 @@ class GenerateConfig:
     max_candidates: int | None = None
     certify: bool = True
     certificate: CertificateConfig = field(default_factory=lambda: dataset_certificate())
+    camera_clouds: int = 0
 
     def __post_init__(self) -> None:
         if isinstance(self.certificate, dict):
@@ -144,13 +150,17 @@ class GenerateConfig:
             value = getattr(self, name)
             if value is not None and not value > 0:
                 raise InvalidArgumentError(f"{name} must be > 0 or None, got {value}")
+        if int(self.camera_clouds) < 0:
+            raise InvalidArgumentError(f"camera_clouds must be >= 0, got {self.camera_clouds}")
         if self.max_grasps_per_pose is not None and self.max_grasps_per_pose < 1:
             raise InvalidArgumentError(
                 f"max_grasps_per_pose must be >= 1 or None, got {self.max_grasps_per_pose}")
 
     def parameters(self) -> dict[str, Any]:
-        """JSON-ready dict of every parameter (what meta/info.json stores and resume compares)."""
+        """JSON-ready dict of every parameter of the grasp records (what meta/info.json stores
+        and resume compares; ``camera_clouds`` is not one of them)."""
         out = asdict(self)
+        out.pop("camera_clouds")
         for name in ("pad_band", "seed_swing_deg", "seed_curl"):
             out[name] = list(getattr(self, name))
         out["certificate"] = self.certificate.parameters()

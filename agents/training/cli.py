@@ -36,6 +36,9 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--seed", type=int, default=d.seed)
     c.add_argument("--jitter", type=float, default=d.jitter, help="cloud noise std, m")
     c.add_argument("--test-per-object", type=int, default=d.test_per_object)
+    c.add_argument("--camera-clouds", action="store_true",
+                   help="draw each row's cloud among its pose's dataset cloud and its stored "
+                        "camera clouds (dexgrasp-dataset add-camera-clouds), contacts moved along")
     c.add_argument("--threads", type=int, default=None, help="torch threads per process")
     c.add_argument("--no-progress", action="store_true")
     e = sub.add_parser("export-cvae", help="copy a checkpoint without optimizer state (to ship)")
@@ -56,7 +59,8 @@ def main(argv: list[str] | None = None) -> int:
         cfg = preset(a.preset, **overrides)
         tc = TrainConfig(data=a.data, out=a.out, epochs=a.epochs, batch_size=a.batch_size,
                          lr=a.lr, lr_final=min(a.lr_final, a.lr), seed=a.seed, jitter=a.jitter,
-                         test_per_object=a.test_per_object, device=a.device, threads=a.threads,
+                         test_per_object=a.test_per_object, camera_clouds=a.camera_clouds,
+                         device=a.device, threads=a.threads,
                          progress=not a.no_progress)
         row = train(cfg, tc)
     except DexGraspError as e:

@@ -8,7 +8,7 @@ from typing import Any
 from dexgrasp_env.errors import InvalidArgumentError
 
 RESULT_FIELDS = ("epochs", "batch_size", "lr", "lr_final", "seed", "jitter", "max_translation",
-                 "test_per_object", "min_poses")
+                 "test_per_object", "min_poses", "camera_clouds")
 
 
 @dataclass(frozen=True)
@@ -23,6 +23,10 @@ class TrainConfig:
         jitter: std (m) of Gaussian noise added to training clouds.
         max_translation: augmentation shift range (m, +-, in x and y).
         test_per_object, min_poses: the split (see :func:`split_keys`).
+        camera_clouds: draw each training row's cloud among its pose's dataset cloud and its
+            stored camera clouds (``dexgrasp-dataset add-camera-clouds``), the row's contacts
+            moved to the drawn cloud's object pose (``DatasetReader.batches(camera_clouds=True)``);
+            the held-out poses are then also scored on their camera clouds (``test_camera_*``).
         device: 'auto' | 'cpu' | 'cuda'; threads: torch CPU threads per process.
         progress: show a tqdm bar.
     """
@@ -38,6 +42,7 @@ class TrainConfig:
     max_translation: float = 0.1
     test_per_object: int = 1
     min_poses: int = 3
+    camera_clouds: bool = False
     device: str = "auto"
     threads: int | None = None
     progress: bool = True
@@ -55,6 +60,12 @@ class TrainConfig:
         """The fields that change the trained weights (checked on resume)."""
         d = asdict(self)
         return {k: d[k] for k in RESULT_FIELDS}
+
+    @classmethod
+    def default_of(cls, name: str) -> Any:
+        """The default of field ``name``: what a checkpoint written before the field existed
+        ran with."""
+        return cls.__dataclass_fields__[name].default
 
 
 __all__ = ["TrainConfig"]

@@ -6,6 +6,12 @@ generator seeded with ``seed * 1_000_003 + e``), so restarting from the checkpoi
 after epoch e-1 replays epoch e exactly: a killed and resumed run ends with the same weights
 as an uninterrupted one. ``RUN/last.pt`` is written atomically after every epoch and
 ``RUN/best.pt`` whenever the held-out test loss improves.
+
+With ``camera_clouds`` the same shuffle/augmentation generator also draws each row's cloud among
+its pose's dataset cloud and its K camera clouds (so the run stays deterministic and resumable),
+the data fingerprint covers the camera-cloud files, and every epoch also scores the held-out
+poses on all their camera clouds (``test_camera_*``; ``best.pt`` still follows ``test_loss``,
+the dataset clouds, so runs with and without camera clouds are selected alike).
 """
 
 from __future__ import annotations
@@ -77,7 +83,8 @@ def train_epoch(loss_mod: nn.Module, opt: torch.optim.Optimizer, reader, shards:
     sums, steps = torch.zeros(len(METRICS), dtype=torch.float64), 0
     for batch in reader.batches(tc.batch_size, shuffle=True, augment=True, rng=rng,
                                 shards=shards, drop_last=True,
-                                max_translation=tc.max_translation):
+                                max_translation=tc.max_translation,
+                                camera_clouds=tc.camera_clouds):
         local, contacts = prepare(batch, cfg, gen, tc.jitter, cache=cache)
         eps = torch.randn(len(local), cfg.latent_dim, generator=gen)
         parts = [dist_info.share(x).to(device) for x in (local, contacts, eps)]
@@ -103,13 +110,28 @@ def evaluate(model: FingertipCVAE, reader, shards: list[Path], cfg: CVAEConfig,
              device: torch.device, batch_size: int = 256, cache: FPSCache | None = None
              ) -> dict[str, float]:
     """Held-out metrics with z = mu (posterior mean), no augmentation, FPS from point 0."""
+    return _scores(model, reader.batches(batch_size, shards=shards), cfg, device, cache, "test")
+
+
+@torch.no_grad()
+def evaluate_camera(model: FingertipCVAE, reader, shards: list[Path], cfg: CVAEConfig,
+                    device: torch.device, batch_size: int = 256, cache: FPSCache | None = None
+                    ) -> dict[str, float]:
+    """:func:`evaluate` on every camera cloud of the held-out poses (each row moved to each
+    cloud's object pose): ``test_camera_*``."""
+    return _scores(model, reader.camera_batches(batch_size, shards=shards), cfg, device, cache,
+                   "test_camera")
+
+
+def _scores(model: FingertipCVAE, batches, cfg: CVAEConfig, device: torch.device,
+            cache: FPSCache | None, prefix: str) -> dict[str, float]:
     sums, rows = torch.zeros(len(METRICS), dtype=torch.float64), 0
-    for batch in reader.batches(batch_size, shards=shards):
+    for batch in batches:
         local, contacts = prepare(batch, cfg, None, device=device, cache=cache)
         out = model.loss(local, contacts, torch.zeros(len(local), cfg.latent_dim, device=device))
         sums += len(local) * torch.stack([out[k].double().cpu() for k in METRICS])
         rows += len(local)
-    return {f"test_{k}": float(v) for k, v in zip(METRICS, sums / max(rows, 1))}
+    return {f"{prefix}_{k}": float(v) for k, v in zip(METRICS, sums / max(rows, 1))}
 
 
 def _start_state(out: Path, cfg: CVAEConfig, tc: TrainConfig, fingerprint: str,
@@ -121,8 +143,9 @@ def _start_state(out: Path, cfg: CVAEConfig, tc: TrainConfig, fingerprint: str,
         return 0, []
     ckpt = read_checkpoint(last)
     check_config(ckpt, cfg, f"resuming {last}")
-    diffs = [f"{k}: {ckpt['train'].get(k)!r} != {v!r}" for k, v in tc.result_args().items()
-             if ckpt["train"].get(k) != v]
+    stored = {k: ckpt["train"].get(k, TrainConfig.default_of(k)) for k in tc.result_args()}
+    diffs = [f"{k}: {stored[k]!r} != {v!r}" for k, v in tc.result_args().items()
+             if stored[k] != v]
     if ckpt["data_fingerprint"] != fingerprint:
         diffs.append(f"data fingerprint: {ckpt['data_fingerprint']} != {fingerprint}")
     if diffs:
@@ -166,7 +189,10 @@ def _run(cfg: CVAEConfig, tc: TrainConfig, device: torch.device, dist_info: Dist
     out = Path(tc.out)
     train_shards, test_shards = split_shards(reader.shards, tc.test_per_object, tc.min_poses,
                                              tc.seed)
-    fingerprint = data_fingerprint(Path(tc.data), list(reader.shards))
+    clouds = None
+    if tc.camera_clouds:
+        clouds = _check_clouds(reader, train_shards + test_shards)
+    fingerprint = data_fingerprint(Path(tc.data), list(reader.shards), clouds)
     torch.manual_seed(tc.seed)
     model = FingertipCVAE(cfg).to(device)
     opt = torch.optim.Adam(model.parameters(), lr=tc.lr)
@@ -185,6 +211,8 @@ def _run(cfg: CVAEConfig, tc: TrainConfig, device: torch.device, dist_info: Dist
         row |= train_epoch(loss_mod, opt, reader, train_shards, cfg, tc, epoch, dist_info,
                            device, bar, cache)
         row |= evaluate(model, reader, test_shards, cfg, device, cache=cache) if test_shards else {}
+        if tc.camera_clouds and test_shards:
+            row |= evaluate_camera(model, reader, test_shards, cfg, device, cache=cache)
         row["seconds"] = round(time.perf_counter() - t0, 3)
         history.append(row)
         if dist_info.main:
@@ -193,6 +221,22 @@ def _run(cfg: CVAEConfig, tc: TrainConfig, device: torch.device, dist_info: Dist
     if bar is not None:
         bar.close()
     return history[-1] if history else {}
+
+
+def _check_clouds(reader, shards: list[Path]) -> list[Path]:
+    """The camera-cloud files of these shards (InvalidArgumentError naming the first missing)."""
+    from dexgrasp_dataset.io.shards import clouds_path
+
+    files = []
+    for s in shards:
+        obj, pose = shard_key(s)
+        path = clouds_path(reader.path, obj, pose)
+        if not path.is_file():
+            raise InvalidArgumentError(
+                f"--camera-clouds: {s.name} has no camera clouds ({path.name} is missing); add "
+                f"them with `dexgrasp-dataset add-camera-clouds {reader.path} --k K`")
+        files.append(path)
+    return files
 
 
 def _bar(tc: TrainConfig, dist_info: DistInfo, steps: int, first: int):
@@ -223,4 +267,4 @@ def _publish(out: Path, model: FingertipCVAE, opt: torch.optim.Optimizer, cfg: C
         _LAST_PLOT = time.monotonic()
 
 
-__all__ = ["epoch_lr", "evaluate", "resolve_device", "train", "train_epoch"]
+__all__ = ["epoch_lr", "evaluate", "evaluate_camera", "resolve_device", "train", "train_epoch"]

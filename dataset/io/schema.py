@@ -46,6 +46,54 @@ cloud (world frame, m); q (22, design convention); contacts, normals, forces (3 
 per finger thumb, index, middle; world frame; m, unit, N); point indices; QP residual."""
 
 
+CLOUDS_SCHEMA: Final = pa.schema(
+    [
+        ("object", pa.string()),
+        ("rest_pose_index", pa.int32()),
+        ("cloud_index", pa.int32()),
+        ("rest_pose", pa.list_(pa.float64(), 7)),
+        ("object_pose", pa.list_(pa.float64(), 7)),
+        ("yaw", pa.float64()),
+        ("shift", pa.list_(pa.float64(), 2)),
+        ("reset_seed", pa.int64()),
+        ("point_cloud", pa.list_(pa.list_(pa.float32(), 3))),
+    ]
+)
+"""Camera clouds (``clouds-<object>-<pose>.parquet``, one row per cloud): object name; rest pose
+index; cloud index 0..K-1; the dataset's rest pose (7,) the shard's records are stored at
+(position m, quaternion w x y z, world); ``object_pose`` (7,) the object pose the cloud was
+rendered at: the rest pose turned by ``yaw`` (rad) about the vertical through its position and
+shifted by ``shift`` (2,) m in x, y; the env ``reset`` seed of the cloud's resampling; the fused
+camera cloud (n, 3) (world frame, m). A record's point ``x`` (rest-pose frame) is at
+``R_o R_r^T (x - p_r) + p_o`` in the cloud's scene (``_r``: rest pose, ``_o``: object pose)."""
+
+
+def clouds_table(object_name: str, rest_pose_index: int, rest_pose: np.ndarray,
+                 object_poses: np.ndarray, yaws: np.ndarray, shifts: np.ndarray,
+                 reset_seeds: np.ndarray, clouds: list[np.ndarray]) -> pa.Table:
+    """The camera-cloud table of one (object, rest pose): ``K`` rows (see :data:`CLOUDS_SCHEMA`).
+
+    Shapes: rest_pose (7,), object_poses (K, 7), yaws (K,) rad, shifts (K, 2) m, reset_seeds
+    (K,), clouds K arrays (n_k, 3) m (world frame)."""
+    k = len(clouds)
+    offsets = pa.array(np.cumsum([0] + [len(c) for c in clouds]).astype(np.int32))
+    pts = np.concatenate([np.asarray(c, np.float32).reshape(-1, 3) for c in clouds]) if k else \
+        np.zeros((0, 3), np.float32)
+    cloud_rows = pa.ListArray.from_arrays(offsets, _fixed(pts, 3, pa.float32()))
+    columns = [
+        pa.array([object_name] * k, pa.string()),
+        pa.array(np.full(k, rest_pose_index, np.int32)),
+        pa.array(np.arange(k, dtype=np.int32)),
+        _fixed(np.tile(np.asarray(rest_pose, float), (k, 1)), 7, pa.float64()),
+        _fixed(np.asarray(object_poses, float).reshape(k, 7), 7, pa.float64()),
+        pa.array(np.asarray(yaws, float)),
+        _fixed(np.asarray(shifts, float).reshape(k, 2), 2, pa.float64()),
+        pa.array(np.asarray(reset_seeds, np.int64)),
+        cloud_rows.cast(CLOUDS_SCHEMA.field("point_cloud").type),
+    ]
+    return pa.Table.from_arrays(columns, schema=CLOUDS_SCHEMA)
+
+
 def _fixed(values: np.ndarray, width: int, dtype: pa.DataType) -> pa.FixedSizeListArray:
     flat = pa.array(np.ascontiguousarray(values, dtype=dtype.to_pandas_dtype()).reshape(-1))
     return pa.FixedSizeListArray.from_arrays(flat, width)
@@ -102,4 +150,5 @@ def _certificate_columns(values: dict[str, np.ndarray], rows: int) -> list[pa.Ar
     return out
 
 
-__all__ = ["CERTIFICATE_COLUMNS", "SCHEMA", "SCHEMA_VERSION", "records_table"]
+__all__ = ["CERTIFICATE_COLUMNS", "CLOUDS_SCHEMA", "SCHEMA", "SCHEMA_VERSION", "clouds_table",
+           "records_table"]

@@ -16,6 +16,7 @@ import pyarrow.parquet as pq
 
 _SAFE = re.compile(r"[^A-Za-z0-9_.]+")
 SHARD_GLOB = "shard-*.parquet"
+CLOUDS_GLOB = "clouds-*.parquet"
 
 
 def safe_name(name: str) -> str:
@@ -26,6 +27,11 @@ def safe_name(name: str) -> str:
 def shard_path(out_dir: Path, object_name: str, pose_index: int) -> Path:
     """``<out>/shard-<object>-<pose:02d>.parquet``."""
     return Path(out_dir) / f"shard-{safe_name(object_name)}-{pose_index:02d}.parquet"
+
+
+def clouds_path(out_dir: Path, object_name: str, pose_index: int) -> Path:
+    """``<out>/clouds-<object>-<pose:02d>.parquet``: the camera clouds of that shard's rest pose."""
+    return Path(out_dir) / f"clouds-{safe_name(object_name)}-{pose_index:02d}.parquet"
 
 
 def _fsync_dir(path: Path) -> None:
@@ -74,8 +80,16 @@ def list_shards(out_dir: Path) -> list[Path]:
     return sorted(Path(out_dir).glob(SHARD_GLOB))
 
 
+def list_clouds(out_dir: Path) -> list[Path]:
+    """The published camera-cloud files of a dataset folder, sorted by name."""
+    return sorted(Path(out_dir).glob(CLOUDS_GLOB))
+
+
 __all__ = [
+    "CLOUDS_GLOB",
     "SHARD_GLOB",
+    "clouds_path",
+    "list_clouds",
     "atomic_write_bytes",
     "list_shards",
     "publish_shard",

@@ -5,6 +5,7 @@
     dexgrasp-dataset stats data/grasps            # counts + data/grasps/stats.png
     dexgrasp-dataset export-dexgraspbench data/grasps data/dexgraspbench
     dexgrasp-dataset validate data/grasps --protocol lift --out data/grasps-lift.parquet
+    dexgrasp-dataset add-camera-clouds data/grasps --k 8   # env-style clouds, grasps untouched
 """
 
 from __future__ import annotations
@@ -37,8 +38,20 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--no-certify", action="store_true",
                    help="keep every kinematically feasible record (the paper's dataset) instead "
                         "of only those whose grasp certificate holds")
+    g.add_argument("--camera-clouds", type=int, default=0, metavar="K",
+                   help="also store K fused 4-camera clouds per rest pose, rendered as "
+                        "DexGrasp-v0 observes under seeded yaws and shifts "
+                        "(clouds-<object>-<pose>.parquet); default 0 = none")
     g.add_argument("--backend", choices=BACKENDS, default="process")
     g.add_argument("--no-progress", action="store_true")
+    c = sub.add_parser("add-camera-clouds",
+                       help="add K camera clouds per rest pose to an existing dataset folder "
+                            "(its grasps are not touched; resumable)")
+    c.add_argument("dir")
+    c.add_argument("--k", type=int, required=True, help="camera clouds per rest pose (>= 1)")
+    c.add_argument("--workers", type=int, default=1)
+    c.add_argument("--backend", choices=BACKENDS, default="process")
+    c.add_argument("--no-progress", action="store_true")
     s = sub.add_parser("stats", help="print record counts and write a summary PNG")
     s.add_argument("dir")
     s.add_argument("--png", default=None, help="default <dir>/stats.png")
@@ -82,12 +95,29 @@ def _generate(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.run.generation import generate
 
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu,
-                         max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify)
+                         max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify,
+                         camera_clouds=a.camera_clouds)
     s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend,
                  progress=not a.no_progress)
     print(f"wrote {len(s.written)} shards ({s.records} grasps), skipped {len(s.skipped)} finished "
           f"shards, in {s.seconds:.1f} s")
+    if a.camera_clouds:
+        print(f"camera clouds: wrote {len(s.clouds_written)} files, skipped "
+              f"{len(s.clouds_skipped)} finished ({a.camera_clouds} per rest pose)")
     print(f"dataset: {Path(a.out).resolve()}  (meta/info.json, shard-*.parquet)")
+    for f in s.failures:
+        print(f"FAILED {f['object']} pose {f['pose_index']}: {f['error'].strip().splitlines()[-1]}",
+              file=sys.stderr)
+    return 1 if s.failures else 0
+
+
+def _add_clouds(a: argparse.Namespace) -> int:
+    from dexgrasp_dataset.run.camera_clouds import add_camera_clouds
+
+    s = add_camera_clouds(a.dir, a.k, workers=a.workers, backend=a.backend,
+                          progress=not a.no_progress)
+    print(f"camera clouds: wrote {len(s.written)} files, skipped {len(s.skipped)} finished "
+          f"({a.k} per rest pose), in {s.seconds:.1f} s")
     for f in s.failures:
         print(f"FAILED {f['object']} pose {f['pose_index']}: {f['error'].strip().splitlines()[-1]}",
               file=sys.stderr)
@@ -121,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
     a = _parser().parse_args(argv)
     try:
         commands = {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export,
-                    "validate": _validate}
+                    "validate": _validate, "add-camera-clouds": _add_clouds}
         return commands[a.command](a)
     except DexGraspError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -6,6 +6,9 @@
 3. Every (object, rest pose) without a published shard becomes one task; its records come back to
    this process, which publishes the shard atomically. Failures are written to
    ``meta/failed-*.json`` and reported; the other tasks go on.
+4. With ``config.camera_clouds`` K > 0: every published shard without a
+   ``clouds-<object>-<pose>.parquet`` gets its K camera clouds
+   (:mod:`dexgrasp_dataset.run.camera_clouds`), published atomically the same way.
 """
 
 from __future__ import annotations
@@ -37,6 +40,8 @@ class RunSummary:
     failures: list[dict[str, Any]] = field(default_factory=list)
     tasks: list[dict[str, Any]] = field(default_factory=list)
     seconds: float = 0.0
+    clouds_written: list[Path] = field(default_factory=list)
+    clouds_skipped: list[Path] = field(default_factory=list)
 
 
 def _info(config: GenerateConfig, objects: list[str]) -> dict[str, Any]:
@@ -106,6 +111,10 @@ def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConf
     specs = expand_objects(objects)
     remove_stale_temporaries(out)
     meta.write_info(out, _info(config, specs))
+    if config.camera_clouds > 0:  # other settings on this folder: refused before the slow part
+        from dexgrasp_dataset.io.camera_clouds import write_settings
+
+        write_settings(out, _cloud_settings(config).to_json())
     summary = RunSummary(out_dir=out)
     pool = make_pool(backend, workers)
     try:
@@ -117,11 +126,30 @@ def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConf
             bar.update(1)
             bar.set_postfix(records=summary.records)
         bar.close()
+        if config.camera_clouds > 0:
+            _camera_clouds(pool, out, config, summary, progress)
     finally:
         pool.close()
         pool.join()
     summary.seconds = time.perf_counter() - t0
     return summary
+
+
+def _cloud_settings(config: GenerateConfig):
+    from dexgrasp_dataset.run.camera_clouds import CloudSettings
+
+    return CloudSettings(k=config.camera_clouds, seed=config.seed, hand=config.hand,
+                         physics=config.physics, mesh_density=config.mesh_density)
+
+
+def _camera_clouds(pool: Any, out: Path, config: GenerateConfig, summary: RunSummary,
+                   progress: bool) -> None:
+    from dexgrasp_dataset.run.camera_clouds import render_missing
+
+    s = render_missing(pool, out, _cloud_settings(config), progress)
+    summary.clouds_written += s.written
+    summary.clouds_skipped += s.skipped
+    summary.failures += s.failures
 
 
 def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path,
