@@ -53,10 +53,14 @@ class ScreenConfig:
     Attributes:
         max_mu_ratio: reject a placement whose projected contacts are not wrench-feasible at
             this multiple of the certificate's closure friction (``closure_margin x mu``).
-            3.0, measured on the 20 evaluation objects (seed 0, 32 latents each, every latent
-            refined and certified as the bilevel planner does): see the module's tests and the
-            screening report; the certified placements needed up to 2.3x at their projections
-            (the refinement moves the contacts).
+            3.0, measured with every latent refined and certified as the bilevel planner does
+            (seed 0, the evaluation objects' camera clouds): before the load-aware refinement,
+            219 latents of 8 objects, 14 certified, at projected ratios 0.07-4.8 (12 of them
+            below 2.4); the rule rejected 56 latents holding 52 % of the solve time and 2 of the
+            certified ones (4.4x and 4.8x, both full-SQP successes on objects with other
+            certified latents); with the load-aware refinement, 54 latents of 8 objects: 12
+            rejected, none of which certified (``benchmarks/bench_planner_rate.py --mode rate``).
+            Ratios of 2 and 3 never certified in the quick pass (15 latents of 4 objects).
         mu_ratios: the ratios ``mu_ratio`` is resolved to (ascending; the largest should be
             ``max_mu_ratio``).
         max_residual: reject a placement whose best IK seed ends farther than this (m) from its
