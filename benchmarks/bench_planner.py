@@ -44,6 +44,7 @@ def _planner(name: str, args: argparse.Namespace):
         kw["budget"] = LatentBudget(args.latents_per_batch, args.max_latents, args.max_seconds)
     if name == "bilevel":
         kw["keep_rejected"] = 1
+        kw.update(json.loads(args.bilevel_kw))
     return make_planner(name, **kw)
 
 
@@ -90,12 +91,14 @@ def run_trials(args: argparse.Namespace, names: list[str]) -> tuple[list[dict], 
                 cat = category(tuple(env.unwrapped.asset.sets))
                 rng = np.random.default_rng([seed, t])
                 t0 = time.perf_counter()
-                error = None
+                error, diag = None, {}
                 try:
                     if label == "bilevel":
                         out, _ = planner.attempt(obs, rng)
                         plan, rejected = out.plan, out.rejected
                         error = None if plan else f"no certified plan: {dict(out.reasons)}"
+                        diag = {"reasons": dict(out.reasons), "latents_tried": out.latents,
+                                "refinements": out.refined}
                     else:
                         plan, rejected = planner.plan(obs, rng), []
                 except DexGraspError as err:  # InfeasibleError: the budget ran out
@@ -105,9 +108,10 @@ def run_trials(args: argparse.Namespace, names: list[str]) -> tuple[list[dict], 
                 if plan is None:
                     records.append({"planner": label, "object": name, "set": cat, "trial": t,
                                     "rejected": False, "certified": False, "lift": None,
-                                    "seconds": seconds, "infeasible": True, "error": error})
+                                    "seconds": seconds, "infeasible": True, "error": error, **diag})
                 else:
-                    records.append(_record(label, name, cat, t, plan, _execute(env, plan), seconds))
+                    records.append({**_record(label, name, cat, t, plan, _execute(env, plan), seconds),
+                                    **diag})
                     moved = _moved(plan)
                     if (label == "bilevel" and args.figure_object in (None, name)
                             and (figure is None or moved > figure["moved"])):
@@ -210,6 +214,8 @@ def main() -> None:
     p.add_argument("--figure-object", default=None,
                    help="object of the figure (default: the certified plan whose contacts moved most)")
     p.add_argument("--json", default=None, help="write every record here")
+    p.add_argument("--bilevel-kw", default="{}",
+                   help='JSON of extra BilevelPlanner keywords (studies), e.g. \'{"load_row": false}\'')
     args = p.parse_args()
     from dexgrasp_agents.benchmark.objects import resolve_objects
 

@@ -10,6 +10,7 @@ from dexgrasp_env.certificate.config import CertificateConfig
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.hand.layout import PAD_BAND
 from dexgrasp_env.validation import check_positive
+from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.lower_level import LOWER_LEVELS
 
 SOLVERS = ("slsqp", "snopt")
@@ -56,6 +57,13 @@ class RefineConfig:
             (midway between its closest surface point and its deepest point), where the
             certificate's ``wrench`` and ``load`` checks put the contact; ``"site"``, the pad site's closest surface point (4-9 mm away on the
             capsule).
+        load: the certificate's load cases (:class:`~dexgrasp_agents.planners.bilevel.
+            load_level.LoadCases`, e.g. ``LoadCases.from_certifier``): with them the refinement
+            adds the ``load`` row, load capacity C(q) >= 1 + ``load_margin`` (the squeeze must
+            carry every load case inside the pyramids and the finger torque limits, as the
+            certificate's ``load`` check asks); None (default): no load row.
+        load_margin: the fraction of the loads the ``load`` row asks for beyond them (the
+            refinement's contacts are within 0.5 mm of MuJoCo's, not on them).
     """
 
     band: tuple[float, float] = PAD_BAND
@@ -73,6 +81,8 @@ class RefineConfig:
     lm_iters: int = 40
     prune_reach: float | None = 0.03
     contact: str = "pad_geom"
+    load: LoadCases | None = None
+    load_margin: float = 0.0
 
     def __post_init__(self) -> None:
         lo, hi = self.band
@@ -82,12 +92,15 @@ class RefineConfig:
             raise InvalidArgumentError(f"inner_margin {self.inner_margin} m leaves no band inside {self.band}")
         for name in ("tol", "mu", "f_min"):
             check_positive(name, getattr(self, name))
-        for name in ("clearance", "self_clearance", "inner_margin", "objective_weight", "feasibility_tol"):
+        for name in ("clearance", "self_clearance", "inner_margin", "objective_weight", "feasibility_tol",
+                     "load_margin"):
             check_positive(name, getattr(self, name), allow_zero=True)
         check_positive("max_iter", self.max_iter, integer=True)
         check_positive("lm_iters", self.lm_iters, integer=True, allow_zero=True)
         if self.prune_reach is not None:
             check_positive("prune_reach", self.prune_reach)
+        if self.load is not None and not isinstance(self.load, LoadCases):
+            raise InvalidArgumentError(f"load must be LoadCases or None, got {type(self.load).__name__}")
         if self.contact not in CONTACTS:
             raise unknown_name("refinement contact", self.contact, CONTACTS)
         if self.solver not in SOLVERS:
@@ -113,6 +126,11 @@ class RefineResult:
             the pad's depth inside the surface; ``"site"``: the pad sites' closest surface
             points). normals: (3, 3)
             outward unit surface normals there.
+        violation: the largest violation of the untightened rows at ``q`` (row units: mm for the
+            geometric rows, mN of residual wrench for the wrench row; 0 when they all hold):
+            how far a failed refinement ended from feasible.
+        load: the load capacity C at ``q`` (fraction of the load cases carried; NaN without
+            ``RefineConfig.load``).
     """
 
     q: np.ndarray
@@ -125,6 +143,8 @@ class RefineResult:
     message: str
     points: np.ndarray
     normals: np.ndarray
+    violation: float = 0.0
+    load: float = float("nan")
 
 
 __all__ = ["CONTACTS", "SOLVERS", "RefineConfig", "RefineResult"]

@@ -16,6 +16,14 @@ Rows, in this order (geometric rows in millimetres, i.e. metres x ``GEOM_SCALE``
    its gradient does not vanish as J -> 0 the way J's does (where J < ``J_ZERO``, round-off of
    J = 0, the gradient is 0: the configuration is inside the set where J = 0).
 
+6. ``load`` (1, only with ``RowSettings.load``): ``LOAD_SCALE (C - load_target)``, C the load
+   capacity (:mod:`~dexgrasp_agents.planners.bilevel.load_level`: the largest scale of the
+   certificate's load cases the squeeze carries inside the pyramids and the finger torque
+   limits) at the same contacts, with the pad Jacobians ``J_i`` (d point / d q of the contact
+   point fixed to the fingertip) following q. ``dC/dq`` adds to ``dC/dpoints``,
+   ``dC/dnormals`` (through the contacts) the second-order term ``dC/dJ . dJ/dq`` (torch
+   autograd of the frame tree's point Jacobian).
+
 Jacobians: FK point Jacobians, the surface's closest-point and normal Jacobians
 (:class:`~dexgrasp_agents.planners.bilevel.surface.SurfaceQuery`) and ``dJ/d(c, n)`` of the lower
 level, composed by the chain rule. Joint limits are bounds, not rows.
@@ -32,11 +40,13 @@ from dexgrasp_env.hand import GRASP_FINGER_INDEX, PAD_SITES, TIP_GEOMS
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_agents.planners.bilevel.collision import (HandSpheres, cross_pairs, hand_spheres,
                                                         point_jacobians)
+from dexgrasp_agents.planners.bilevel.load_level import LoadCases, load_capacity
 from dexgrasp_agents.planners.bilevel.lower_level import lower_level
 from dexgrasp_agents.planners.bilevel.surface import MeshSurface
 
 GEOM_SCALE = 1000.0  # geometric rows in mm: metres would make them 1000x too small for SQP
 WRENCH_SCALE = 1000.0  # the wrench row in mN
+LOAD_SCALE = 100.0  # the load row in percent of the load cases
 J_ZERO = 1e-16  # N^2: J below this is round-off of J = 0 (residual < 1e-8 N): gradient 0
 
 
@@ -54,6 +64,8 @@ class RowSettings:
     wrench: bool = True  # False: the wrench row is the constant 1 (the geometric phase)
     contact: str = "pad_geom"  # where the lower level's contacts are: see RefineConfig.contact
     self_clearance: float = 0.0  # margin (m) of the self rows: see RefineConfig.self_clearance
+    load: LoadCases | None = None  # the load row's cases (None: no load row)
+    load_target: float = 1.0  # the load row asks C >= this
 
 
 @dataclass(frozen=True)
@@ -65,6 +77,7 @@ class Rows:
         pad_distance: (B, 3) pads' signed distances (m). clearance: (B,) smallest ``D - r`` of
             the non-pad spheres to the object and of all spheres to the table (m).
         j: (B,) lower-level residual (N^2). points, normals: (B, 3, 3) contacts and normals.
+        load: (B,) load capacity C (NaN without a load row, or in the geometric phase).
     """
 
     g: np.ndarray
@@ -74,6 +87,7 @@ class Rows:
     j: np.ndarray
     points: np.ndarray
     normals: np.ndarray
+    load: np.ndarray
 
 
 class RowModel:
@@ -89,7 +103,10 @@ class RowModel:
         tips = [TIP_GEOMS[i] for i in GRASP_FINGER_INDEX]  # pad capsules, fingers th, ff, mf
         self._tip_spheres = [np.flatnonzero(np.array([g == t for g in self.spheres.geom]))
                              for t in tips]
-        self.n_rows = 6 + 2 * len(self.spheres.radius) + len(self.pairs) + 1
+        tip_frames = [np.unique(self.spheres.frames[t]) for t in self._tip_spheres]
+        self._tip_frames = np.array([f[0] if len(f) == 1 else -1 for f in tip_frames], np.int64)
+        self.n_rows = (6 + 2 * len(self.spheres.radius) + len(self.pairs) + 1
+                       + int(settings.load is not None))
 
     def with_spheres(self, spheres: HandSpheres, pairs: np.ndarray) -> RowModel:
         """The same rows over another sphere set and self pairs (P, 2) indexing it."""
@@ -108,11 +125,12 @@ class RowModel:
         return np.minimum(d, c[..., 2] - self.settings.table_height) - r, pair
 
     def slices(self) -> dict[str, slice]:
-        """Row ranges by name: band, object, table, self, wrench."""
+        """Row ranges by name: band, object, table, self, wrench, load (empty without one)."""
         k, p = len(self.spheres.radius), len(self.pairs)
+        end = 7 + 2 * k + p
         return {"band": slice(0, 6), "object": slice(6, 6 + k), "table": slice(6 + k, 6 + 2 * k),
-                "self": slice(6 + 2 * k, 6 + 2 * k + p),
-                "wrench": slice(6 + 2 * k + p, 7 + 2 * k + p)}
+                "self": slice(6 + 2 * k, 6 + 2 * k + p), "wrench": slice(end - 1, end),
+                "load": slice(end, self.n_rows)}
 
     def __call__(self, q: np.ndarray, jacobian: bool = True) -> Rows:
         """Rows at (B, 22) configurations (``jac`` None unless ``jacobian``)."""
@@ -157,9 +175,42 @@ class RowModel:
             jac = np.concatenate([GEOM_SCALE * grad_pad, -GEOM_SCALE * grad_pad,
                                   GEOM_SCALE * grad_obj, GEOM_SCALE * jc[:, :, 2, :],
                                   GEOM_SCALE * grad_self, -WRENCH_SCALE * d_root[:, None]], axis=1)
+        cap = np.full(b, np.nan)
+        if s.load is not None:
+            cap, g_load, jac_load = self._load_row(qt, world, points, normals, dcdp, dndp, jcon,
+                                                   jacobian)
+            g = np.concatenate([g, g_load[:, None]], axis=1)
+            if jacobian:
+                jac = np.concatenate([jac, jac_load[:, None]], axis=1)
         clear_obj = np.where(sph.pad, np.inf, d_obj + s.clearance).min(axis=1)
         clearance = np.minimum(clear_obj, (d_tab + s.clearance).min(axis=1))
-        return Rows(g, jac, d_pad, clearance, ll.j, points, normals)
+        return Rows(g, jac, d_pad, clearance, ll.j, points, normals, cap)
+
+    def _load_row(self, qt: torch.Tensor, world: np.ndarray, points: np.ndarray, normals: np.ndarray,
+                  dcdp: np.ndarray, dndp: np.ndarray, jcon: np.ndarray, jacobian: bool):
+        """(C (B,), the row (B,), its Jacobian (B, 22) or None). In the geometric phase
+        (``wrench`` False) the row is the constant 1, as the wrench row."""
+        s, b = self.settings, len(points)
+        if not s.wrench:
+            return np.full(b, np.nan), np.ones(b), np.zeros((b, qt.shape[1]))
+        frames = self._pads if s.contact == "site" or np.any(self._tip_frames < 0) else self._tip_frames
+        pad_jac = point_jacobians(self.kin.tree, world, frames, points)  # (B, 3, 3, 22)
+        val = load_capacity(points, normals, pad_jac, s.load)
+        row = LOAD_SCALE * (val.c - s.load_target)
+        if not jacobian:
+            return val.c, row, None
+        # dJ/dq at the contact points held fixed (second-order FK), by autograd of the tree
+        q_leaf = qt.detach().clone().requires_grad_(True)
+        p_leaf = torch.as_tensor(points, dtype=qt.dtype).requires_grad_(True)
+        jt = self.kin.tree.point_jacobian(self.kin.tree.forward(q_leaf),
+                                          torch.as_tensor(frames), p_leaf)
+        dq, dp = torch.autograd.grad((jt * torch.as_tensor(val.d_jacobians, dtype=qt.dtype)).sum(),
+                                     (q_leaf, p_leaf))
+        d_points = val.d_points + dp.numpy()  # C depends on the points directly and through J
+        d_con = (np.einsum("bix,bixy->biy", d_points, dcdp)
+                 + np.einsum("bix,bixy->biy", val.d_normals, dndp))
+        grad = dq.numpy() + np.einsum("biy,biyq->bq", d_con, jcon)
+        return val.c, row, LOAD_SCALE * grad
 
     def _contacts(self, pq, cq, d_obj: np.ndarray, jp: np.ndarray, jc: np.ndarray, b: int, k: int):
         """The lower level's contacts (B, 3, 3), normals (B, 3, 3), d contact / d point and
@@ -188,4 +239,4 @@ class RowModel:
                 dn.reshape(shape), jc[rows, sel])
 
 
-__all__ = ["GEOM_SCALE", "WRENCH_SCALE", "RowModel", "RowSettings", "Rows"]
+__all__ = ["GEOM_SCALE", "LOAD_SCALE", "WRENCH_SCALE", "RowModel", "RowSettings", "Rows"]

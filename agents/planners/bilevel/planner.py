@@ -3,11 +3,12 @@
 Per batch of latents (:mod:`dexgrasp_agents.planners.sampling`): the CVAE's placements are
 projected onto the observed model, six IK seeds per placement are solved in one batch
 (:mod:`dexgrasp_agents.planners.seeding`), the best ``seeds_per_latent`` seeds of each placement
-whose IK residual is at most ``seed_max_residual`` are refined latent by latent
-(:func:`~dexgrasp_agents.planners.bilevel.refine.refine_batch`; a quick pass of the LM cascade
-and ``quick_sqp_iters`` SQP iterations over the batch, then the full SQP on what it left
-infeasible), and each successful refinement is completed and certified by the :class:`~dexgrasp_env.certificate.Certifier`
-on the same model (forces = the load QP's squeeze, a clear pre-grasp). The first certified plan is
+whose IK residual is at most ``seed_max_residual`` get the quick refinement pass latent by
+latent (:func:`~dexgrasp_agents.planners.bilevel.refine.refine_batch` with the LM cascade and
+``quick_sqp_iters`` SQP iterations), and each successful refinement is completed and certified
+by the :class:`~dexgrasp_env.certificate.Certifier` on the same model (forces = the load QP's
+squeeze, a clear pre-grasp). Once the latents (or ``quick_share`` of the time) are spent, the
+full SQP runs on the seeds the quick passes left infeasible, nearest to feasible first. The first certified plan is
 returned; the latent is rejected when none of its seeds certifies, and ``InfeasibleError`` is
 raised when the budget runs out. ``plan.metadata`` records the latents and IK seeds tried, the
 stage times under ``timings`` (``cvae``, ``ik``: projection + IK, ``refine``, ``certify``,
@@ -29,13 +30,32 @@ from typing import Any
 import numpy as np
 
 from dexgrasp_agents.planners.bilevel.config import RefineConfig
+from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.refine import refine_batch
 from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
                                               single_threaded)
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
-from dexgrasp_env.errors import SolverError
+from dexgrasp_env.errors import SolverError, unknown_name
 from dexgrasp_env.plan import GraspPlan
 from dexgrasp_env.validation import check_positive
+
+
+LOAD_ROW = ("repair", "always", "off")
+
+
+@dataclass(frozen=True)
+class _Pending:
+    """A seed the quick pass left infeasible: its violation there (row units), its place in
+    the order the quick passes met it, its batch / IK seeds / placement b / seed k, and the
+    configuration (22,) the quick pass ended at."""
+
+    violation: float
+    order: int
+    batch: Any
+    seeds: Any
+    b: int
+    k: int
+    q: np.ndarray
 
 
 @dataclass
@@ -76,6 +96,20 @@ class BilevelPlanner:
         keep_rejected: how many rejected plans :meth:`attempt` keeps (for studies).
         execute_rejected: ``plan`` returns the first rejected plan instead of a certified one.
         quick_sqp_iters: SQP iterations of the quick first refinement pass.
+        quick_share: fraction of ``budget.max_seconds`` after which no new batch of latents
+            starts and the full SQP pass begins (see :meth:`attempt`; >= 1: every latent of the
+            budget gets its quick pass first).
+        load_row: when the refinement has the ``load`` row at the certificate's load cases (the
+            scene's assumed mass and centre, ``RefineConfig.load`` =
+            ``LoadCases.from_certifier``), so that refined grasps carry what the
+            certificate's ``load`` check asks: ``"repair"`` (default) refines a plan again,
+            with the row, from where it ended when the certificate rejected it for ``load``
+            alone; ``"always"`` refines every seed with it (about 3x the cost of a row
+            evaluation on every seed); ``"off"`` never. The planner's ``load_margin`` 0.25 (C >=
+            1.25): repaired grasps sit on the edge of what the row asks (finger torques at
+            0.96-1.0 of the certificate's limit); at 0.05, 2 of 6 repaired certified plans
+            of 20 objects did not lift (lego: at the torque limit; alcohol bottle: assumed
+            0.66 kg for 0.80), at 0.25 both lifted.
         cvae_path: CVAE checkpoint (None: the shipped one).
     """
 
@@ -84,18 +118,24 @@ class BilevelPlanner:
     def __init__(self, options: SceneOptions | None = None, budget: LatentBudget | None = None,
                  refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
                  seed_max_residual: float = 0.01, keep_rejected: int = 0,
-                 execute_rejected: bool = False, quick_sqp_iters: int = 1, cvae_path: str | None = None, **scene: Any) -> None:
+                 execute_rejected: bool = False, quick_sqp_iters: int = 1, quick_share: float = 0.5,
+                 load_row: str = "repair", cvae_path: str | None = None, **scene: Any) -> None:
         self.options = options or SceneOptions(**scene)
         self.budget = budget or LatentBudget()
         cert = self.options.certificate
         self.refine_config = refine_config or RefineConfig(
             max_iter=40, lm_iters=20, clearance=0.003, self_clearance=0.005,
-            mu=cert.closure_margin * cert.mu)
+            mu=cert.closure_margin * cert.mu, load_margin=0.25)
         check_positive("seeds_per_latent", seeds_per_latent, integer=True)
         check_positive("seed_max_residual", seed_max_residual)
         self.seeds_per_latent, self.seed_max_residual = int(seeds_per_latent), float(seed_max_residual)
         self.execute_rejected = bool(execute_rejected)
         self.quick_sqp_iters = int(check_positive("quick_sqp_iters", quick_sqp_iters, integer=True))
+        self.quick_share = float(check_positive("quick_share", quick_share))
+        if load_row not in LOAD_ROW:
+            raise unknown_name("load_row", load_row, LOAD_ROW)
+        self.load_row = load_row
+        self._cases: LoadCases | None = None
         self.keep_rejected = max(int(keep_rejected), int(self.execute_rejected))
         self.models = Models(cvae_path, self.options.hand)
         self._spheres = None
@@ -117,7 +157,15 @@ class BilevelPlanner:
     def attempt(self, observation: Mapping[str, np.ndarray],
                 rng: np.random.Generator) -> tuple[Attempts, StageClock]:
         """Everything :meth:`plan` does, returning the certified plan (or None) and up to
-        ``keep_rejected`` rejected plans (refined or not, each with its certificate)."""
+        ``keep_rejected`` rejected plans (refined or not, each with its certificate).
+
+        Breadth first: every batch of latents gets the quick pass (the LM cascade and
+        ``quick_sqp_iters`` SQP iterations, certified latent by latent) until the latent budget
+        ends or ``quick_share`` of ``max_seconds`` is spent; only then does the full SQP run on
+        the seeds the quick passes left infeasible, the nearest to feasible first
+        (``RefineResult.violation``), until the time budget ends. A failing SQP solve costs
+        seconds, a quick pass a tenth of one: run batch by batch, the objects without a plan
+        spent their 20 s on the full SQP of the first one or two batches' seeds."""
         out = Attempts()
         with single_threaded():
             kin, _ = self.models.kinematics, self.models.cvae  # loaded once per planner
@@ -128,17 +176,29 @@ class BilevelPlanner:
             clock = StageClock()  # per-plan stages; the one-time loading above is not counted
             with clock("model"):
                 scene = PlanningScene.from_observation(observation, self.options, kin, rng)
+            config = self.refine_config
+            if self.load_row != "off":
+                cases = LoadCases.from_certifier(scene.certifier)
+                config = replace(config, load=cases if self.load_row == "always" else None)
+                self._cases = cases
+            pending: list[_Pending] = []
+            found = False
             for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
                                         self.budget, rng, clock):
-                if self._batch(scene, batch, clock, out):
+                found = self._quick_batch(scene, batch, clock, out, pending, config)
+                if found or clock.elapsed() >= self.quick_share * self.budget.max_seconds:
                     break
+            if not found:
+                self._final_pass(scene, pending, clock, out, config)
         if out.plan is not None:
             out.plan.metadata["timings"] = clock.report()
             out.plan.metadata["repeats"] = {"cvae": out.latents, "ik": out.latents,
                                             "refine": out.refined}
+            out.plan.metadata.update(latents_tried=out.latents, ik_seeds_tried=out.seeds,
+                                     refinements=out.refined)
         return out, clock
 
-    # --- one batch ----------------------------------------------------------------------------
+    # --- the two passes -----------------------------------------------------------------------
     def _candidates(self, seeds) -> list[tuple[int, int]]:
         pairs = []
         for b in range(seeds.q.shape[0]):
@@ -146,73 +206,106 @@ class BilevelPlanner:
             pairs.extend((b, k) for k in order[: self.seeds_per_latent])
         return pairs
 
-    def _batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts) -> bool:
-        """Seeds for the batch at once, then two refinement passes, latent by latent, each
-        stopping at the first certified plan: a quick pass (the LM cascade and at most
-        ``quick_sqp_iters`` SQP iterations; most seeds that refine at all are feasible after the
-        LM), then the full SQP from where the quick pass ended on the seeds it left infeasible
-        (a failing SQP solve costs seconds, a converging LM tens of ms)."""
+    def _quick_batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts,
+                     pending: list[_Pending], config: RefineConfig) -> bool:
+        """IK seeds for the batch at once, then the quick pass latent by latent; True at the
+        first certified plan. Seeds the quick pass left infeasible join ``pending``."""
         with clock("ik"):
             seeds = scene.seeder.solve(batch.contacts, batch.normals)
         k_all = seeds.q.shape[1]
         pairs = self._candidates(seeds)
         out.reasons["not_refined"] += len(batch) * k_all - len(pairs)
-        quick = replace(self.refine_config, max_iter=self.quick_sqp_iters)
-        todo = {b: [(k, seeds.q[b, k]) for bb, k in pairs if bb == b] for b in range(len(batch))}
-        for config, final in ((quick, False), (self.refine_config, True)):
-            for b in range(len(batch)):
-                tried = len(batch) if final else b  # the final pass follows a full quick pass
-                if clock.elapsed() >= self.budget.max_seconds:
-                    self._count(out, tried, k_all)
-                    return False
-                if todo[b] and self._latent(scene, batch, seeds, b, todo, config, final, clock, out):
-                    self._count(out, tried if final else b + 1, k_all)
+        quick = replace(config, max_iter=self.quick_sqp_iters)
+        for b in range(len(batch)):
+            items = [(k, seeds.q[b, k]) for bb, k in pairs if bb == b]
+            if clock.elapsed() >= self.budget.max_seconds:
+                self._count(out, b, k_all)
+                return False
+            if items:
+                found, left = self._latent(scene, batch, seeds, b, items, quick, False, clock, out)
+                pending.extend(_Pending(res.violation, len(pending), batch, seeds, b, k, res.q)
+                               for k, res in left)
+                if found:
+                    self._count(out, b + 1, k_all)
                     return True
         self._count(out, len(batch), k_all)
         return False
 
+    def _final_pass(self, scene: PlanningScene, pending: list[_Pending], clock: StageClock,
+                    out: Attempts, config: RefineConfig) -> None:
+        """The full SQP on the quick passes' infeasible seeds, nearest to feasible first, from
+        where the quick pass ended, until one certifies or the time budget ends."""
+        for p in sorted(pending, key=lambda p: (p.violation, p.order)):
+            if clock.elapsed() >= self.budget.max_seconds:
+                return
+            found, _ = self._latent(scene, p.batch, p.seeds, p.b, [(p.k, p.q)], config, True,
+                                    clock, out)
+            if found:
+                return
+
     def _count(self, out: Attempts, latents: int, k_all: int) -> None:
         out.latents += latents
         out.seeds += latents * k_all
-        if out.plan is not None:
-            out.plan.metadata.update(latents_tried=out.latents, ik_seeds_tried=out.seeds,
-                                     refinements=out.refined)
 
-    def _latent(self, scene: PlanningScene, batch, seeds, b: int, todo: dict, config: RefineConfig,
-                final: bool, clock: StageClock, out: Attempts) -> bool:
-        """Refine (``config``) and certify the pending seeds of placement ``b``; True once one
-        certifies (or, with ``execute_rejected``, once one is rejected). Seeds whose
-        refinement fails stay in ``todo[b]`` (from their end point) for the final pass."""
-        ks, q0s = [k for k, _ in todo[b]], np.stack([q for _, q in todo[b]])
-        todo[b] = []
+    def _latent(self, scene: PlanningScene, batch, seeds, b: int, items: list, config: RefineConfig,
+                final: bool, clock: StageClock, out: Attempts) -> tuple[bool, list]:
+        """Refine (``config``) and certify the seeds ``items`` [(k, q0)] of placement ``b``:
+        (True once one certifies (or, with ``execute_rejected``, once one is rejected), the
+        [(k, RefineResult)] whose refinement failed in the quick pass, for the final pass)."""
+        ks, q0s = [k for k, _ in items], np.stack([q for _, q in items])
+        left: list = []
         with clock("refine"):
             try:
                 results = refine_batch(q0s, scene.surface, scene.seeder.kin, config,
                                        table_height=self._table_height(), spheres=self._spheres)
-            except SolverError:  # a lower-level QP the solver could not finish: reject the latent
+            except SolverError:  # a lower-level QP the solver could not finish: reject the seeds
                 out.refined += len(ks)
                 out.reasons["refine:solver_error"] += len(ks)
-                return False
+                return False, left
         for k, res in zip(ks, results):
             out.refined += 1
             if not res.success and not final:
-                todo[b].append((k, res.q))
+                left.append((k, res))
                 continue
             if not res.success and len(out.rejected) >= self.keep_rejected:
                 out.reasons["refine"] += 1  # a failed refinement is only certified for studies
                 continue
             plan = self._certify(scene, batch, seeds, b, k, res, clock)
+            if (not plan.certificate.certified and res.success and config.load is None
+                    and self._cases is not None and tuple(plan.certificate.failed) == ("load",)):
+                plan = self._repair_load(scene, batch, seeds, b, k, res, config, clock, out) or plan
             if plan.certificate.certified:
                 out.plan = plan
-                return True
+                return True, left
             out.reasons["refine" if not res.success else "certificate"] += 1
             out.reasons.update(f"certificate:{f}" for f in plan.certificate.failed)
             if len(out.rejected) < self.keep_rejected:
                 out.rejected.append(plan)
                 plan.metadata["timings"] = clock.report()
                 if self.execute_rejected:
-                    return True
-        return False
+                    return True, left
+        return False, left
+
+    def _repair_load(self, scene: PlanningScene, batch, seeds, b: int, k: int, res,
+                     config: RefineConfig, clock: StageClock, out: Attempts) -> GraspPlan | None:
+        """Refine ``res.q`` again with the ``load`` row (``config``'s iterations) and certify it:
+        the certified plan, or None. Counted under ``load_repair:*`` in ``out.reasons``."""
+        with clock("refine"):
+            try:
+                again = refine_batch(res.q[None], scene.surface, scene.seeder.kin,
+                                     replace(config, load=self._cases),
+                                     table_height=self._table_height(), spheres=self._spheres)[0]
+            except SolverError:
+                out.reasons["load_repair:solver_error"] += 1
+                return None
+        if not again.success:
+            out.reasons["load_repair:refine"] += 1
+            return None
+        plan = self._certify(scene, batch, seeds, b, k, again, clock)
+        out.reasons["load_repair:certified" if plan.certificate.certified else
+                    "load_repair:certificate"] += 1
+        out.reasons.update(f"load_repair:certificate:{f}" for f in plan.certificate.failed)
+        return plan if plan.certificate.certified else None
 
     def _table_height(self) -> float:
         th = self.options.table_height
@@ -238,4 +331,4 @@ class BilevelPlanner:
         return plan
 
 
-__all__ = ["Attempts", "BilevelPlanner"]
+__all__ = ["LOAD_ROW", "Attempts", "BilevelPlanner"]

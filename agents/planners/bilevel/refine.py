@@ -5,6 +5,9 @@
   (spheres, see :mod:`~dexgrasp_agents.planners.bilevel.collision`), q within the joint limits,
 * the lower-level wrench residual J(q) <= tol (Eq. 6), J the QP at the pads' contact points
   (closest surface points) and the surface normals there, both following q,
+* with ``RefineConfig.load``: the load capacity C(q) >= 1 + ``load_margin`` (the certificate's
+  load cases carried inside the pyramids and the finger torque limits, see
+  :mod:`~dexgrasp_agents.planners.bilevel.load_level`),
 
 with exact gradients (FK Jacobians, the surface's closest-point and normal Jacobians, the
 envelope theorem or cvxpylayers for J). :func:`refine` runs the SQP solver (SLSQP, or SNOPT with
@@ -47,7 +50,8 @@ def row_models(surface: MeshSurface, kinematics: HandKinematics, config: RefineC
                            tol=config.tol, mu=config.mu, f_min=config.f_min,
                            lower_level=lower, table_height=float(table_height),
                            contact=config.contact,
-                           self_clearance=config.self_clearance + shrink)
+                           self_clearance=config.self_clearance + shrink,
+                           load=config.load, load_target=1.0 + config.load_margin)
 
     pairs = cross_pairs(spheres)
     return (RowModel(surface, kinematics, settings(m, config.lower_level), spheres, pairs),
@@ -73,6 +77,10 @@ def judge(rows: Rows, model: RowModel, config: RefineConfig) -> tuple[bool, str]
             fails.append(f"{what} by {-values.min() * 1e3:.2f} mm")
     if rows.j[0] > config.tol * (1.0 + ftol):
         fails.append(f"wrench residual J = {rows.j[0]:.3g} N^2 above tol {config.tol:.3g}")
+    if model.settings.load is not None and model.settings.wrench:
+        target = model.settings.load_target
+        if not rows.load[0] >= target - ftol:  # NaN fails too
+            fails.append(f"load capacity C = {rows.load[0]:.3f} below {target:.3f} of the load cases")
     return not fails, "; ".join(fails)
 
 
@@ -86,7 +94,8 @@ def result_of(q: np.ndarray, outcome: SolveOutcome, judge_model: RowModel, confi
                         signed_distances=rows.pad_distance[0].copy(),
                         min_clearance=float(rows.clearance[0]), iterations=outcome.iterations,
                         seconds=seconds, message=message, points=rows.points[0].copy(),
-                        normals=rows.normals[0].copy())
+                        normals=rows.normals[0].copy(),
+                        violation=float(max(0.0, -rows.g[0].min())), load=float(rows.load[0]))
 
 
 def _solve(model: RowModel, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray,
