@@ -19,7 +19,9 @@ Run: ``python benchmarks/bench_planner_rate.py [--objects seen,familiar,novel] [
   infeasible, the certificate's ``prepare``) without stopping at the first certified plan. Each
   placement is also screened; printed: certified placements per second of the whole pipeline
   unscreened and screened (the screened time = the screen + the kept placements' solves), and how
-  many placements the screen rejected that certified (the screen's losses).
+  many placements the screen rejected that certified (the screen's losses). With
+  ``--audit-from COMPARE.json`` only the placements the screen rejected in the batches of each
+  object's screened plan in that compare run are solved.
 """
 
 from __future__ import annotations
@@ -126,7 +128,14 @@ def _print_compare(records: list[dict]) -> None:
 
 
 def rate(args, names: list[str]) -> list[dict]:
-    """Every latent of the budget solved; the screen's decisions alongside."""
+    """Every latent of the budget solved; the screen's decisions alongside. With
+    ``--audit-from`` (a ``--mode compare`` JSON): per object the batches its screened plan drew,
+    and only the placements the screen rejected are solved (what the screen lost)."""
+    audit = {}
+    if args.audit_from:
+        with open(args.audit_from) as f:
+            audit = {r["object"]: int(r["screen_sampled"]) for r in json.load(f) if r["variant"] == "on"}
+        names = [n for n in names if audit.get(n)]
     import gymnasium as gym
 
     import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
@@ -156,7 +165,8 @@ def rate(args, names: list[str]) -> list[dict]:
 
                 config = replace(config, load=LoadCases.from_certifier(scene.certifier))
             quick = replace(config, max_iter=planner.quick_sqp_iters)
-            for bi in range(int(np.ceil(args.rate_latents / args.latents_per_batch))):
+            drawn = audit[name] if audit else args.rate_latents
+            for bi in range(int(np.ceil(drawn / args.latents_per_batch))):
                 t0 = now()
                 batch = propose(cvae, scene.cloud, scene.surface, args.latents_per_batch, generator)
                 t_cvae = now() - t0
@@ -168,6 +178,8 @@ def rate(args, names: list[str]) -> list[dict]:
                 seeds = scene.seeder.solve(batch.contacts, batch.normals)
                 t_ik = now() - t0
                 for b in range(len(batch)):
+                    if audit and result.passed[b]:
+                        continue
                     ks = [int(k) for k in seeds.order(b) if seeds.residual[b, k] <= planner.seed_max_residual]
                     todo = [seeds.q[b, k] for k in ks[: planner.seeds_per_latent]]
                     t0 = now()
@@ -199,7 +211,12 @@ def rate(args, names: list[str]) -> list[dict]:
                         _write(records, args.json)
                 print(name, bi, sum(r["certified"] > 0 for r in records if r["object"] == name), flush=True)
     env.close()
-    _print_rate(records, args.latents_per_batch)
+    if audit:
+        cert = [r for r in records if r["certified"]]
+        print(f"\naudit: {len(records)} rejected placements solved, {len(cert)} certified "
+              f"({sorted({r['object'] for r in cert})})")
+    else:
+        _print_rate(records, args.latents_per_batch)
     return records
 
 
@@ -239,6 +256,9 @@ def main() -> None:
     p.add_argument("--max-latents", type=int, default=32)
     p.add_argument("--max-seconds", type=float, default=20.0)
     p.add_argument("--rate-latents", type=int, default=16, help="latents per object (--mode rate)")
+    p.add_argument("--audit-from", default=None,
+                   help="rate: solve only the placements the screen rejected in the batches each "
+                        "object's screened plan drew in this --mode compare JSON")
     p.add_argument("--part", default="0/1", help="i/n: every n-th object from the i-th (split runs)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--clock", default="wall", choices=("wall", "cpu"),
