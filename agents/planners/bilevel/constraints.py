@@ -90,6 +90,16 @@ class Rows:
     load: np.ndarray
 
 
+def tip_frames(spheres: HandSpheres) -> np.ndarray:
+    """(3,) FrameTree index of the grasping pads' tip bodies (th, ff, mf): the frame of each pad
+    capsule's spheres (-1 where a capsule has no sphere or spheres on several frames)."""
+    out = []
+    for i in GRASP_FINGER_INDEX:
+        frames = np.unique(spheres.frames[np.array([g == TIP_GEOMS[i] for g in spheres.geom])])
+        out.append(frames[0] if len(frames) == 1 else -1)
+    return np.array(out, np.int64)
+
+
 class RowModel:
     """Evaluates :class:`Rows` for one surface, hand and setting."""
 
@@ -103,8 +113,7 @@ class RowModel:
         tips = [TIP_GEOMS[i] for i in GRASP_FINGER_INDEX]  # pad capsules, fingers th, ff, mf
         self._tip_spheres = [np.flatnonzero(np.array([g == t for g in self.spheres.geom]))
                              for t in tips]
-        tip_frames = [np.unique(self.spheres.frames[t]) for t in self._tip_spheres]
-        self._tip_frames = np.array([f[0] if len(f) == 1 else -1 for f in tip_frames], np.int64)
+        self._tip_frames = tip_frames(self.spheres)
         self.n_rows = (6 + 2 * len(self.spheres.radius) + len(self.pairs) + 1
                        + int(settings.load is not None))
 
@@ -239,4 +248,4 @@ class RowModel:
                 dn.reshape(shape), jc[rows, sel])
 
 
-__all__ = ["GEOM_SCALE", "LOAD_SCALE", "WRENCH_SCALE", "RowModel", "RowSettings", "Rows"]
+__all__ = ["GEOM_SCALE", "LOAD_SCALE", "WRENCH_SCALE", "RowModel", "RowSettings", "Rows", "tip_frames"]

@@ -77,7 +77,8 @@ class BilevelPlanner:
         options: scene modelling (model source, density, IK seeding, certificate thresholds).
         budget: latents per batch, latents and seconds at most.
         refine_config: the refinement's settings (default ``RefineConfig(max_iter=40,
-            lm_iters=20, clearance=0.003, self_clearance=0.005, mu=closure_margin x mu)`` of
+            lm_iters=20, clearance=0.003, self_clearance=0.005, mu=closure_margin x mu,
+            load_margin=0.25)`` of
             ``options.certificate``: the lower level asks for equilibrium at the friction the
             certificate's ``wrench`` check grants (at the full mu, 404 of the refined plans
             of 20 objects failed that check); self_clearance: two finger links meeting at a

@@ -143,3 +143,10 @@ def test_planner_names_its_load_row_modes():
     planner = BilevelPlanner()
     assert planner.load_row == LOAD_ROW[0] == "repair"
     assert planner.refine_config.load is None and planner.refine_config.load_margin > 0
+
+
+def test_tip_frames_are_the_pad_capsules_bodies(kin):
+    from dexgrasp_agents.planners.bilevel.constraints import tip_frames
+
+    frames = tip_frames(hand_spheres(kin))
+    assert frames.shape == (3,) and np.all(frames >= 0) and len(set(frames.tolist())) == 3
