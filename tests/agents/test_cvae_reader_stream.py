@@ -46,10 +46,10 @@ def test_streamed_rows_equal_the_table_in_order_and_shuffled(data: Path) -> None
 
 def test_shard_subset_and_drop_last(data: Path) -> None:
     reader = load(data)
-    one = list(reader.batches(16, shards=reader.shards[:1], drop_last=True))
-    assert all(len(b["q"]) == 16 for b in one)
-    n0 = sum(len(b["q"]) for b in reader.batches(16, shards=reader.shards[:1]))
-    assert len(one) == n0 // 16 and n0 < len(reader)
+    one = list(reader.batches(4, shards=reader.shards[:1], drop_last=True))
+    assert one and all(len(b["q"]) == 4 for b in one)
+    n0 = sum(len(b["q"]) for b in reader.batches(4, shards=reader.shards[:1]))
+    assert len(one) == n0 // 4 and n0 < len(reader)  # a short last batch is dropped
     assert {o for b in one for o in b["object"]} == {"gelatin_box"}
     with pytest.raises(Exception, match="buffer_rows"):
         next(reader.batches(4, buffer_rows=0))
