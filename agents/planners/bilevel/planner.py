@@ -22,6 +22,7 @@ first plan the refinement or the certificate rejected, with its certificate (``c
 
 from __future__ import annotations
 
+import time
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
@@ -111,6 +112,10 @@ class BilevelPlanner:
             0.96-1.0 of the certificate's limit); at 0.05, 2 of 6 repaired certified plans
             of 20 objects did not lift (lego: at the torque limit; alcohol bottle: assumed
             0.66 kg for 0.80), at 0.25 both lifted.
+        repair_share: load repairs start only while the repairs of this plan call have used
+            less than this fraction of ``budget.max_seconds`` (most repairs fail, at 1-5 s
+            each: without a cap the sugar box's first four load-rejected plans used the whole
+            budget that the plain plan of its third latent needed).
         cvae_path: CVAE checkpoint (None: the shipped one).
     """
 
@@ -120,7 +125,7 @@ class BilevelPlanner:
                  refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
                  seed_max_residual: float = 0.01, keep_rejected: int = 0,
                  execute_rejected: bool = False, quick_sqp_iters: int = 1, quick_share: float = 0.5,
-                 load_row: str = "repair", cvae_path: str | None = None, **scene: Any) -> None:
+                 load_row: str = "repair", repair_share: float = 0.25, cvae_path: str | None = None, **scene: Any) -> None:
         self.options = options or SceneOptions(**scene)
         self.budget = budget or LatentBudget()
         cert = self.options.certificate
@@ -137,6 +142,8 @@ class BilevelPlanner:
             raise unknown_name("load_row", load_row, LOAD_ROW)
         self.load_row = load_row
         self._cases: LoadCases | None = None
+        self.repair_share = float(check_positive("repair_share", repair_share))
+        self._repair_seconds = 0.0
         self.keep_rejected = max(int(keep_rejected), int(self.execute_rejected))
         self.models = Models(cvae_path, self.options.hand)
         self._spheres = None
@@ -182,6 +189,7 @@ class BilevelPlanner:
                 cases = LoadCases.from_certifier(scene.certifier)
                 config = replace(config, load=cases if self.load_row == "always" else None)
                 self._cases = cases
+            self._repair_seconds = 0.0
             pending: list[_Pending] = []
             found = False
             for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
@@ -273,7 +281,8 @@ class BilevelPlanner:
                 continue
             plan = self._certify(scene, batch, seeds, b, k, res, clock)
             if (not plan.certificate.certified and res.success and config.load is None
-                    and self._cases is not None and tuple(plan.certificate.failed) == ("load",)):
+                    and self._cases is not None and tuple(plan.certificate.failed) == ("load",)
+                    and self._repair_seconds < self.repair_share * self.budget.max_seconds):
                 plan = self._repair_load(scene, batch, seeds, b, k, res, config, clock, out) or plan
             if plan.certificate.certified:
                 out.plan = plan
@@ -291,6 +300,14 @@ class BilevelPlanner:
                      config: RefineConfig, clock: StageClock, out: Attempts) -> GraspPlan | None:
         """Refine ``res.q`` again with the ``load`` row (``config``'s iterations) and certify it:
         the certified plan, or None. Counted under ``load_repair:*`` in ``out.reasons``."""
+        start = time.perf_counter()
+        try:
+            return self._repair_once(scene, batch, seeds, b, k, res, config, clock, out)
+        finally:
+            self._repair_seconds += time.perf_counter() - start
+
+    def _repair_once(self, scene: PlanningScene, batch, seeds, b: int, k: int, res,
+                     config: RefineConfig, clock: StageClock, out: Attempts) -> GraspPlan | None:
         with clock("refine"):
             try:
                 again = refine_batch(res.q[None], scene.surface, scene.seeder.kin,
