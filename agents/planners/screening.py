@@ -205,7 +205,7 @@ class PlacementScreen:
 
     def _load_feasible(self, q: np.ndarray, points: np.ndarray, normals: np.ndarray) -> bool:
         # the certificate's own load QP (private to Certifier; the same call its ``prepare`` makes)
-        return bool(self.certifier._load(q, points, normals, None).feasible)
+        return bool(self.certifier.load(q, points, normals).feasible)
 
 
 class _NoClock:

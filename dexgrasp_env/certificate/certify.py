@@ -76,7 +76,7 @@ class Certifier:
         failed = self._geometry_failures(plan, probe)
         if not failed and not np.isfinite(points).all():
             failed.append("wrench")
-        load = self._load(plan.q, points, normals, None) if not failed else None
+        load = self.load(plan.q, points, normals, None) if not failed else None
         if load is not None and not load.feasible:
             failed.append("load")
         forces = load.forces if load is not None and load.feasible else np.zeros((3, 3))
@@ -96,7 +96,7 @@ class Certifier:
         order = [plan.fingers.index(f) for f in GRASP_FINGERS]
         forces = np.asarray(plan.forces, float)[order]
         terms = self._force_terms(points, normals, forces, failed)
-        load = None if failed else self._load(plan.q, points, normals, forces)
+        load = None if failed else self.load(plan.q, points, normals, forces)
         if load is not None and not load.feasible:
             failed.append("load")
         approach = float("nan")  # the sweep is the costliest check: only run when all else holds
@@ -160,8 +160,20 @@ class Certifier:
             out["torque_ratio"] = float(torque_ratio(points, forces))
         return out
 
-    def _load_cases(self) -> tuple[np.ndarray, np.ndarray]:
-        """External forces (C, 3) N at the centre of mass and their pyramid mu (C,)."""
+    @property
+    def finger_columns(self) -> tuple[np.ndarray, ...]:
+        """Per grasping finger (th, ff, mf), the indices of its joints in the 22-vector q."""
+        return tuple(c.copy() for c in self._cols)
+
+    @property
+    def torque_limits(self) -> tuple[np.ndarray, ...]:
+        """Per grasping finger (th, ff, mf), its joints' torque bounds (N m), the actuators'
+        range x ``config.torque_margin`` (the bounds the ``load`` check applies)."""
+        return tuple(t.copy() for t in self._tau)
+
+    def load_cases(self) -> tuple[np.ndarray, np.ndarray]:
+        """The ``load`` check's cases for ``config.load`` at the assumed mass: external forces
+        (C, 3) N, world frame, applied at the centre of mass, and each case's pyramid mu (C,)."""
         cfg = self.config
         forces, mus = [], []
         default_mu, dgb_mu = cfg.pyramid_mu(cfg.default_friction), cfg.pyramid_mu(cfg.dexgraspbench_friction)
@@ -178,9 +190,13 @@ class Certifier:
             mus.extend([dgb_mu] * 7)
         return np.array(forces, float).reshape(-1, 3) * cfg.load_factor, np.array(mus)
 
-    def _load(self, q: np.ndarray, points: np.ndarray, normals: np.ndarray,
-              fixed: np.ndarray | None) -> LoadSolution:
-        forces, mus = self._load_cases()
+    def load(self, q: np.ndarray, points: np.ndarray, normals: np.ndarray,
+             fixed: np.ndarray | None = None) -> LoadSolution:
+        """The ``load`` check's QP for hand configuration ``q`` (22,) rad with contacts (3, 3) m
+        and outward normals (3, 3), world frame: the smallest squeeze carrying every load case
+        inside the pyramids and the finger torque limits; ``fixed`` (3, 3) N tests a given
+        squeeze instead of finding one."""
+        forces, mus = self.load_cases()
         com, centroid = self.pose[:3], points.mean(axis=0)  # the object's origin is its COM
         wrenches = np.array([load_wrench(f, com, centroid, self.length) for f in forces]).reshape(-1, 6)
         jac = self.probe.pad_jacobians(q, points)

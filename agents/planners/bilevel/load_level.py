@@ -82,13 +82,13 @@ class LoadCases:
     def from_certifier(cls, certifier) -> LoadCases:
         """The load cases, friction, force and torque bounds of a
         :class:`~dexgrasp_env.certificate.Certifier` (its assumed mass and pose)."""
-        forces, mus = certifier._load_cases()  # the certificate's own list (lift, pushes, ...)
+        forces, mus = certifier.load_cases()  # the certificate's own list (lift, pushes, ...)
         cfg = certifier.config
         return cls(forces=np.asarray(forces, float), case_mu=np.asarray(mus, float),
                    com=np.asarray(certifier.pose[:3], float), length=float(certifier.length),
                    mu=float(cfg.mu), f_min=float(cfg.f_min), f_max=float(cfg.f_max),
-                   finger_cols=tuple(np.asarray(c, np.int64) for c in certifier._cols),
-                   torque_limits=tuple(np.asarray(t, float) for t in certifier._tau))
+                   finger_cols=tuple(np.asarray(c, np.int64) for c in certifier.finger_columns),
+                   torque_limits=tuple(np.asarray(t, float) for t in certifier.torque_limits))
 
 
 @dataclass(frozen=True)
