@@ -37,7 +37,16 @@ class SolverError(DexGraspError, RuntimeError):
 
 
 class InfeasibleError(DexGraspError, RuntimeError):
-    """A planner or solver found no solution satisfying the constraints."""
+    """A planner or solver found no solution satisfying the constraints.
+
+    Attributes:
+        rejections: what rejected the candidates tried, as counts by reason (for example
+            ``{"certificate:load": 9, "refine": 2}``); empty when the raiser recorded none.
+    """
+
+    def __init__(self, message: str, rejections: dict[str, int] | None = None) -> None:
+        super().__init__(message)
+        self.rejections = {str(k): int(v) for k, v in (rejections or {}).items()}
 
 
 def unknown_name(kind: str, value: object, choices: Iterable[str]) -> UnknownNameError:

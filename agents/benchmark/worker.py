@@ -19,7 +19,7 @@ from dexgrasp_agents.benchmark.object_spec import ObjectSpec
 from dexgrasp_agents.benchmark.results import TrialResult
 from dexgrasp_agents.benchmark.schedule import TrialKey
 from dexgrasp_agents.benchmark.store import safe, save_trial
-from dexgrasp_env.errors import DexGraspError
+from dexgrasp_env.errors import DexGraspError, InfeasibleError
 
 
 @dataclass
@@ -130,7 +130,9 @@ def _plan_and_execute(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey, en
     try:
         plan = planner.plan(obs, key.planner_rng(seed))
     except Exception as err:  # noqa: BLE001 - any planner failure fails this trial, not the run
-        return replace(base, error=_reason("plan", err), plan_time=time.perf_counter() - start)
+        info = {"plan_rejections": err.rejections} if isinstance(err, InfeasibleError) else {}
+        return replace(base, error=_reason("plan", err), info=info,
+                       plan_time=time.perf_counter() - start)
     plan_time = time.perf_counter() - start
     record = _plan_record(plan)
     try:

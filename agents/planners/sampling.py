@@ -74,7 +74,7 @@ def exhausted(planner: str, latents: int, seeds: int, seconds: float, budget: La
     return InfeasibleError(
         f"{planner}: no plan within the budget ({latents} latents of max_latents="
         f"{budget.max_latents}, {seeds} IK seeds, {seconds:.2f} s of max_seconds="
-        f"{budget.max_seconds}); rejections: {why}")
+        f"{budget.max_seconds}); rejections: {why}", rejections=reasons)
 
 
 __all__ = ["LatentBudget", "exhausted", "latent_batches"]

@@ -1,6 +1,8 @@
 """Why a trial failed, read from its recorded terms (no threshold of ours decides an outcome).
 
-The cause of a failed trial is the first that applies of: the planning error, the execution
+The cause of a failed trial is the first that applies of: the planning error (for a planner
+that raised :class:`~dexgrasp_env.errors.InfeasibleError` with its rejection counts, the reason
+that rejected the most candidates), the execution
 error, a divergence, an approach collision (``info["approach_collision"]``), joints clipped at
 their limits, the fingers that lost contact (``finger_contact``), the object left behind
 (``lift_height`` below half the wrist's rise: it slipped out or was never held), or, for the
@@ -19,11 +21,14 @@ def failure_cause(t: TrialResult) -> str | None:
     """A short cause for a failed trial (None for a success)."""
     if t.success:
         return None
+    info = t.info or {}
     if t.error:
         stage, _, rest = t.error.partition(": ")
         kind = rest.split(":", 1)[0]
+        top = _top_rejection(info.get("plan_rejections") or {})
+        if stage == "plan" and top:
+            return f"plan failed ({kind}; most rejected by {top})"
         return f"{stage} failed ({kind})" if stage in ("plan", "execute") else t.error
-    info = t.info or {}
     if info.get("approach_collision"):
         return "approach collision"
     if info.get("clipped_joints"):
@@ -39,6 +44,21 @@ def failure_cause(t: TrialResult) -> str | None:
     if rise is not None and wrist and rise < 0.5 * wrist:
         return "object left behind"
     return "other (see trial info)"
+
+
+def _top_rejection(rejections: dict[str, int]) -> str | None:
+    """The reason that rejected the most candidates, ``"certificate:load"`` read as the
+    certificate's ``load`` check; bookkeeping counts (``not_refined``: seeds never refined) and
+    the certificate's summary count (``certificate``: its checks are listed separately) are
+    skipped."""
+    named = {k: v for k, v in rejections.items()
+             if v > 0 and k not in ("not_refined", "certificate")}
+    if not named:
+        return None
+    reason, n = max(sorted(named.items()), key=lambda kv: kv[1])
+    check = reason.split(":")[-1] if reason.startswith(("certificate:", "load_repair:")) else reason
+    where = "certificate " if "certificate" in reason else ""
+    return f"{where}{check} ({n})"
 
 
 def main_cause(trials: Sequence[TrialResult]) -> str:
