@@ -1,6 +1,6 @@
 """CVAE benchmark: the issue's goals, measured on a checkpoint, printed as one table.
 
-    python benchmarks/bench_cvae.py --data /work/data/training_v0          # shipped checkpoint
+    python benchmarks/bench_cvae.py --data DIR                 # shipped checkpoint, DIR its dataset
     python benchmarks/bench_cvae.py --data DIR --checkpoint RUN/best.pt --json out.json
 
 Rows:
@@ -169,14 +169,16 @@ def run(args: argparse.Namespace) -> dict:
     rng = np.random.default_rng(args.seed)
     res: dict = {"checkpoint": str(args.checkpoint or "shipped"), "epoch": info["epoch"],
                  "test_poses": test_keys}
-    rec = reconstruction(model, reader, test_keys, args.max_rows, args.seed)
-    res["reconstruction_cm"] = {"dataset": float(np.mean(rec["dataset_cm"])),
-                                "camera": float(np.mean(rec["camera_cm"])),
-                                "per_pose_dataset": rec["dataset_cm"],
-                                "per_pose_camera": rec["camera_cm"],
-                                "pose_tilt_vs_dataset_deg": rec["pose_check_deg"]}
-    sets = {"held-out (dataset clouds)": rec["scenes"]["dataset"],
-            "held-out (camera clouds)": rec["scenes"]["camera"]}
+    sets: dict = {}
+    if test_keys:  # a checkpoint trained on every pose (--test-per-object 0) has none held out
+        rec = reconstruction(model, reader, test_keys, args.max_rows, args.seed)
+        res["reconstruction_cm"] = {"dataset": float(np.mean(rec["dataset_cm"])),
+                                    "camera": float(np.mean(rec["camera_cm"])),
+                                    "per_pose_dataset": rec["dataset_cm"],
+                                    "per_pose_camera": rec["camera_cm"],
+                                    "pose_tilt_vs_dataset_deg": rec["pose_check_deg"]}
+        sets = {"held-out (dataset clouds)": rec["scenes"]["dataset"],
+                "held-out (camera clouds)": rec["scenes"]["camera"]}
     for s in ("seen", "familiar", "novel"):
         sets[f"{s} (camera clouds)"] = [camera_scene(o, args.seed) for o in list_objects(s)]
     res["sets"] = {}
@@ -203,14 +205,15 @@ def run(args: argparse.Namespace) -> dict:
 
 
 def table(res: dict) -> str:
-    r = res["reconstruction_cm"]
+    r = res.get("reconstruction_cm")
     lines = [f"CVAE benchmark: {res['checkpoint']} (epoch {res['epoch']}), held-out poses "
-             f"{res['test_poses']}",
-             f"{'metric':<58}{'value':>10}{'goal':>10}",
-             f"{'test reconstruction error, dataset clouds (cm/contact)':<58}"
-             f"{r['dataset']:>10.2f}{'<= 0.5':>10}",
-             f"{'test reconstruction error, camera clouds (cm/contact)':<58}"
-             f"{r['camera']:>10.2f}{'<= 0.5':>10}"]
+             f"{res['test_poses'] or 'none (trained on every pose: no held-out rows)'}",
+             f"{'metric':<58}{'value':>10}{'goal':>10}"]
+    if r is not None:
+        lines += [f"{'test reconstruction error, dataset clouds (cm/contact)':<58}"
+                  f"{r['dataset']:>10.2f}{'<= 0.5':>10}",
+                  f"{'test reconstruction error, camera clouds (cm/contact)':<58}"
+                  f"{r['camera']:>10.2f}{'<= 0.5':>10}"]
     for label, s in res["sets"].items():
         lines.append(f"{'median surface distance, ' + label + ' (cm)':<58}"
                      f"{s['median_surface_cm']:>10.2f}{'<= 1':>10}")

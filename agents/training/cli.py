@@ -1,6 +1,6 @@
 """``dexgrasp-train``: train models on a dataset folder.
 
-    dexgrasp-train cvae --data /work/data/training_v0 --out runs/cvae --epochs 100
+    dexgrasp-train cvae --data data/grasps --out runs/cvae --epochs 300
     dexgrasp-train export-cvae runs/cvae/best.pt agents/models/checkpoints/cvae_default.pt
     torchrun --nproc_per_node 2 -m dexgrasp_agents.training.cli cvae --data ... --out ...
 

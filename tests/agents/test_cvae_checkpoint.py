@@ -71,4 +71,10 @@ def test_the_shipped_checkpoint_loads_by_default_and_is_small() -> None:
     assert "optimizer" not in read_checkpoint(DEFAULT_CHECKPOINT)
     s = model.sample(box_cloud(1024), 64, generator=torch.Generator().manual_seed(0))
     assert s.points.shape == (64, 3, 3) and torch.isfinite(s.points).all()
-    assert model.checkpoint_info["split"]["test"]  # held-out poses are recorded
+    # trained on every populated rest pose of the certified training set (MODEL_CARD.md: the
+    # held-out figures come from the same recipe with one pose per object held out); the
+    # mustard bottle certifies no grasp, so it has no rows
+    split = model.checkpoint_info["split"]
+    assert split["test"] == [] and len(split["train"]) == 12
+    assert {o for o, _ in split["train"]} == {"cracker_box", "gelatin_box", "potted_meat_can",
+                                               "sugar_box", "tomato_soup_can"}
