@@ -204,7 +204,7 @@ class PlacementScreen:
         return out
 
     def _load_feasible(self, q: np.ndarray, points: np.ndarray, normals: np.ndarray) -> bool:
-        # the certificate's own load QP (private to Certifier; the same call its ``prepare`` makes)
+        # the certificate's own load QP (the call its ``prepare`` makes)
         return bool(self.certifier.load(q, points, normals).feasible)
 
 
