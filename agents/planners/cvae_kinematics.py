@@ -42,7 +42,8 @@ class CVAEKinematicsPlanner:
     """CVAE + projection + IK with the kinematic and collision checks, rejection over latents.
 
     Args:
-        options: scene modelling; budget: latents per batch, latents and seconds at most;
+        options: scene modelling (default: ``SceneOptions(screen=None)``, no placement screen);
+            budget: latents per batch, latents and seconds at most;
         execute_rejected: return the first rejected placement's best seed instead.
         cvae_path: CVAE checkpoint (None: the shipped one).
     """
@@ -53,7 +54,9 @@ class CVAEKinematicsPlanner:
                  execute_rejected: bool = False, cvae_path: str | None = None,
                  **scene: Any) -> None:
         self.execute_rejected = bool(execute_rejected)
-        self.options = options or SceneOptions(**scene)
+        # unscreened by default: the placement screen's wrench test is a dynamics check, the part
+        # of the method this ablation leaves out (pass screen=ScreenConfig() to study it)
+        self.options = options or SceneOptions(**{"screen": None, **scene})
         self.budget = budget or LatentBudget()
         self.models = Models(cvae_path, self.options.hand)
 

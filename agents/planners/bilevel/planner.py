@@ -218,7 +218,11 @@ class BilevelPlanner:
     def _quick_batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts,
                      pending: list[_Pending], config: RefineConfig) -> bool:
         """IK seeds for the batch at once, then the quick pass latent by latent; True at the
-        first certified plan. Seeds the quick pass left infeasible join ``pending``."""
+        first certified plan. Seeds the quick pass left infeasible join ``pending``; latents the
+        placement screen rejected before this batch count as tried (reason ``screened``)."""
+        screened = batch.sampled - len(batch)
+        out.latents += screened
+        out.reasons["screened"] += screened
         with clock("ik"):
             seeds = scene.seeder.solve(batch.contacts, batch.normals)
         k_all = seeds.q.shape[1]
