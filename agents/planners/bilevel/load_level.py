@@ -36,6 +36,7 @@ import numpy as np
 import torch
 
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.grasp.frame_torch import skew_t
 from dexgrasp_agents.planners.bilevel.lower_level import frames_of_normals
 
 S_CAP = 4.0  # the largest load scale sought: far beyond the row's target, so the cap is inactive near it
@@ -117,7 +118,7 @@ def _grasp_and_reactions(points: torch.Tensor, cases: LoadCases) -> tuple[torch.
     centroid = points.mean(1)  # (B, 3)
     r = (points - centroid[:, None]) / length
     g = torch.cat([torch.eye(3, dtype=dt).repeat(1, 3).expand(bsz, 3, 9),
-                   torch.cat([_skew_t(r[:, i]) for i in range(3)], 2)], 1)  # (B, 6, 9)
+                   torch.cat([skew_t(r[:, i]) for i in range(3)], 2)], 1)  # (B, 6, 9)
     f_ext = torch.as_tensor(cases.forces, dtype=dt)  # (C, 3)
     lever = torch.as_tensor(cases.com, dtype=dt) - centroid  # (B, 3)
     moment = torch.linalg.cross(lever[:, None].expand(-1, len(f_ext), -1), f_ext.expand(bsz, -1, -1))
@@ -175,14 +176,6 @@ def _pyramid(normals: torch.Tensor, mu: float) -> torch.Tensor:
     per contact +t1, -t1, +t2, -t2)."""
     coef = _pyramid_coef(normals, mu)  # (B, 3, 4, 3)
     return _blocks(coef.reshape(-1, 12, 3), np.repeat(np.arange(3), 4))
-
-
-def _skew_t(r: torch.Tensor) -> torch.Tensor:
-    """(..., 3) -> (..., 3, 3) cross-product matrices."""
-    z = torch.zeros_like(r[..., 0])
-    return torch.stack([torch.stack([z, -r[..., 2], r[..., 1]], -1),
-                        torch.stack([r[..., 2], z, -r[..., 0]], -1),
-                        torch.stack([-r[..., 1], r[..., 0], z], -1)], -2)
 
 
 def _matrix(points: torch.Tensor, normals: torch.Tensor, jac: torch.Tensor, cases: LoadCases
