@@ -23,6 +23,7 @@ from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOption
                                               single_threaded)
 from dexgrasp_agents.planners.cvae_only import kinematic_plan
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
+from dexgrasp_env.errors import InfeasibleError
 from dexgrasp_env.plan import GraspPlan
 
 
@@ -46,14 +47,17 @@ class CVAEKinematicsPlanner:
             budget: latents per batch, latents and seconds at most;
         execute_rejected: return the first rejected placement's best seed instead.
         cvae_path: CVAE checkpoint (None: the shipped one).
+        warm_up: plan once on a synthetic box before the first plan (untimed, result discarded;
+            :mod:`dexgrasp_agents.planners.warm_up`).
     """
 
     name = "cvae_kinematics"
 
     def __init__(self, options: SceneOptions | None = None, budget: LatentBudget | None = None, *,
                  execute_rejected: bool = False, cvae_path: str | None = None,
-                 **scene: Any) -> None:
+                 warm_up: bool = True, **scene: Any) -> None:
         self.execute_rejected = bool(execute_rejected)
+        self.warm_up, self._warm = bool(warm_up), False
         # unscreened by default: the placement screen's wrench test is a dynamics check, the part
         # of the method this ablation leaves out (pass screen=ScreenConfig() to study it)
         self.options = options or SceneOptions(**{"screen": None, **scene})
@@ -66,6 +70,8 @@ class CVAEKinematicsPlanner:
         Raises:
             InfeasibleError: no kinematically feasible seed within the budget.
         """
+        if self.warm_up and not self._warm:
+            self._warm_up()
         clock = StageClock()
         latents = n_seeds = 0
         reasons: Counter[str] = Counter()
@@ -94,6 +100,22 @@ class CVAEKinematicsPlanner:
                 plan.metadata["timings"] = clock.report()
                 return plan
         raise exhausted(self.name, latents, n_seeds, clock.elapsed(), self.budget, reasons)
+
+    def _warm_up(self) -> None:
+        """One small plan on a synthetic box (untimed, result discarded), so the one-time
+        compilation and first calls are not charged to the first plan's budget
+        (:mod:`dexgrasp_agents.planners.warm_up`)."""
+        from dexgrasp_agents.planners.warm_up import warm_up_observation
+
+        self._warm = True
+        saved = self.budget
+        self.budget = LatentBudget(2, 2, 600.0)
+        try:
+            self.plan(warm_up_observation(), np.random.default_rng(0))
+        except InfeasibleError:
+            pass  # the synthetic box needs no plan: the kernels ran
+        finally:
+            self.budget = saved
 
 
 __all__ = ["CVAEKinematicsPlanner", "seed_rejections"]

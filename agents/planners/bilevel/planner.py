@@ -117,6 +117,9 @@ class BilevelPlanner:
             each: without a cap the sugar box's first four load-rejected plans used the whole
             budget that the plain plan of its third latent needed).
         cvae_path: CVAE checkpoint (None: the shipped one).
+        warm_up: before the first plan, plan once on a synthetic box (untimed, result discarded)
+            so that numba compilation and first calls do not eat the first plan's budget
+            (:mod:`dexgrasp_agents.planners.warm_up`).
     """
 
     name = "bilevel"
@@ -125,7 +128,8 @@ class BilevelPlanner:
                  refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
                  seed_max_residual: float = 0.01, keep_rejected: int = 0,
                  execute_rejected: bool = False, quick_sqp_iters: int = 1, quick_share: float = 0.5,
-                 load_row: str = "repair", repair_share: float = 0.25, cvae_path: str | None = None, **scene: Any) -> None:
+                 load_row: str = "repair", repair_share: float = 0.25, cvae_path: str | None = None,
+                 warm_up: bool = True, **scene: Any) -> None:
         self.options = options or SceneOptions(**scene)
         self.budget = budget or LatentBudget()
         cert = self.options.certificate
@@ -147,6 +151,7 @@ class BilevelPlanner:
         self.keep_rejected = max(int(keep_rejected), int(self.execute_rejected))
         self.models = Models(cvae_path, self.options.hand)
         self._spheres = None
+        self.warm_up, self._warm = bool(warm_up), False
 
     def plan(self, observation: Mapping[str, np.ndarray], rng: np.random.Generator) -> GraspPlan:
         """The first certified plan for ``observation["point_cloud"]``; ``rng`` seeds the latents.
@@ -181,6 +186,8 @@ class BilevelPlanner:
                 from dexgrasp_agents.planners.bilevel.collision import hand_spheres
 
                 self._spheres = hand_spheres(kin)
+            if self.warm_up and not self._warm:
+                self._warm_up()
             clock = StageClock()  # per-plan stages; the one-time loading above is not counted
             with clock("model"):
                 scene = PlanningScene.from_observation(observation, self.options, kin, rng)
@@ -206,6 +213,20 @@ class BilevelPlanner:
             out.plan.metadata.update(latents_tried=out.latents, ik_seeds_tried=out.seeds,
                                      refinements=out.refined)
         return out, clock
+
+    def _warm_up(self) -> None:
+        """One small plan (one batch of 2 latents, result discarded) on a synthetic box, so the
+        one-time compilation and first calls are not charged to the first plan's budget
+        (:mod:`dexgrasp_agents.planners.warm_up`)."""
+        from dexgrasp_agents.planners.warm_up import warm_up_observation
+
+        self._warm = True
+        saved, saved_keep = self.budget, self.keep_rejected
+        self.budget, self.keep_rejected = LatentBudget(2, 2, 600.0), 0
+        try:
+            self.attempt(warm_up_observation(), np.random.default_rng(0))
+        finally:
+            self.budget, self.keep_rejected = saved, saved_keep
 
     # --- the two passes -----------------------------------------------------------------------
     def _candidates(self, seeds) -> list[tuple[int, int]]:

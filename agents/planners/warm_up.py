@@ -1,0 +1,36 @@
+"""A synthetic observation to warm a planner up before its first timed plan.
+
+The first plan in a process pays one-time costs that have nothing to do with the scene: numba
+compiles the mesh-distance and collision kernels (or loads them from its on-disk cache), torch,
+cvxpy and daqp make their first calls. Measured here on a cold numba cache (a fresh install, as in
+CI): 52 s of the first bilevel plan's 30 s budget went to them (screen 37.8 s, model 7.5 s, CVAE
+6.7 s), so the first trial failed for want of time; the second plan of the same process took 4.3
+s. A budgeted planner therefore runs one small plan on :func:`warm_up_observation` while loading
+its models, before its clock starts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+
+BOX_SIZE = (0.06, 0.09, 0.12)  # m: a small upright box, graspable by the Allegro tripod
+TABLE_HALF_WIDTH = 0.2  # m
+
+
+def warm_up_observation(seed: int = 0, n_object: int = 600, n_table: int = 400) -> dict:
+    """``{"point_cloud": (n_object + n_table, 3)}``, world frame, m: points on an upright box
+    standing on a table at z = 0, with the table's points around it (so that the planners'
+    plane fit finds the table)."""
+    rng = np.random.default_rng(seed)
+    box = trimesh.creation.box(BOX_SIZE)
+    pts, _ = trimesh.sample.sample_surface(box, n_object, seed=seed)
+    pts = np.asarray(pts, float) + np.array([0.0, 0.0, BOX_SIZE[2] / 2])
+    pts = pts[pts[:, 2] > 1e-3]  # the bottom face rests on the table: not seen
+    table = np.column_stack([rng.uniform(-TABLE_HALF_WIDTH, TABLE_HALF_WIDTH, (n_table, 2)),
+                             np.zeros(n_table)])
+    inside = (np.abs(table[:, 0]) < BOX_SIZE[0] / 2) & (np.abs(table[:, 1]) < BOX_SIZE[1] / 2)
+    return {"point_cloud": np.concatenate([pts, table[~inside]])}
+
+
+__all__ = ["warm_up_observation"]

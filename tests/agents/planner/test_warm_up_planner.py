@@ -1,0 +1,32 @@
+"""The warm-up observation is a box on a table the planners' perception understands, and a
+budgeted planner warms up once, untimed, before its first plan."""
+
+import numpy as np
+
+from dexgrasp_agents.perception import segment_object
+from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+from dexgrasp_agents.planners.warm_up import BOX_SIZE, warm_up_observation
+
+
+def test_warm_up_cloud_segments_to_the_box():
+    obj = segment_object(warm_up_observation()["point_cloud"], rng=np.random.default_rng(0))
+    extent = obj.max(axis=0) - obj.min(axis=0)
+    assert np.allclose(extent, BOX_SIZE, atol=0.01), extent  # the table points are gone
+    assert obj[:, 2].min() > 0.0
+
+
+def test_bilevel_warms_up_once_before_the_first_plan(monkeypatch):
+    planner = BilevelPlanner()
+    seen = []
+    real = BilevelPlanner.attempt
+
+    def spy(self, observation, rng):
+        seen.append((len(observation["point_cloud"]), self.budget.max_latents))
+        return real(self, observation, rng)
+
+    monkeypatch.setattr(BilevelPlanner, "attempt", spy)
+    planner.attempt(warm_up_observation(seed=1), np.random.default_rng(0))
+    planner.attempt(warm_up_observation(seed=1), np.random.default_rng(1))
+    # the first call ran the warm-up (2 latents) inside it; the budget is restored after
+    assert [m for _, m in seen] == [planner.budget.max_latents, 2, planner.budget.max_latents]
+    assert planner.budget.max_latents != 2
