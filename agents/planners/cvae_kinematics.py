@@ -23,7 +23,7 @@ from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOption
                                               single_threaded)
 from dexgrasp_agents.planners.cvae_only import kinematic_plan
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
-from dexgrasp_env.errors import InfeasibleError
+from dexgrasp_agents.planners.warm_up import warm_up_observation, warm_up_planner
 from dexgrasp_env.plan import GraspPlan
 
 
@@ -102,20 +102,8 @@ class CVAEKinematicsPlanner:
         raise exhausted(self.name, latents, n_seeds, clock.elapsed(), self.budget, reasons)
 
     def _warm_up(self) -> None:
-        """One small plan on a synthetic box (untimed, result discarded), so the one-time
-        compilation and first calls are not charged to the first plan's budget
-        (:mod:`dexgrasp_agents.planners.warm_up`)."""
-        from dexgrasp_agents.planners.warm_up import warm_up_observation
-
+        """One small plan on a synthetic box, untimed (:mod:`dexgrasp_agents.planners.warm_up`)."""
         self._warm = True
-        saved = self.budget
-        self.budget = LatentBudget(2, 2, 600.0)
-        try:
-            self.plan(warm_up_observation(), np.random.default_rng(0))
-        except InfeasibleError:
-            pass  # the synthetic box needs no plan: the kernels ran
-        finally:
-            self.budget = saved
-
+        warm_up_planner(self, lambda: self.plan(warm_up_observation(), np.random.default_rng(0)))
 
 __all__ = ["CVAEKinematicsPlanner", "seed_rejections"]

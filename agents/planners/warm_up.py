@@ -11,6 +11,9 @@ its models, before its clock starts.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 import trimesh
 
@@ -33,4 +36,24 @@ def warm_up_observation(seed: int = 0, n_object: int = 600, n_table: int = 400) 
     return {"point_cloud": np.concatenate([pts, table[~inside]])}
 
 
-__all__ = ["warm_up_observation"]
+def warm_up_planner(planner: Any, run: Callable[[], Any], **overrides: Any) -> None:
+    """Call ``run()`` (one plan on :func:`warm_up_observation`, result discarded) with the
+    planner's ``budget`` set to one batch of 2 latents (and any attribute ``overrides``),
+    restoring them afterwards; ``InfeasibleError`` is expected and ignored (the kernels ran)."""
+    from dexgrasp_agents.planners.sampling import LatentBudget
+    from dexgrasp_env.errors import InfeasibleError
+
+    names = ["budget", *overrides]
+    saved = {n: getattr(planner, n) for n in names}
+    for n, v in {"budget": LatentBudget(2, 2, 600.0), **overrides}.items():
+        setattr(planner, n, v)
+    try:
+        run()
+    except InfeasibleError:
+        pass
+    finally:
+        for n, v in saved.items():
+            setattr(planner, n, v)
+
+
+__all__ = ["warm_up_observation", "warm_up_planner"]

@@ -1,41 +1,36 @@
 """The paper's planner (Sec. 3.3): CVAE -> projection -> IK seeds -> bilevel refinement -> certificate.
 
-Per batch of latents (:mod:`dexgrasp_agents.planners.sampling`): the CVAE's placements are
-projected onto the observed model, six IK seeds per placement are solved in one batch
-(:mod:`dexgrasp_agents.planners.seeding`), the best ``seeds_per_latent`` seeds of each placement
-whose IK residual is at most ``seed_max_residual`` get the quick refinement pass latent by
-latent (:func:`~dexgrasp_agents.planners.bilevel.refine.refine_batch` with the LM cascade and
-``quick_sqp_iters`` SQP iterations), and each successful refinement is completed and certified
-by the :class:`~dexgrasp_env.certificate.Certifier` on the same model (forces = the load QP's
-squeeze, a clear pre-grasp). Once the latents (or ``quick_share`` of the time) are spent, the
-full SQP runs on the seeds the quick passes left infeasible, nearest to feasible first. The first certified plan is
-returned; the latent is rejected when none of its seeds certifies, and ``InfeasibleError`` is
-raised when the budget runs out. ``plan.metadata`` records the latents and IK seeds tried, the
-stage times under ``timings`` (``cvae``, ``ik``: projection + IK, ``refine``, ``certify``,
-``model``, ``total``; seconds) and the stage repeats under ``repeats`` (latents sampled, latents
-solved by IK, refinements run), the model source and the before/after contacts (the paper's
-Fig. 2c-d). ``certificate.signed_distances`` are the pads' signed distances to the observed model.
-
-Built with ``execute_rejected=True`` (the benchmark's rejected trials), ``plan`` returns instead the
-first plan the refinement or the certificate rejected, with its certificate (``certified`` false).
+Per batch of latents (:mod:`dexgrasp_agents.planners.sampling`, screened by
+:mod:`dexgrasp_agents.planners.screening`): six IK seeds per projected placement in one batch
+(:mod:`dexgrasp_agents.planners.seeding`); the best ``seeds_per_latent`` seeds within
+``seed_max_residual`` get the quick refinement pass latent by latent
+(:func:`~dexgrasp_agents.planners.bilevel.refine.refine_batch`: the LM cascade and
+``quick_sqp_iters`` SQP iterations), each success certified by the
+:class:`~dexgrasp_env.certificate.Certifier` on the same model. Once the latents (or
+``quick_share`` of the time) are spent, the full SQP runs on the seeds left infeasible, nearest
+to feasible first. The first certified plan is returned; ``InfeasibleError`` (with its rejection
+counts) when the budget runs out. ``plan.metadata``: latents and IK seeds tried, stage times
+``timings`` and ``repeats``, the model source, the before/after contacts (Fig. 2c-d).
+With ``execute_rejected=True``, ``plan`` returns the first rejected plan instead.
 """
 
 from __future__ import annotations
 
 import time
-from collections import Counter
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
+from dexgrasp_agents.planners.bilevel.attempts import Attempts, Pending, certify_refined
 from dexgrasp_agents.planners.bilevel.config import RefineConfig
 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.refine import refine_batch
 from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
                                               single_threaded)
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
+from dexgrasp_agents.planners.warm_up import warm_up_observation, warm_up_planner
 from dexgrasp_env.errors import SolverError, unknown_name
 from dexgrasp_env.plan import GraspPlan
 from dexgrasp_env.validation import check_positive
@@ -44,78 +39,30 @@ from dexgrasp_env.validation import check_positive
 LOAD_ROW = ("repair", "always", "off")
 
 
-@dataclass(frozen=True)
-class _Pending:
-    """A seed the quick pass left infeasible: its violation there (row units), its place in
-    the order the quick passes met it, its batch / IK seeds / placement b / seed k, and the
-    configuration (22,) the quick pass ended at."""
-
-    violation: float
-    order: int
-    batch: Any
-    seeds: Any
-    b: int
-    k: int
-    q: np.ndarray
-
-
-@dataclass
-class Attempts:
-    """What one ``plan`` call tried: the certified plan (or None) and the plans rejected."""
-
-    plan: GraspPlan | None = None
-    rejected: list[GraspPlan] = field(default_factory=list)
-    latents: int = 0
-    seeds: int = 0
-    refined: int = 0
-    reasons: Counter = field(default_factory=Counter)
-
-
 class BilevelPlanner:
     """CVAE + IK + bilevel refinement + certificate, rejection sampling over latents.
 
-    Args:
+    Args (the measurements behind each default: docs/planners.md, "The bilevel planner's
+    defaults"):
         options: scene modelling (model source, density, IK seeding, certificate thresholds).
         budget: latents per batch, latents and seconds at most.
-        refine_config: the refinement's settings (default ``RefineConfig(max_iter=40,
+        refine_config: the refinement's settings; default ``RefineConfig(max_iter=40,
             lm_iters=20, clearance=0.003, self_clearance=0.005, mu=closure_margin x mu,
-            load_margin=0.25)`` of
-            ``options.certificate``: the lower level asks for equilibrium at the friction the
-            certificate's ``wrench`` check grants (at the full mu, 404 of the refined plans
-            of 20 objects failed that check); self_clearance: two finger links meeting at a
-            box edge overlap in MuJoCo by up to 4 mm per edge while their spheres are clear;
-            the contacts are MuJoCo's pad contact points, ``RefineConfig.contact``; lm_iters:
-            on the 20 evaluation objects 20 LM iterations certified the same 10 as 40, median
-            time to the plan 1.15 s against 1.54 s;
-            clearance: the margin of the hand spheres from the object: their box edges miss
-            up to 4-8 mm and the certificate's MuJoCo check rejected many refined plans for
-            clearance at the 1 mm default; max_iter: on 32
-            seeds of a mustard bottle and a soup can, 27 were feasible after the LM pass, the SQP
-            solves that succeeded took 2 and 35 iterations, and the three that failed ran to the
-            limit of 100, about 7 s each).
+            load_margin=0.25)`` of ``options.certificate`` (the lower level asks for
+            equilibrium at the friction the certificate's ``wrench`` check grants).
         seeds_per_latent: IK seeds refined per placement (best first).
         seed_max_residual: IK seeds farther than this (m) from their targets are not refined.
         keep_rejected: how many rejected plans :meth:`attempt` keeps (for studies).
         execute_rejected: ``plan`` returns the first rejected plan instead of a certified one.
         quick_sqp_iters: SQP iterations of the quick first refinement pass.
         quick_share: fraction of ``budget.max_seconds`` after which no new batch of latents
-            starts and the full SQP pass begins (see :meth:`attempt`; >= 1: every latent of the
-            budget gets its quick pass first).
-        load_row: when the refinement has the ``load`` row at the certificate's load cases (the
-            scene's assumed mass and centre, ``RefineConfig.load`` =
-            ``LoadCases.from_certifier``), so that refined grasps carry what the
-            certificate's ``load`` check asks: ``"repair"`` (default) refines a plan again,
-            with the row, from where it ended when the certificate rejected it for ``load``
-            alone; ``"always"`` refines every seed with it (about 3x the cost of a row
-            evaluation on every seed); ``"off"`` never. The planner's ``load_margin`` 0.25 (C >=
-            1.25): repaired grasps sit on the edge of what the row asks (finger torques at
-            0.96-1.0 of the certificate's limit); at 0.05, 2 of 6 repaired certified plans
-            of 20 objects did not lift (lego: at the torque limit; alcohol bottle: assumed
-            0.66 kg for 0.80), at 0.25 both lifted.
-        repair_share: load repairs start only while the repairs of this plan call have used
-            less than this fraction of ``budget.max_seconds`` (most repairs fail, at 1-5 s
-            each: without a cap the sugar box's first four load-rejected plans used the whole
-            budget that the plain plan of its third latent needed).
+            starts and the full SQP pass begins (>= 1: every latent gets its quick pass first).
+        load_row: when the refinement has the ``load`` row at the certificate's load cases
+            (``LoadCases.from_certifier``): ``"repair"`` (default) refines a plan again, with
+            the row, from where it ended when the certificate rejected it for ``load`` alone;
+            ``"always"`` refines every seed with it; ``"off"`` never.
+        repair_share: load repairs start only while this plan call's repairs have used less
+            than this fraction of ``budget.max_seconds``.
         cvae_path: CVAE checkpoint (None: the shipped one).
         warm_up: before the first plan, plan once on a synthetic box (untimed, result discarded)
             so that numba compilation and first calls do not eat the first plan's budget
@@ -197,7 +144,7 @@ class BilevelPlanner:
                 config = replace(config, load=cases if self.load_row == "always" else None)
                 self._cases = cases
             self._repair_seconds = 0.0
-            pending: list[_Pending] = []
+            pending: list[Pending] = []
             found = False
             for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
                                         self.budget, rng, clock):
@@ -215,18 +162,9 @@ class BilevelPlanner:
         return out, clock
 
     def _warm_up(self) -> None:
-        """One small plan (one batch of 2 latents, result discarded) on a synthetic box, so the
-        one-time compilation and first calls are not charged to the first plan's budget
-        (:mod:`dexgrasp_agents.planners.warm_up`)."""
-        from dexgrasp_agents.planners.warm_up import warm_up_observation
-
         self._warm = True
-        saved, saved_keep = self.budget, self.keep_rejected
-        self.budget, self.keep_rejected = LatentBudget(2, 2, 600.0), 0
-        try:
-            self.attempt(warm_up_observation(), np.random.default_rng(0))
-        finally:
-            self.budget, self.keep_rejected = saved, saved_keep
+        warm_up_planner(self, lambda: self.attempt(warm_up_observation(), np.random.default_rng(0)),
+                        keep_rejected=0)
 
     # --- the two passes -----------------------------------------------------------------------
     def _candidates(self, seeds) -> list[tuple[int, int]]:
@@ -237,7 +175,7 @@ class BilevelPlanner:
         return pairs
 
     def _quick_batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts,
-                     pending: list[_Pending], config: RefineConfig) -> bool:
+                     pending: list[Pending], config: RefineConfig) -> bool:
         """IK seeds for the batch at once, then the quick pass latent by latent; True at the
         first certified plan. Seeds the quick pass left infeasible join ``pending``; latents the
         placement screen rejected before this batch count as tried (reason ``screened``)."""
@@ -257,7 +195,7 @@ class BilevelPlanner:
                 return False
             if items:
                 found, left = self._latent(scene, batch, seeds, b, items, quick, False, clock, out)
-                pending.extend(_Pending(res.violation, len(pending), batch, seeds, b, k, res.q)
+                pending.extend(Pending(res.violation, len(pending), batch, seeds, b, k, res.q)
                                for k, res in left)
                 if found:
                     self._count(out, b + 1, k_all)
@@ -265,7 +203,7 @@ class BilevelPlanner:
         self._count(out, len(batch), k_all)
         return False
 
-    def _final_pass(self, scene: PlanningScene, pending: list[_Pending], clock: StageClock,
+    def _final_pass(self, scene: PlanningScene, pending: list[Pending], clock: StageClock,
                     out: Attempts, config: RefineConfig) -> None:
         """The full SQP on the quick passes' infeasible seeds, nearest to feasible first, from
         where the quick pass ended, until one certifies or the time budget ends."""
@@ -356,22 +294,7 @@ class BilevelPlanner:
 
     def _certify(self, scene: PlanningScene, batch, seeds, b: int, k: int, res,
                  clock: StageClock) -> GraspPlan:
-        """The refined plan, prepared and certified on the model (a failed refinement too, so
-        that rejected plans carry their certificate)."""
-        plan = GraspPlan(q=res.q, contacts=res.points, normals=res.normals, planner=self.name)
-        with clock("certify"):
-            plan = scene.certifier.prepare(plan)
-        sd = scene.pad_signed_distances(plan.q)
-        plan = replace(plan, certificate=replace(plan.certificate,
-                                                 signed_distances=tuple(float(d) for d in sd)))
-        plan.metadata.update(scene.describe())
-        plan.metadata.update(
-            refined=bool(res.success), refine_message=res.message, refine_seconds=res.seconds,
-            refine_residual=res.residual, refine_iterations=res.iterations,
-            cvae_points=batch.raw[b].tolist(), projected_contacts=batch.contacts[b].tolist(),
-            projected_normals=batch.normals[b].tolist(), seed_q=seeds.q[b, k].tolist(),
-            seed_residual=float(seeds.residual[b, k]))
-        return plan
+        return certify_refined(scene, self.name, batch, seeds, b, k, res, clock)
 
 
 __all__ = ["LOAD_ROW", "Attempts", "BilevelPlanner"]
