@@ -21,7 +21,7 @@ import numpy as np
 
 from dexgrasp_agents.perception import DEFAULT_DENSITY, ObjectModel, build_model, segment_object
 from dexgrasp_agents.planners.bilevel.surface import MeshSurface
-from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig, attach
+from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig
 from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
 from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.errors import InvalidArgumentError
@@ -86,8 +86,7 @@ class SceneOptions:
 @dataclass(frozen=True, eq=False)
 class PlanningScene:
     """The observed cloud (segmented), the model, its surface (for projection and refinement),
-    its seeder, its certifier and its placement screen (None: unscreened; bound to ``surface``,
-    see :func:`~dexgrasp_agents.planners.screening.attach`)."""
+    its seeder, its certifier and its placement screen (None: unscreened)."""
 
     cloud: np.ndarray
     model: ObjectModel
@@ -110,7 +109,6 @@ class PlanningScene:
         certifier = Certifier(model.asset, model.pose, options.certificate,
                               mass=model.assumed_mass, hand=options.hand)
         screen = None if options.screen is None else PlacementScreen(certifier, seeder, options.screen)
-        attach(surface, screen)
         return cls(cloud, model, surface, seeder, certifier, screen)
 
     def pad_signed_distances(self, q: np.ndarray) -> np.ndarray:

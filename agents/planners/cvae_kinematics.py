@@ -80,7 +80,7 @@ class CVAEKinematicsPlanner:
                 scene = PlanningScene.from_observation(observation, self.options,
                                                        self.models.kinematics, rng)
             for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
-                                        self.budget, rng, clock):
+                                        self.budget, rng, clock, scene.screen):
                 with clock("ik"):
                     seeds = scene.seeder.solve(batch.contacts, batch.normals)
                 hits = np.flatnonzero(seeds.feasible.any(axis=1) != self.execute_rejected)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from dexgrasp_agents.planners.proposals import Proposals, propose, torch_generator
-from dexgrasp_agents.planners.screening import PlacementScreen, attached
+from dexgrasp_agents.planners.screening import PlacementScreen
 from dexgrasp_env.errors import InfeasibleError
 from dexgrasp_env.validation import check_positive
 
@@ -43,15 +43,13 @@ def latent_batches(cvae, cloud: np.ndarray, surface, budget: LatentBudget, rng: 
     """Batches of projected proposals until the budget is spent (``clock`` times the ``cvae``
     stage and tells the elapsed time).
 
-    With a ``screen`` (default: the one :func:`~dexgrasp_agents.planners.screening.attach` bound
-    to ``surface``, as :class:`~dexgrasp_agents.planners.context.PlanningScene` does), each
+    With a ``screen`` (a scene's ``PlanningScene.screen``; None: unscreened), each
     sampled batch is screened (stages ``screen`` and ``ik``) and only its passed placements are
     yielded, best first; a batch the screen rejects entirely is not yielded, and
     ``Proposals.sampled`` counts the latents drawn since the previous yielded batch (so the sum
     over the yielded batches is every latent drawn but those of trailing rejected batches).
     ``budget.max_latents`` counts drawn latents."""
     generator = torch_generator(rng)
-    screen = attached(surface) if screen is None else screen
     tried = drawn = 0  # drawn: since the last yielded batch
     while tried < budget.max_latents and clock.elapsed() < budget.max_seconds:
         n = min(budget.latents_per_batch, budget.max_latents - tried)

@@ -27,15 +27,13 @@ first. The screen runs the batch's IK itself (one batched solve of the whole bat
 the wrench test rejects every placement) and primes the seeder with the survivors' seeds (:meth:`GraspSeeder.remember`), so
 the planner's own ``seeder.solve`` of the yielded placements is not repeated.
 
-:func:`attach` binds a screen to a scene's surface (:class:`~dexgrasp_agents.planners.context.PlanningScene`
-does it when ``SceneOptions.screen`` is set) and
-:func:`~dexgrasp_agents.planners.sampling.latent_batches` applies the screen bound to the surface
-it is given, so every planner that samples through it is screened.
+:class:`~dexgrasp_agents.planners.context.PlanningScene` builds the screen when
+``SceneOptions.screen`` is set, and a planner passes ``scene.screen`` to
+:func:`~dexgrasp_agents.planners.sampling.latent_batches`.
 """
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 from typing import Any
 
@@ -216,23 +214,4 @@ class _NoClock:
 
 
 _no_clock = _NoClock()
-_ATTACHED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
-def attach(surface: Any, screen: PlacementScreen | None) -> None:
-    """Bind ``screen`` to ``surface`` (the scene's MeshSurface; None unbinds)."""
-    if screen is None:
-        _ATTACHED.pop(surface, None)
-    else:
-        _ATTACHED[surface] = screen
-
-
-def attached(surface: Any) -> PlacementScreen | None:
-    """The screen bound to ``surface``, or None."""
-    try:
-        return _ATTACHED.get(surface)
-    except TypeError:  # not weak-referenceable: nothing can be bound to it
-        return None
-
-
-__all__ = ["PlacementScreen", "ScreenConfig", "ScreenResult", "attach", "attached", "mu_ratio_batch"]
+__all__ = ["PlacementScreen", "ScreenConfig", "ScreenResult", "mu_ratio_batch"]

@@ -147,7 +147,7 @@ class BilevelPlanner:
             pending: list[Pending] = []
             found = False
             for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
-                                        self.budget, rng, clock):
+                                        self.budget, rng, clock, scene.screen):
                 found = self._quick_batch(scene, batch, clock, out, pending, config)
                 if found or clock.elapsed() >= self.quick_share * self.budget.max_seconds:
                     break

@@ -12,7 +12,7 @@ from dexgrasp_agents.planners.context import PlanningScene, SceneOptions, StageC
 from dexgrasp_agents.planners.proposals import Proposals
 from dexgrasp_agents.planners.sampling import LatentBudget, latent_batches
 from dexgrasp_agents.planners.screening import (PlacementScreen, ScreenConfig, ScreenResult,
-                                                attached, mu_ratio_batch)
+                                                mu_ratio_batch)
 from dexgrasp_env.certificate.certify import critical_mu
 from dexgrasp_env.errors import InvalidArgumentError
 
@@ -84,8 +84,9 @@ def _placements(scene) -> Proposals:
     return Proposals(raw, contacts.reshape(2, 3, 3), normals.reshape(2, 3, 3), np.zeros((2, 4)))
 
 
-def test_scene_binds_its_screen_to_its_surface(scene):
-    assert isinstance(scene.screen, PlacementScreen) and attached(scene.surface) is scene.screen
+def test_scene_builds_its_screen_on_its_certifier_and_seeder(scene):
+    assert isinstance(scene.screen, PlacementScreen) and scene.screen.certifier is scene.certifier
+    assert scene.screen.seeder is scene.seeder
     assert scene.screen.closure_mu == pytest.approx(
         scene.certifier.config.closure_margin * scene.certifier.config.mu)
 
@@ -120,7 +121,7 @@ def test_latent_batches_yield_only_what_the_screen_passed(scene):
     clock = StageClock()
     seen = drawn = 0
     for batch in latent_batches(cvae, scene.cloud, scene.surface, budget,
-                                np.random.default_rng(3), clock):
+                                np.random.default_rng(3), clock, scene.screen):
         res = batch.screen
         assert isinstance(res, ScreenResult) and len(res.passed) == 8
         assert batch.sampled % 8 == 0 and batch.sampled >= 8  # with any wholly rejected batches
