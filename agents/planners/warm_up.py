@@ -38,11 +38,18 @@ def warm_up_observation(seed: int = 0, n_object: int = 600, n_table: int = 400) 
 
 def warm_up_planner(planner: Any, run: Callable[[], Any], **overrides: Any) -> None:
     """Call ``run()`` (one plan on :func:`warm_up_observation`, result discarded) with the
-    planner's ``budget`` set to one batch of 2 latents (and any attribute ``overrides``),
-    restoring them afterwards; ``InfeasibleError`` is expected and ignored (the kernels ran)."""
+    planner's ``budget`` set to one batch of 2 latents, its ``options`` (if any) on the convex
+    hull model (the box has no catalog name for a privileged one), and any attribute
+    ``overrides``, restoring them afterwards; ``InfeasibleError`` is expected and ignored (the kernels ran)."""
     from dexgrasp_agents.planners.sampling import LatentBudget
     from dexgrasp_env.errors import InfeasibleError
 
+    options = getattr(planner, "options", None)
+    if options is not None and options.model_source != "convex_hull":
+        # the synthetic box is only a cloud: a privileged planner warms up on its hull
+        from dataclasses import replace
+
+        overrides = {"options": replace(options, model_source="convex_hull"), **overrides}
     names = ["budget", *overrides]
     saved = {n: getattr(planner, n) for n in names}
     for n, v in {"budget": LatentBudget(2, 2, 600.0), **overrides}.items():
