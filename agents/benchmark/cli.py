@@ -48,6 +48,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also write every executed plan as a DexGraspBench grasp file in DIR")
     p.add_argument("--default-density", type=float, default=None,
                    help="kg/m^3 for mesh-folder objects missing from masses.json (default 500)")
+    p.add_argument("--object-mass", default="assumed",
+                   help="assumed (the planner knows no mass: density x hull volume, the paper's "
+                        "setting) or known (each observation states the simulator's mass as "
+                        "'object_mass', kg, as a task giving its payload would)")
     p.add_argument("--no-render", action="store_true", help="skip the rendered images")
     p.add_argument("--video", action="store_true",
                    help="also record each planner's first trial per object as a short video")
@@ -68,6 +72,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             backend=args.backend, point_cloud=args.point_cloud, point_noise=args.point_noise,
             n_points=args.n_points, rejected_trials=args.rejected_trials,
             export_dir=args.export_dexgraspbench, default_density=args.default_density,
+            object_mass=args.object_mass,
             render=not args.no_render, video=args.video, progress=not args.quiet)
     except DexGraspError as err:
         print(f"dexgrasp-bench: error: {err}", file=sys.stderr)

@@ -25,6 +25,7 @@ from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 PROTOCOLS = ("lift", "six_direction", "tabletop")
 PHYSICS = ("default", "dexgraspbench")
 POINT_CLOUDS = ("cameras", "surface")
+OBJECT_MASS = ("assumed", "known")
 DIVERSITY_OBJECT = "sugar_box"
 """The paper's Fig. 4 object (upright: its evaluation pose): every success on it is rendered."""
 
@@ -34,7 +35,8 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
                   out_dir: str | Path | None = None, workers: int = 1, backend: str = "process",
                   point_cloud: str = "cameras", point_noise: float = 0.0, n_points: int = 1024,
                   rejected_trials: int = 0, export_dir: str | Path | None = None,
-                  default_density: float | None = None, render: bool = True,
+                  default_density: float | None = None, object_mass: str = "assumed",
+                  render: bool = True,
                   video: bool = False, progress: bool = True,
                   report: bool = True) -> BenchmarkResult:
     """Run every trial of every planner on every object; write the report with ``out_dir``.
@@ -56,6 +58,9 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
             ``execute_rejected=True``: the plan their refinement rejected is executed (Table 3).
         export_dir: also write every executed plan as a DexGraspBench grasp file there.
         default_density: kg/m^3 for mesh-folder objects without a ``masses.json`` entry.
+        object_mass: ``"assumed"`` (default, the paper's setting: the planner knows no mass and
+            assumes one) or ``"known"``: each observation also carries ``"object_mass"``, the
+            simulator's mass (kg), as a task stating its payload would; the report says which.
         render: render each (planner, object)'s first trial and every success on the diversity
             object (needs ``out_dir``); video: also record each (planner, object)'s first
             trial as a video next to its image (slower: every trial renders frames).
@@ -67,6 +72,7 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
     _check_choice("protocol", protocol, PROTOCOLS)
     _check_choice("physics preset", physics, PHYSICS)
     _check_choice("point cloud mode", point_cloud, POINT_CLOUDS)
+    _check_choice("object mass", object_mass, OBJECT_MASS)
     if int(workers) < 1:
         raise InvalidArgumentError(f"--workers must be an integer >= 1, got {workers!r}")
     if int(rejected_trials) < 0:
@@ -79,7 +85,7 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
     rejected, skipped = _rejected_support(labels, int(rejected_trials))
     specs = resolve_object_specs(objects, default_density=default_density)
     settings = dict(protocol=protocol, physics=physics, seed=int(seed), point_cloud=point_cloud,
-                    point_noise=float(point_noise), n_points=int(n_points),
+                    point_noise=float(point_noise), n_points=int(n_points), object_mass=object_mass,
                     render=bool(render and out_dir is not None), render_all=[DIVERSITY_OBJECT],
                     video=bool(video and render and out_dir is not None),
                     export_dir=str(Path(export_dir).resolve()) if export_dir else None)
@@ -214,4 +220,4 @@ def _execute(jobs: list[Job], workers: int, backend: str, progress: bool,
     return out
 
 
-__all__ = ["DIVERSITY_OBJECT", "PHYSICS", "POINT_CLOUDS", "PROTOCOLS", "run_benchmark"]
+__all__ = ["DIVERSITY_OBJECT", "OBJECT_MASS", "PHYSICS", "POINT_CLOUDS", "PROTOCOLS", "run_benchmark"]

@@ -20,8 +20,11 @@ from dexgrasp_agents.benchmark.results import TrialResult
 from dexgrasp_agents.benchmark.schedule import TrialKey
 from dexgrasp_env.errors import InvalidArgumentError
 
-RESULT_SETTINGS = ("protocol", "physics", "seed", "point_cloud", "point_noise", "n_points")
+RESULT_SETTINGS = ("protocol", "physics", "seed", "point_cloud", "point_noise", "n_points",
+                   "object_mass")
 """The settings a trial's outcome depends on (besides its key): resumed files must match them."""
+RESULT_DEFAULTS = {"object_mass": "assumed"}
+"""The value of a setting that files written before it existed were run with."""
 
 
 def safe(name: str) -> str:
@@ -57,7 +60,7 @@ def save_trial(root: Path, key: TrialKey, result: TrialResult, settings: dict[st
 
 def result_settings(settings: dict[str, Any]) -> dict[str, Any]:
     """The entries of ``settings`` named in :data:`RESULT_SETTINGS`."""
-    return {k: settings.get(k) for k in RESULT_SETTINGS}
+    return {k: settings.get(k, RESULT_DEFAULTS.get(k)) for k in RESULT_SETTINGS}
 
 
 def load_trial(root: Path, key: TrialKey, settings: dict[str, Any]) -> TrialResult | None:
@@ -75,7 +78,7 @@ def load_trial(root: Path, key: TrialKey, settings: dict[str, Any]) -> TrialResu
     except (json.JSONDecodeError, KeyError, TypeError) as err:
         raise InvalidArgumentError(f"{path} is not a benchmark trial file ({err}); delete it "
                                    "to run the trial again") from err
-    wanted = result_settings(settings)
+    wanted, stored = result_settings(settings), result_settings(stored)
     if stored != wanted:
         diff = {k: (stored.get(k), wanted[k]) for k in wanted if stored.get(k) != wanted[k]}
         raise InvalidArgumentError(

@@ -119,12 +119,15 @@ def run_trial(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey,
     """Reset with the trial's placement seed, plan with its generator, execute; never raises for
     a failing planner or plan (the trial fails with the reason in ``error``)."""
     seed = int(settings["seed"])
-    return _plan_and_execute(env, planner, obj, key, key.env_seed(seed), seed)
+    known = settings.get("object_mass", "assumed") == "known"
+    return _plan_and_execute(env, planner, obj, key, key.env_seed(seed), seed, known)
 
 
 def _plan_and_execute(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey, env_seed: int,
-                      seed: int) -> TrialResult:
+                      seed: int, known_mass: bool = False) -> TrialResult:
     obs, _ = env.reset(seed=env_seed)
+    if known_mass:  # the task states the payload: the simulator's mass of this object
+        obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
     base = TrialResult(key.planner, obj.name, obj.category, key.index, env_seed, False, key.mode)
     start = time.perf_counter()
     try:

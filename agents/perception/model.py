@@ -11,7 +11,8 @@ Sources (``ObjectModel.source``; results say which one they used):
 ``ObjectModel.asset`` is an :class:`~dexgrasp_env.objects.ObjectAsset` of the mesh (origin at its
 centre of mass, identity orientation, so ``pose = (centre of mass, (1, 0, 0, 0))``) for the
 certificate's MuJoCo probe scene and the collision checks; its mass is the planner's assumption
-(``density`` x hull volume for an observed model, the true mass for the privileged one).
+(``density`` x hull volume for an observed model unless a mass is stated, the true mass for the
+privileged one); ``ObjectModel.mass_source`` says which.
 """
 
 from __future__ import annotations
@@ -28,6 +29,10 @@ from dexgrasp_env.rotations import quat_to_mat
 from dexgrasp_env.validation import check_positive
 
 MODEL_SOURCES = ("convex_hull", "privileged")
+MASS_SOURCES = ("density", "stated", "true")
+"""Where a model's assumed mass comes from: ``density`` x hull volume (nothing known), a mass the
+caller ``stated`` (a payload the task gives, e.g. ``observation["object_mass"]``), or the
+simulator's ``true`` mass (privileged model)."""
 DEFAULT_DENSITY = 900.0
 """kg/m^3 assumed for an observed object (mass = density x hull volume). Of the 20 evaluation
 objects, the true mass is below this x their hull volume for 19 (the alcohol bottle's 0.80 kg is
@@ -45,6 +50,7 @@ class ObjectModel:
         pose: (7,) world pose of ``asset``: position (m) + quaternion (w, x, y, z).
         cloud: (M, 3) the points it was built from (world, m; empty for the privileged model).
         assumed_mass: kg, the mass the certificate's load cases use.
+        mass_source: one of :data:`MASS_SOURCES`.
     """
 
     mesh: trimesh.Trimesh
@@ -52,6 +58,7 @@ class ObjectModel:
     asset: ObjectAsset
     pose: np.ndarray
     cloud: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    mass_source: str = "density"
 
     @property
     def assumed_mass(self) -> float:
@@ -93,7 +100,9 @@ def convex_hull_model(cloud: np.ndarray, *, density: float = DEFAULT_DENSITY,
     if flat:
         raise InvalidArgumentError(f"the convex hull of {len(p)} points has no volume "
                                    f"({hull.volume:.3g} m^3)")
-    return _model(hull, "convex_hull", mass if mass is not None else density * hull.volume, name, p)
+    if mass is None:
+        return _model(hull, "convex_hull", density * hull.volume, name, p, "density")
+    return _model(hull, "convex_hull", mass, name, p, "stated")
 
 
 def privileged_model(name: str, object_pose: np.ndarray) -> ObjectModel:
@@ -105,7 +114,7 @@ def privileged_model(name: str, object_pose: np.ndarray) -> ObjectModel:
     asset = load_object(name)
     mesh = asset.sdf_mesh.copy()
     mesh.apply_transform(_transform(pose))
-    return ObjectModel(mesh=mesh, source="privileged", asset=asset, pose=pose)
+    return ObjectModel(mesh=mesh, source="privileged", asset=asset, pose=pose, mass_source="true")
 
 
 def _transform(pose: np.ndarray) -> np.ndarray:
@@ -116,7 +125,7 @@ def _transform(pose: np.ndarray) -> np.ndarray:
 
 
 def _model(mesh: trimesh.Trimesh, source: str, mass: float, name: str,
-           cloud: np.ndarray) -> ObjectModel:
+           cloud: np.ndarray, mass_source: str) -> ObjectModel:
     check_positive("mass", mass)
     geometry = {"mesh": mesh, "sdf_mesh": mesh, "parts": [np.asarray(mesh.vertices)],
                 "sdf_source": source}
@@ -124,20 +133,24 @@ def _model(mesh: trimesh.Trimesh, source: str, mass: float, name: str,
                      meta={"name": name, "sets": (), "kind": "mesh"})
     com = np.asarray(mesh.center_mass, dtype=float)
     return ObjectModel(mesh=mesh, source=source, asset=asset,
-                       pose=np.r_[com, 1.0, 0.0, 0.0, 0.0], cloud=cloud)
+                       pose=np.r_[com, 1.0, 0.0, 0.0, 0.0], cloud=cloud, mass_source=mass_source)
 
 
 def build_model(source: str, cloud: np.ndarray, *, object_name: str | None = None,
-                object_pose: np.ndarray | None = None, density: float = DEFAULT_DENSITY) -> ObjectModel:
+                object_pose: np.ndarray | None = None, density: float = DEFAULT_DENSITY,
+                mass: float | None = None) -> ObjectModel:
     """The model of ``source`` (see :data:`MODEL_SOURCES`) from a segmented cloud, or (privileged)
     from the catalog name and the true pose.
+
+    ``mass`` (kg), when given, is the observed model's assumed mass instead of ``density`` x hull
+    volume; the privileged model always has the true mass.
 
     Raises:
         UnknownNameError: an unknown source.
         InvalidArgumentError: the privileged model without ``object_name`` and ``object_pose``.
     """
     if source == "convex_hull":
-        return convex_hull_model(cloud, density=density)
+        return convex_hull_model(cloud, density=density, mass=mass)
     if source == "privileged":
         if object_name is None or object_pose is None:
             raise InvalidArgumentError("the privileged model needs the observation's 'object' "
@@ -146,5 +159,5 @@ def build_model(source: str, cloud: np.ndarray, *, object_name: str | None = Non
     raise unknown_name("object model source", source, MODEL_SOURCES)
 
 
-__all__ = ["DEFAULT_DENSITY", "MODEL_SOURCES", "ObjectModel", "build_model", "convex_hull_model",
+__all__ = ["DEFAULT_DENSITY", "MASS_SOURCES", "MODEL_SOURCES", "ObjectModel", "build_model", "convex_hull_model",
            "privileged_model"]

@@ -4,7 +4,8 @@ single-threaded section.
 ``PlanningScene.from_observation`` segments the observation's cloud
 (:func:`dexgrasp_agents.perception.segment_object`), builds the object model of the chosen source,
 the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model (its
-assumed mass), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
+assumed mass: ``observation["object_mass"]`` when the task states one, else ``density`` x hull
+volume), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
 torch thread: after the mesh-distance kernels' first parallel call, numba's OpenMP workers kept
 both cores busy and the torch IK ran 10-20x slower (a 96-problem IK: 0.18 s against 1.9 s).
 """
@@ -58,6 +59,22 @@ def observed_cloud(observation: Mapping[str, Any]) -> np.ndarray:
     return cloud
 
 
+def stated_mass(observation: Mapping[str, Any]) -> float | None:
+    """``observation["object_mass"]`` (kg): the payload a task states (a scale, a product
+    database; ``dexgrasp-bench --object-mass known`` passes the simulator's), or None when absent.
+
+    Raises:
+        InvalidArgumentError: a mass that is not one finite number > 0.
+    """
+    if observation.get("object_mass") is None:
+        return None
+    value = np.asarray(observation["object_mass"], dtype=float).reshape(-1)
+    if value.shape != (1,) or not np.isfinite(value[0]) or value[0] <= 0:
+        raise InvalidArgumentError(f"object_mass must be one finite number > 0 (kg), got "
+                                   f"{observation['object_mass']!r}")
+    return float(value[0])
+
+
 @dataclass(frozen=True)
 class SceneOptions:
     """How a planner models the scene.
@@ -65,7 +82,8 @@ class SceneOptions:
     Attributes:
         model_source: ``"convex_hull"`` (the paper) or ``"privileged"`` (needs the observation's
             ``"object"`` name and ``"object_pose"``; studies only).
-        density: kg/m^3 of the assumed mass of an observed model.
+        density: kg/m^3 of the assumed mass of an observed model when the observation states
+            none (:func:`stated_mass`).
         table_height: known table height (m) for the segmentation; None fits the plane.
         seeds: the IK seeding parameters. certificate: the certificate's thresholds.
         hand: hand source.
@@ -103,7 +121,7 @@ class PlanningScene:
         name = observation.get("object")
         model = build_model(options.model_source, cloud, object_name=None if name is None else str(name),
                             object_pose=None if pose is None else np.asarray(pose, float),
-                            density=options.density)
+                            density=options.density, mass=stated_mass(observation))
         surface = MeshSurface(model.mesh)
         seeder = GraspSeeder(model, surface, kinematics, options.seeds, hand=options.hand)
         certifier = Certifier(model.asset, model.pose, options.certificate,
@@ -122,6 +140,7 @@ class PlanningScene:
     def describe(self) -> dict[str, Any]:
         """JSON-ready facts about the model for a plan's metadata."""
         return {"model_source": self.model.source, "assumed_mass": self.model.assumed_mass,
+                "mass_source": self.model.mass_source,
                 "cloud_points": int(len(self.cloud))}
 
 
@@ -196,4 +215,4 @@ def certified_or_checked(scene: PlanningScene, plan: GraspPlan, *, prepare: bool
     return replace(plan, certificate=scene.certifier.certify(plan))
 
 
-__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "certified_or_checked", "observed_cloud", "single_threaded"]
+__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "certified_or_checked", "observed_cloud", "single_threaded", "stated_mass"]

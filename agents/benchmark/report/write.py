@@ -79,10 +79,15 @@ def write_report(result: BenchmarkResult) -> dict[str, Path]:
     return files
 
 
+_MASS = {"assumed": "assumed by each planner (none stated)",
+         "known": "known (the simulator's, stated in each observation)"}
+
+
 def _settings_line(result: BenchmarkResult) -> str:
     s = result.settings
     return (f"Planners {', '.join(result.planners())}; protocol {result.protocol}, physics "
-            f"{result.physics}, seed {result.seed}, point cloud {s.get('point_cloud')}, trials "
+            f"{result.physics}, seed {result.seed}, point cloud {s.get('point_cloud')}, object mass "
+            f"{_MASS.get(s.get('object_mass', 'assumed'), s.get('object_mass'))}, trials "
             f"{s.get('trials')}, rejected trials {s.get('rejected') or 0}; {len(result.trials)} "
             f"trials, {s.get('resumed', 0)} resumed from files.")
 

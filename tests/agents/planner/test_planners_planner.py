@@ -15,7 +15,7 @@ from dexgrasp_agents.planners.cvae_kinematics import CVAEKinematicsPlanner
 from dexgrasp_agents.planners.cvae_only import CVAEOnlyPlanner
 from dexgrasp_agents.planners.sampling import LatentBudget
 from dexgrasp_env.certificate import Certifier
-from dexgrasp_env.errors import InfeasibleError
+from dexgrasp_env.errors import InfeasibleError, InvalidArgumentError
 from dexgrasp_env.hand.layout import PAD_BAND
 
 NAMES = {"cvae_only": CVAEOnlyPlanner, "cvae_kinematics": CVAEKinematicsPlanner,
@@ -80,6 +80,17 @@ def test_bilevel_plan_is_certified_and_recertifies_from_scratch(bilevel_plan, ob
     assert fresh.certified, fresh.failed
     assert fresh.residual == pytest.approx(cert.residual, abs=1e-9)
     assert np.sum(plan.forces, axis=0) == pytest.approx(np.zeros(3), abs=1e-4)
+
+
+def test_a_stated_mass_is_the_certificates_mass(bilevel, bilevel_plan, observation):
+    assert bilevel_plan.metadata["mass_source"] == "density"
+    assert bilevel_plan.certificate.assumed_mass > 0.3  # 900 kg/m^3 x the sugar box's hull
+    light = bilevel.plan({**observation, "object_mass": 0.2}, np.random.default_rng([0, 0]))
+    assert light.metadata["mass_source"] == "stated" and light.metadata["assumed_mass"] == 0.2
+    assert light.certificate.certified and light.certificate.assumed_mass == pytest.approx(0.2)
+    for bad in (-1.0, float("nan"), [0.2, 0.3]):
+        with pytest.raises(InvalidArgumentError, match="object_mass must be one finite number"):
+            bilevel.plan({**observation, "object_mass": bad}, np.random.default_rng(0))
 
 
 def test_bilevel_is_deterministic_given_its_rng(bilevel, bilevel_plan, observation):
