@@ -1,7 +1,8 @@
 """The CVAE planners in DexGrasp-v0: the paper's Tables 2, 4 and 5 and lift success, plus Fig. 2c-d.
 
 Run: ``python benchmarks/bench_planner.py [--objects seen,familiar,novel] [--trials 1]
-[--planners bilevel,cvae_kinematics,cvae_only] [--model-source convex_hull] [--figure fig2cd.png]``.
+[--planners bilevel,cvae_kinematics,cvae_only] [--model-source convex_hull] [--object-mass assumed]
+[--figure fig2cd.png]``.
 
 Every trial resets the env with seed ``seed + t`` (camera observation, lift protocol, default
 physics) and gives the planner ``np.random.default_rng([seed + t, t])``, as ``dexgrasp-bench``
@@ -48,10 +49,12 @@ def _planner(name: str, args: argparse.Namespace):
     return make_planner(name, **kw)
 
 
-def _observe(env, name: str, seed: int, privileged: bool) -> dict:
+def _observe(env, name: str, seed: int, privileged: bool, known_mass: bool = False) -> dict:
     obs, info = env.reset(seed=seed, options={"object_name": name})
     if privileged:
         obs = {**obs, "object": name, "object_pose": info["object_pose"]}
+    if known_mass:  # the task states the payload (dexgrasp-bench --object-mass known)
+        obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
     return obs
 
 
@@ -87,7 +90,8 @@ def run_trials(args: argparse.Namespace, names: list[str]) -> tuple[list[dict], 
         for name in names:
             for t in range(args.trials):
                 seed = args.seed + t
-                obs = _observe(env, name, seed, args.model_source == "privileged")
+                obs = _observe(env, name, seed, args.model_source == "privileged",
+                               args.object_mass == "known")
                 cat = category(tuple(env.unwrapped.asset.sets))
                 rng = np.random.default_rng([seed, t])
                 t0 = time.perf_counter()
@@ -206,6 +210,8 @@ def main() -> None:
     p.add_argument("--trials", type=int, default=1)
     p.add_argument("--planners", default="bilevel,cvae_kinematics,cvae_only")
     p.add_argument("--model-source", default="convex_hull", help="convex_hull or privileged")
+    p.add_argument("--object-mass", default="assumed", choices=("assumed", "known"),
+                   help="known: each observation states the simulator's mass ('object_mass')")
     p.add_argument("--latents-per-batch", type=int, default=8)
     p.add_argument("--max-latents", type=int, default=32)
     p.add_argument("--max-seconds", type=float, default=20.0)

@@ -27,6 +27,25 @@ class Pending:
     q: np.ndarray
 
 
+def best_seeds(seeds, per_latent: int, max_residual: float) -> list[tuple[int, int]]:
+    """(placement b, seed k) pairs to refine: each placement's best ``per_latent`` IK seeds
+    (``seeds.order(b)``) within ``max_residual`` (m) of their targets."""
+    pairs = []
+    for b in range(seeds.q.shape[0]):
+        order = [int(k) for k in seeds.order(b) if seeds.residual[b, k] <= max_residual]
+        pairs.extend((b, k) for k in order[:per_latent])
+    return pairs
+
+
+def take_nearest(pending: list[Pending], limit: int | None = None) -> list[Pending]:
+    """Remove and return up to ``limit`` (None: all) of ``pending``, nearest to feasible first
+    (then in the order the quick passes met them)."""
+    chosen = sorted(pending, key=lambda p: (p.violation, p.order))[:limit]
+    ids = {id(p) for p in chosen}
+    pending[:] = [p for p in pending if id(p) not in ids]
+    return chosen
+
+
 @dataclass
 class Attempts:
     """What one ``plan`` call tried: the certified plan (or None) and the plans rejected."""
@@ -61,4 +80,4 @@ def certify_refined(scene: PlanningScene, planner: str, batch, seeds, b: int, k:
     return plan
 
 
-__all__ = ["Attempts", "Pending", "certify_refined"]
+__all__ = ["Attempts", "Pending", "best_seeds", "certify_refined", "take_nearest"]

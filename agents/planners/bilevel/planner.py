@@ -6,12 +6,12 @@ Per batch of latents (:mod:`dexgrasp_agents.planners.sampling`, screened by
 ``seed_max_residual`` get the quick refinement pass latent by latent
 (:func:`~dexgrasp_agents.planners.bilevel.refine.refine_batch`: the LM cascade and
 ``quick_sqp_iters`` SQP iterations), each success certified by the
-:class:`~dexgrasp_env.certificate.Certifier` on the same model. Once the latents (or
-``quick_share`` of the time) are spent, the full SQP runs on the seeds left infeasible, nearest
-to feasible first. The first certified plan is returned; ``InfeasibleError`` (with its rejection
-counts) when the budget runs out. ``plan.metadata``: latents and IK seeds tried, stage times
-``timings`` and ``repeats``, the model source, the before/after contacts (Fig. 2c-d).
-With ``execute_rejected=True``, ``plan`` returns the first rejected plan instead.
+:class:`~dexgrasp_env.certificate.Certifier` on the same model, then the full SQP on the
+``probes`` seeds left infeasible nearest to feasible; once the latents (or ``quick_share`` of
+the time) are spent, on all the rest, nearest first. The first certified plan is returned;
+``InfeasibleError`` (with its rejection counts) when the budget runs out. ``plan.metadata``:
+latents and IK seeds tried, stage times, the model source and mass, the before/after contacts
+(Fig. 2c-d). With ``execute_rejected=True``, ``plan`` returns the first rejected plan instead.
 """
 
 from __future__ import annotations
@@ -23,7 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from dexgrasp_agents.planners.bilevel.attempts import Attempts, Pending, certify_refined
+from dexgrasp_agents.planners.bilevel.attempts import (Attempts, Pending, best_seeds, certify_refined,
+                                                       take_nearest)
 from dexgrasp_agents.planners.bilevel.config import RefineConfig
 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.refine import refine_batch
@@ -57,16 +58,17 @@ class BilevelPlanner:
         quick_sqp_iters: SQP iterations of the quick first refinement pass.
         quick_share: fraction of ``budget.max_seconds`` after which no new batch of latents
             starts and the full SQP pass begins (>= 1: every latent gets its quick pass first).
+        probes: after each batch the quick pass certified nothing of, the full SQP on this many
+            seeds left infeasible so far, nearest to feasible first (0: none before the end).
         load_row: when the refinement has the ``load`` row at the certificate's load cases
             (``LoadCases.from_certifier``): ``"repair"`` (default) refines a plan again, with
             the row, from where it ended when the certificate rejected it for ``load`` alone;
             ``"always"`` refines every seed with it; ``"off"`` never.
-        repair_share: load repairs start only while this plan call's repairs have used less
-            than this fraction of ``budget.max_seconds``.
+        repair_share: load repairs start only while this call's repairs used less than this
+            fraction of ``budget.max_seconds``.
         cvae_path: CVAE checkpoint (None: the shipped one).
-        warm_up: before the first plan, plan once on a synthetic box (untimed, result discarded)
-            so that numba compilation and first calls do not eat the first plan's budget
-            (:mod:`dexgrasp_agents.planners.warm_up`).
+        warm_up: plan once on a synthetic box before the first plan (untimed, discarded), so
+            that compilation does not eat its budget (:mod:`~dexgrasp_agents.planners.warm_up`).
     """
 
     name = "bilevel"
@@ -75,8 +77,8 @@ class BilevelPlanner:
                  refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
                  seed_max_residual: float = 0.01, keep_rejected: int = 0,
                  execute_rejected: bool = False, quick_sqp_iters: int = 1, quick_share: float = 0.5,
-                 load_row: str = "repair", repair_share: float = 0.25, cvae_path: str | None = None,
-                 warm_up: bool = True, **scene: Any) -> None:
+                 load_row: str = "repair", repair_share: float = 0.25, probes: int = 1,
+                 cvae_path: str | None = None, warm_up: bool = True, **scene: Any) -> None:
         self.options = options or SceneOptions(**scene)
         self.budget = budget or LatentBudget()
         cert = self.options.certificate
@@ -89,6 +91,7 @@ class BilevelPlanner:
         self.execute_rejected = bool(execute_rejected)
         self.quick_sqp_iters = int(check_positive("quick_sqp_iters", quick_sqp_iters, integer=True))
         self.quick_share = float(check_positive("quick_share", quick_share))
+        self.probes = int(check_positive("probes", probes, integer=True, allow_zero=True))
         if load_row not in LOAD_ROW:
             raise unknown_name("load_row", load_row, LOAD_ROW)
         self.load_row = load_row
@@ -120,12 +123,11 @@ class BilevelPlanner:
         ``keep_rejected`` rejected plans (refined or not, each with its certificate).
 
         Breadth first: every batch of latents gets the quick pass (the LM cascade and
-        ``quick_sqp_iters`` SQP iterations, certified latent by latent) until the latent budget
-        ends or ``quick_share`` of ``max_seconds`` is spent; only then does the full SQP run on
-        the seeds the quick passes left infeasible, the nearest to feasible first
-        (``RefineResult.violation``), until the time budget ends. A failing SQP solve costs
-        seconds, a quick pass a tenth of one: run batch by batch, the objects without a plan
-        spent their 20 s on the full SQP of the first one or two batches' seeds."""
+        ``quick_sqp_iters`` SQP iterations, certified latent by latent), then the full SQP on
+        the ``probes`` seeds left infeasible so far that are nearest to feasible
+        (``RefineResult.violation``); once the latents or ``quick_share`` of ``max_seconds``
+        are spent, the full SQP on the rest, nearest first, until the time budget ends. A
+        failing SQP solve costs seconds, a quick pass a tenth of one (docs/planners.md)."""
         out = Attempts()
         with single_threaded():
             kin, _ = self.models.kinematics, self.models.cvae  # loaded once per planner
@@ -149,6 +151,8 @@ class BilevelPlanner:
             for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
                                         self.budget, rng, clock, scene.screen):
                 found = self._quick_batch(scene, batch, clock, out, pending, config)
+                if not found and self.probes:
+                    found = self._final_pass(scene, pending, clock, out, config, self.probes)
                 if found or clock.elapsed() >= self.quick_share * self.budget.max_seconds:
                     break
             if not found:
@@ -167,12 +171,6 @@ class BilevelPlanner:
                         keep_rejected=0)
 
     # --- the two passes -----------------------------------------------------------------------
-    def _candidates(self, seeds) -> list[tuple[int, int]]:
-        pairs = []
-        for b in range(seeds.q.shape[0]):
-            order = [int(k) for k in seeds.order(b) if seeds.residual[b, k] <= self.seed_max_residual]
-            pairs.extend((b, k) for k in order[: self.seeds_per_latent])
-        return pairs
 
     def _quick_batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts,
                      pending: list[Pending], config: RefineConfig) -> bool:
@@ -185,7 +183,7 @@ class BilevelPlanner:
         with clock("ik"):
             seeds = scene.seeder.solve(batch.contacts, batch.normals)
         k_all = seeds.q.shape[1]
-        pairs = self._candidates(seeds)
+        pairs = best_seeds(seeds, self.seeds_per_latent, self.seed_max_residual)
         out.reasons["not_refined"] += len(batch) * k_all - len(pairs)
         quick = replace(config, max_iter=self.quick_sqp_iters)
         for b in range(len(batch)):
@@ -204,16 +202,18 @@ class BilevelPlanner:
         return False
 
     def _final_pass(self, scene: PlanningScene, pending: list[Pending], clock: StageClock,
-                    out: Attempts, config: RefineConfig) -> None:
-        """The full SQP on the quick passes' infeasible seeds, nearest to feasible first, from
-        where the quick pass ended, until one certifies or the time budget ends."""
-        for p in sorted(pending, key=lambda p: (p.violation, p.order)):
+                    out: Attempts, config: RefineConfig, limit: int | None = None) -> bool:
+        """The full SQP on ``limit`` (None: all) of the quick passes' infeasible seeds, nearest
+        to feasible first, from where the quick pass ended (each leaves ``pending``), until one
+        certifies (True) or the time budget ends."""
+        for p in take_nearest(pending, limit):
             if clock.elapsed() >= self.budget.max_seconds:
-                return
+                return False
             found, _ = self._latent(scene, p.batch, p.seeds, p.b, [(p.k, p.q)], config, True,
                                     clock, out)
             if found:
-                return
+                return True
+        return False
 
     def _count(self, out: Attempts, latents: int, k_all: int) -> None:
         out.latents += latents
