@@ -4,10 +4,11 @@ it, certified grasps per second when every latent of a budget is solved, and wha
 Run: ``python benchmarks/bench_planner_rate.py [--objects seen,familiar,novel] [--mode compare]
 [--max-seconds 20] [--json out.json]``.
 
-- ``--mode compare``: per object (the camera observation of ``env.reset(seed=seed)``, the planner's
-  rng ``default_rng([seed, 0])``, as ``bench_planner.py`` does), ``bilevel`` plans once with the
-  screen off (``SceneOptions(screen=None)``) and once with it on (the default
-  :class:`~dexgrasp_agents.planners.screening.ScreenConfig`), alternating which goes first. Printed:
+- ``--mode compare``: per object and trial t (the camera observation of
+  ``env.reset(seed=seed + t)``, the planner's rng ``default_rng([seed + t, 0])``), ``bilevel``
+  plans once as variant "off" (``--off-kw``, default ``{"screen": null}``: the screen off) and
+  once as "on" (``--on-kw``, default ``{}``: the default planner, screen on), alternating which
+  goes first; ``--object-mass known`` states the simulator's mass in each observation. Printed:
   certified counts, time to the certified plan (s, median / p25 / p75 over each variant's
   certified objects, and the per-object ratio on the objects both certified), latents drawn and
   the placements the screen rejected. ``--clock cpu``: the planners' stage times and their
@@ -55,11 +56,11 @@ def compare(args, names: list[str]) -> list[dict]:
     """Screen off / on, one plan each per object."""
     from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
     from dexgrasp_agents.planners.sampling import LatentBudget
-    from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig
+    from dexgrasp_agents.planners.screening import PlacementScreen
 
     budget = LatentBudget(args.latents_per_batch, args.max_latents, args.max_seconds)
-    planners = {"off": BilevelPlanner(budget=budget, screen=None),
-                "on": BilevelPlanner(budget=budget, screen=ScreenConfig())}
+    planners = {v: BilevelPlanner(budget=budget, **_variant(json.loads(kw)))
+                for v, kw in (("off", args.off_kw), ("on", args.on_kw))}
     select = PlacementScreen.select
     stats = {"sampled": 0, "rejected": 0}
 
@@ -80,22 +81,24 @@ def compare(args, names: list[str]) -> list[dict]:
     timer = time.thread_time if args.clock == "cpu" else time.perf_counter
     with mock.patch.object(PlacementScreen, "select", counting), \
             mock.patch.object(StageClock, "timer", staticmethod(timer)):
-        for i, name in enumerate(names):
-            obs = _observe(env, name, args.seed)
+        for i, (name, seed) in enumerate((n, args.seed + t) for n in names for t in range(args.trials)):
+            obs = _observe(env, name, seed)
+            if args.object_mass == "known":
+                obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
             for variant in (("off", "on") if i % 2 == 0 else ("on", "off")):
                 stats.update(sampled=0, rejected=0)
                 t0 = time.perf_counter()
-                out, clock = planners[variant].attempt(obs, np.random.default_rng([args.seed, 0]))
+                out, clock = planners[variant].attempt(obs, np.random.default_rng([seed, 0]))
                 wall = time.perf_counter() - t0
                 plan = out.plan
-                rec = {"object": name, "variant": variant, "certified": plan is not None,
+                rec = {"object": name, "seed": seed, "variant": variant, "certified": plan is not None,
                        "seconds": plan.metadata["timings"]["total"] if plan is not None else None,
                        "wall": wall, "timings": plan.metadata["timings"] if plan is not None else clock.report(),
                        "latents_yielded": out.latents, "refined": out.refined,
                        "screen_sampled": stats["sampled"], "screen_rejected": stats["rejected"],
                        "reasons": dict(out.reasons)}
                 records.append(rec)
-                print(json.dumps({k: rec[k] for k in ("object", "variant", "certified", "seconds",
+                print(json.dumps({k: rec[k] for k in ("object", "seed", "variant", "certified", "seconds",
                                                       "latents_yielded", "screen_sampled",
                                                       "screen_rejected")}), flush=True)
                 if args.json:
@@ -105,26 +108,36 @@ def compare(args, names: list[str]) -> list[dict]:
     return records
 
 
+def _variant(kw: dict) -> dict:
+    """BilevelPlanner keywords from JSON: ``"screen": {...}`` (or null) becomes a ScreenConfig."""
+    from dexgrasp_agents.planners.screening import ScreenConfig
+
+    if isinstance(kw.get("screen"), dict):
+        kw = {**kw, "screen": ScreenConfig(**kw["screen"])}
+    return kw
+
+
 def _print_compare(records: list[dict]) -> None:
-    by = {v: {r["object"]: r for r in records if r["variant"] == v} for v in ("off", "on")}
+    by = {v: {(r["object"], r.get("seed")): r for r in records if r["variant"] == v}
+          for v in ("off", "on")}
     print("\nbilevel, time to the first certified plan (s; timings['total'])")
     for v in ("off", "on"):
         rows = by[v].values()
-        print(f"  screen {v:3s}: certified {sum(r['certified'] for r in rows)}/{len(rows)}, "
+        print(f"  variant {v:3s}: certified {sum(r['certified'] for r in rows)}/{len(rows)}, "
               f"seconds {_spread(r['seconds'] for r in rows if r['certified'])}")
     both = [o for o in by["off"] if o in by["on"] and by["off"][o]["certified"] and by["on"][o]["certified"]]
     if both:
         ratio = [by["on"][o]["seconds"] / by["off"][o]["seconds"] for o in both]
-        print(f"  on / off on the {len(both)} objects both certified: {_spread(ratio)}")
+        print(f"  on / off on the {len(both)} trials both certified: {_spread(ratio)}")
         for v in ("off", "on"):
-            print(f"    screen {v}: {_spread(by[v][o]['seconds'] for o in both)}")
+            print(f"    variant {v}: {_spread(by[v][o]['seconds'] for o in both)}")
     on = list(by["on"].values())
-    print(f"  screen on: placements screened {sum(r['screen_sampled'] for r in on)}, rejected "
-          f"{sum(r['screen_rejected'] for r in on)}; wall s over all objects: off "
+    print(f"  variant on: placements screened {sum(r['screen_sampled'] for r in on)}, rejected "
+          f"{sum(r['screen_rejected'] for r in on)}; wall s over all trials: off "
           f"{sum(r['wall'] for r in by['off'].values()):.1f}, on {sum(r['wall'] for r in on):.1f}")
     lost = [o for o in by["off"] if by["off"][o]["certified"] and not by["on"].get(o, {}).get("certified")]
     gained = [o for o in by["on"] if by["on"][o]["certified"] and not by["off"].get(o, {}).get("certified")]
-    print(f"  certified only without the screen: {lost}; only with it: {gained}")
+    print(f"  certified only by variant off: {lost}; only by on: {gained}")
 
 
 def rate(args, names: list[str]) -> list[dict]:
@@ -261,6 +274,12 @@ def main() -> None:
                         "object's screened plan drew in this --mode compare JSON")
     p.add_argument("--part", default="0/1", help="i/n: every n-th object from the i-th (split runs)")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--trials", type=int, default=1, help="compare: trials (seeds) per object")
+    p.add_argument("--off-kw", default='{"screen": null}',
+                   help="compare: JSON of the 'off' variant's BilevelPlanner keywords")
+    p.add_argument("--on-kw", default="{}", help="compare: JSON of the 'on' variant's keywords")
+    p.add_argument("--object-mass", default="assumed", choices=("assumed", "known"),
+                   help="compare: known states the simulator's mass in each observation")
     p.add_argument("--clock", default="wall", choices=("wall", "cpu"),
                    help="the planners' stage times and time budget in wall seconds, or in "
                         "the planning thread's CPU seconds (a loaded machine)")
