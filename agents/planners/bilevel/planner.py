@@ -77,7 +77,7 @@ class BilevelPlanner:
                  refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
                  seed_max_residual: float = 0.01, keep_rejected: int = 0,
                  execute_rejected: bool = False, quick_sqp_iters: int = 1, quick_share: float = 0.5,
-                 load_row: str = "repair", repair_share: float = 0.25, probes: int = 1,
+                 load_row: str = "repair", repair_share: float = 0.25, probes: int = 0,
                  cvae_path: str | None = None, warm_up: bool = True, **scene: Any) -> None:
         self.options = options or SceneOptions(**scene)
         self.budget = budget or LatentBudget()
