@@ -54,7 +54,9 @@ def _observe(env, name: str, seed: int, privileged: bool, known_mass: bool = Fal
     if privileged:
         obs = {**obs, "object": name, "object_pose": info["object_pose"]}
     if known_mass:  # the task states the payload (dexgrasp-bench --object-mass known)
-        obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
+        from dexgrasp_agents.benchmark.worker import with_known_mass
+
+        obs = with_known_mass(obs, env)
     return obs
 
 

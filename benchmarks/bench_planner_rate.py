@@ -56,6 +56,7 @@ def compare(args, names: list[str]) -> list[dict]:
     """Screen off / on, one plan each per object."""
     from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
     from dexgrasp_agents.planners.sampling import LatentBudget
+    from dexgrasp_agents.benchmark.worker import with_known_mass
     from dexgrasp_agents.planners.screening import PlacementScreen
 
     budget = LatentBudget(args.latents_per_batch, args.max_latents, args.max_seconds)
@@ -84,7 +85,7 @@ def compare(args, names: list[str]) -> list[dict]:
         for i, (name, seed) in enumerate((n, args.seed + t) for n in names for t in range(args.trials)):
             obs = _observe(env, name, seed)
             if args.object_mass == "known":
-                obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
+                obs = with_known_mass(obs, env)
             for variant in (("off", "on") if i % 2 == 0 else ("on", "off")):
                 stats.update(sampled=0, rejected=0)
                 t0 = time.perf_counter()

@@ -123,11 +123,17 @@ def run_trial(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey,
     return _plan_and_execute(env, planner, obj, key, key.env_seed(seed), seed, known)
 
 
+def with_known_mass(observation: dict[str, Any], env: Any) -> dict[str, Any]:
+    """``observation`` plus ``"object_mass"``: the simulator's mass (kg) of the object ``env``
+    holds now, as a task that states its payload would (``--object-mass known``)."""
+    return {**observation, "object_mass": float(env.unwrapped.asset.mass)}
+
+
 def _plan_and_execute(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey, env_seed: int,
                       seed: int, known_mass: bool = False) -> TrialResult:
     obs, _ = env.reset(seed=env_seed)
-    if known_mass:  # the task states the payload: the simulator's mass of this object
-        obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
+    if known_mass:
+        obs = with_known_mass(obs, env)
     base = TrialResult(key.planner, obj.name, obj.category, key.index, env_seed, False, key.mode)
     start = time.perf_counter()
     try:
@@ -178,4 +184,4 @@ def _finish(env: Any, job: Job, key: TrialKey, result: TrialResult) -> TrialResu
     return result
 
 
-__all__ = ["Job", "release", "run_job", "run_trial"]
+__all__ = ["Job", "release", "run_job", "run_trial", "with_known_mass"]

@@ -171,7 +171,6 @@ class BilevelPlanner:
                         keep_rejected=0)
 
     # --- the two passes -----------------------------------------------------------------------
-
     def _quick_batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts,
                      pending: list[Pending], config: RefineConfig) -> bool:
         """IK seeds for the batch at once, then the quick pass latent by latent; True at the
