@@ -4,8 +4,13 @@ For every seed at once: the residual is the violation ``r = max(0, AIM - g(q))``
 :class:`~dexgrasp_agents.planners.bilevel.constraints.RowModel` (mm and mN), its Jacobian the rows'
 Jacobian where they are violated. Each iteration solves ``(Jr^T Jr + lam I) dx = -Jr^T r`` per
 seed (x: q in the SQP's variable scaling; ``AIM`` = 0.02 mm or mN aims a little inside, so
-that the steps land on ``g >= 0`` rather than creep towards it), clips to the joint limits and keeps the step where
-``|r|^2`` decreased (lam / 3), else discards it (lam x 4). A seed stops as soon as every row
+that the steps land on ``g >= 0`` rather than creep towards it), clips to the joint limits and
+keeps the step where ``|r|^2`` decreased, else discards it. The damping is relative, ``lam = nu
+max diag(Jr^T Jr)`` with ``nu`` from ``NU0`` (``nu / 3`` after a kept step, ``nu x 10`` after a
+discarded one): the rows' scale changes by orders of magnitude between seeds (mm rows, the
+wrench row in mN), and a fixed ``lam`` (0.01, x 4 on a discard) spent 6-11 discarded steps
+on a third of the seeds it solved. Measured on 228 IK seeds of 10 objects' first batches:
+63 -> 94 made feasible in 20 iterations, 37 -> 78 in 10, at the same cost per iteration. A seed stops as soon as every row
 holds; the batch stops when all have, or after ``iters`` iterations. One evaluation of the rows
 per iteration for all active seeds (one FK pass, one distance query, one QP per seed), which is
 what makes it cheaper per seed than one SQP solve each.
@@ -20,7 +25,7 @@ import numpy as np
 from dexgrasp_agents.planners.bilevel.constraints import RowModel
 from dexgrasp_agents.planners.bilevel.slsqp import VAR_SCALE
 
-LAM0, LAM_MIN, LAM_MAX = 1e-2, 1e-9, 1e9
+NU0, NU_MIN, NU_MAX, NU_UP, NU_DOWN = 1e-3, 1e-12, 1e6, 10.0, 3.0
 AIM = 0.02  # row units (mm, mN)
 
 
@@ -49,7 +54,7 @@ def levenberg_marquardt(model: RowModel, q0: np.ndarray, lower: np.ndarray, uppe
     rows = model(q)
     r, jr, cost = _violation(rows.g, rows.jac)
     feasible = np.all(rows.g >= 0.0, axis=1)
-    lam = np.full(b, LAM0)
+    nu = np.full(b, NU0)
     count = np.zeros(b, dtype=np.int64)
     eye = np.eye(q.shape[1])
     for _ in range(iters):
@@ -58,7 +63,8 @@ def levenberg_marquardt(model: RowModel, q0: np.ndarray, lower: np.ndarray, uppe
             break
         jtj = np.einsum("bmi,bmj->bij", jr[act], jr[act])
         rhs = -np.einsum("bmi,bm->bi", jr[act], r[act])
-        dx = np.linalg.solve(jtj + lam[act, None, None] * eye, rhs[..., None])[..., 0]
+        lam = nu[act] * np.maximum(jtj.diagonal(axis1=1, axis2=2).max(axis=1), 1e-12)
+        dx = np.linalg.solve(jtj + lam[:, None, None] * eye, rhs[..., None])[..., 0]
         trial = np.clip(q[act] + VAR_SCALE * dx, lower, upper)
         t_rows = model(trial)
         t_r, t_jr, t_cost = _violation(t_rows.g, t_rows.jac)
@@ -66,7 +72,7 @@ def levenberg_marquardt(model: RowModel, q0: np.ndarray, lower: np.ndarray, uppe
         keep = act[better]
         q[keep], r[keep], jr[keep], cost[keep] = trial[better], t_r[better], t_jr[better], t_cost[better]
         feasible[keep] = np.all(t_rows.g[better] >= 0.0, axis=1)
-        lam[act] = np.clip(np.where(better, lam[act] / 3.0, lam[act] * 4.0), LAM_MIN, LAM_MAX)
+        nu[act] = np.clip(np.where(better, nu[act] / NU_DOWN, nu[act] * NU_UP), NU_MIN, NU_MAX)
         count[act] += 1
     return LMOutcome(q, feasible, count)
 

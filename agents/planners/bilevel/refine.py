@@ -179,12 +179,14 @@ def refine(q0: np.ndarray, surface: MeshSurface, kinematics: HandKinematics,
 
 def refine_batch(q0s: np.ndarray, surface: MeshSurface, kinematics: HandKinematics,
                  config: RefineConfig = RefineConfig(), *, table_height: float = 0.0,
-                 spheres: HandSpheres | None = None) -> list[RefineResult]:
+                 spheres: HandSpheres | None = None, sqp: bool = True) -> list[RefineResult]:
     """Refine (B, 22) seeds: one batched Levenberg-Marquardt pass over all of them
     (``config.lm_iters`` iterations), then the two-phase SQP solve of :func:`refine`, from the
     seed itself, on each seed the pass left infeasible (from the LM's end point instead, 7 of 10
-    seeds 2-4 cm off a box or a can tripod certified, against 9 and 10 of 10 from the seeds). A
-    result's ``seconds`` is its share of the LM pass plus its own SQP solve."""
+    seeds 2-4 cm off a box or a can tripod certified, against 9 and 10 of 10 from the seeds);
+    ``sqp=False``: no SQP solve, a seed the pass left infeasible is returned at the pass's end
+    point (failed, with its ``violation`` there). A result's ``seconds`` is its share of the LM
+    pass plus its own SQP solve."""
     q0s = _check_q(np.atleast_2d(q0s), "q0s")
     start = time.perf_counter()
     solver_model, judge_model = row_models(surface, kinematics, config, table_height, spheres)
@@ -197,6 +199,9 @@ def refine_batch(q0s: np.ndarray, surface: MeshSurface, kinematics: HandKinemati
         t0 = time.perf_counter()
         if lm.feasible[b]:
             outcome = SolveOutcome(lm.q[b], int(lm.iterations[b]), "LM: feasible", 0)
+        elif not sqp:
+            outcome = SolveOutcome(lm.q[b], int(lm.iterations[b]),
+                                   f"LM: infeasible after {lm.iterations[b]} iterations", 0)
         else:
             sqp = _two_phase(solver_model, q0s[b], lower, upper, config, judge_model)
             outcome = replace(sqp, iterations=sqp.iterations + int(lm.iterations[b]),

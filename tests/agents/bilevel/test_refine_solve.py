@@ -212,3 +212,36 @@ def test_self_clearance_covers_the_spheres_edge_miss(kin, scene, probe):
         rows = model(EDGE_OVERLAP_Q[None], jacobian=False)
         assert (rows.g[0, model.slices()["self"]].min() < 0.0) == flagged
         assert ("overlap" in judge(rows, model, config)[1]) == flagged
+
+
+def test_the_lm_pass_alone_solves_near_seeds(kin, scene):
+    """5 iterations of the batched Levenberg-Marquardt pass, no SQP solve, carry seeds 6-10 mm
+    off the tripod (angles 0.02 rad off) into the band and J <= tol, checked independently (pad
+    distances from the mesh, J from the project's lower level): its damping is relative to each
+    seed's J^T J (the fixed damping it replaced, 0.01 and x 4 on a discarded step, made 5 of 24
+    such seeds feasible in 5 iterations, the relative one 24 of 24). MuJoCo's clearance is the
+    certificate's check: the spheres miss box edges by up to 4 mm."""
+    surface, q_star, spheres = scene
+    seeds = seeds_near(q_star, np.random.default_rng(4), 6, offset=(0.006, 0.010), joint_noise=0.02)
+    config = RefineConfig(lm_iters=5, clearance=0.003)  # the planner's clearance
+    lo, hi = config.band
+    for res in refine_batch(seeds, surface, kin, config, spheres=spheres, sqp=False):
+        assert res.success and res.message.startswith("LM: feasible"), res.message
+        pads = kin.fingertips(res.q).numpy()[0, [3, 0, 1]]  # th, ff, mf
+        d = surface.signed_distance(pads)
+        assert np.all(d >= lo - config.feasibility_tol) and np.all(d <= hi + config.feasibility_tol), d
+        j = wrench_residual_envelope(torch.as_tensor(res.points[None]), res.normals[None], config.mu,
+                                     config.f_min).numpy()[0]
+        assert j <= config.tol * (1 + config.feasibility_tol), j
+        assert np.all(res.q >= kin.lower.numpy()) and np.all(res.q <= kin.upper.numpy())
+
+
+def test_without_sqp_an_unsolved_seed_fails_at_the_lm_end_point(kin, scene):
+    surface, q_star, spheres = scene
+    far = q_star.copy()
+    far[2] += 0.25
+    res = refine_batch(far[None], surface, kin, RefineConfig(lm_iters=2), spheres=spheres,
+                       sqp=False)[0]
+    assert not res.success and res.violation > 0.0
+    assert res.message.startswith("LM: infeasible after 2 iterations") and "outside the band" in res.message
+    assert res.iterations == 2
