@@ -57,6 +57,25 @@ def test_table3_splits_by_certificate_outcome_and_mode():
     assert rows["BO rejected (paper)"][1] == "12 of 12"
 
 
+def test_table3_splits_rejected_plans_by_the_stage_that_rejected_them():
+    """``metadata["refined"]`` False: the refinement rejected the plan (the paper's "BO
+    rejected" row); True: the certificate rejected a refined plan."""
+    trials = []
+    for i, (refined, ok) in enumerate([(False, False), (False, False), (False, True),
+                                       (True, True)]):
+        plan = _plan([-0.005] * 3, 60.0, 40.0, False)
+        plan["metadata"]["refined"] = refined
+        trials.append(TrialResult("bilevel", "ramen", "novel", i, i, ok, mode="rejected", plan=plan))
+    rows = {r[0]: r for r in table3(BenchmarkResult(trials)).rows}
+    by_refinement = rows["bilevel rejected by the refinement, executed (sim)"]
+    by_certificate = rows["bilevel rejected by the certificate, executed (sim)"]
+    assert by_refinement[1:4] == ["2 of 3", "-", "1/3"]
+    assert by_certificate[1:4] == ["0 of 1", "-", "1/1"]
+    labels = [r[0] for r in table3(BenchmarkResult(trials)).rows]
+    assert labels.index("bilevel rejected by the refinement, executed (sim)") < labels.index(
+        "bilevel rejected by the certificate, executed (sim)")
+
+
 def test_table5_reads_the_planner_timings():
     t = table5(_result())
     assert t.header[2:] == ["cvae time (s)", "ik time (s)", "ik repeats", "total time (s)",

@@ -92,6 +92,29 @@ def table4(result: BenchmarkResult) -> Table:
                  "Units as in Table 2; the paper reports these for its full method only.")
 
 
+def _rejected_by(trial) -> str:
+    """Which stage rejected an executed rejected plan: its ``metadata["refined"]`` False is the
+    refinement (where it stopped: the paper's "reported infeasible by BO"), True the
+    certificate; planners that record neither give ""."""
+    refined = ((trial.plan or {}).get("metadata") or {}).get("refined")
+    return "" if refined is None else ("the certificate" if refined else "the refinement")
+
+
+def _table3_groups(result: BenchmarkResult, planner: str) -> list[tuple[str, list]]:
+    """(row label, trials with a plan): the planner's plans, then its rejected plans executed,
+    one row per stage that rejected them."""
+    groups = []
+    plans = [t for t in result.select(planner, mode="plan") if t.plan is not None]
+    if plans:
+        groups.append((f"{planner} (sim)", plans))
+    rejected = [t for t in result.select(planner, mode="rejected") if t.plan is not None]
+    for stage in sorted({_rejected_by(t) for t in rejected}, key=lambda s: (s != "the refinement", s)):
+        by = f" by {stage}" if stage else ""
+        groups.append((f"{planner} rejected{by}, executed (sim)",
+                       [t for t in rejected if _rejected_by(t) == stage]))
+    return groups
+
+
 def table3(result: BenchmarkResult) -> Table:
     """Certificate versus outcome: per planner and mode, certified and uncertified plans'
     success counts and the ratio spreads of the successful and of the failed plans."""
@@ -100,10 +123,7 @@ def table3(result: BenchmarkResult) -> Table:
               "Failed: torque ratio"]
     rows = []
     for p in result.planners():
-        for mode, label in (("plan", f"{p} (sim)"), ("rejected", f"{p} rejected, executed (sim)")):
-            trials = [t for t in result.select(p, mode=mode) if t.plan is not None]
-            if not trials:
-                continue
+        for label, trials in _table3_groups(result, p):
             cert = [t for t in trials if t.certificate.get("certified")]
             unc = [t for t in trials if not t.certificate.get("certified")]
             ok = [t for t in trials if t.success]

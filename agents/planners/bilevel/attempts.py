@@ -57,6 +57,16 @@ class Attempts:
     refined: int = 0
     reasons: Counter = field(default_factory=Counter)
 
+    def record(self, clock: StageClock) -> None:
+        """Write the stage times and the counts into the certified plan's metadata."""
+        if self.plan is None:
+            return
+        self.plan.metadata["timings"] = clock.report()
+        self.plan.metadata["repeats"] = {"cvae": self.latents, "ik": self.latents,
+                                         "refine": self.refined}
+        self.plan.metadata.update(latents_tried=self.latents, ik_seeds_tried=self.seeds,
+                                  refinements=self.refined)
+
 
 def certify_refined(scene: PlanningScene, planner: str, batch, seeds, b: int, k: int, res,
                     clock: StageClock) -> GraspPlan:

@@ -147,4 +147,14 @@ class RefineResult:
     load: float = float("nan")
 
 
-__all__ = ["CONTACTS", "SOLVERS", "RefineConfig", "RefineResult"]
+def planner_refine_config(certificate: CertificateConfig) -> RefineConfig:
+    """The bilevel planner's refinement settings for ``certificate``'s thresholds: the lower
+    level asks for equilibrium at the friction the certificate's ``wrench`` check grants
+    (``closure_margin x mu``), 3 mm clearance, 5 mm between fingers, a quarter more than the
+    load cases, 40 SQP iterations and 10 LM iterations (docs/planners.md, "The bilevel planner's
+    defaults")."""
+    return RefineConfig(max_iter=40, lm_iters=10, clearance=0.003, self_clearance=0.005,
+                        mu=certificate.closure_margin * certificate.mu, load_margin=0.25)
+
+
+__all__ = ["CONTACTS", "SOLVERS", "RefineConfig", "RefineResult", "planner_refine_config"]

@@ -11,7 +11,9 @@ Per batch of latents (:mod:`dexgrasp_agents.planners.sampling`, screened by
 the time) are spent, on all the rest, nearest first. The first certified plan is returned;
 ``InfeasibleError`` (with its rejection counts) when the budget runs out. ``plan.metadata``:
 latents and IK seeds tried, stage times, the model source and mass, the before/after contacts
-(Fig. 2c-d). With ``execute_rejected=True``, ``plan`` returns the first rejected plan instead.
+(Fig. 2c-d). With ``execute_rejected=True``, ``plan`` returns the first rejected plan instead:
+where a refinement that failed stopped (``metadata["refined"]`` False: the paper's "reported
+infeasible by BO") or a refined plan the certificate rejected (True).
 """
 
 from __future__ import annotations
@@ -25,12 +27,13 @@ import numpy as np
 
 from dexgrasp_agents.planners.bilevel.attempts import (Attempts, Pending, best_seeds, certify_refined,
                                                        take_nearest)
-from dexgrasp_agents.planners.bilevel.config import RefineConfig
+from dexgrasp_agents.planners.bilevel.config import RefineConfig, planner_refine_config
 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.refine import refine_batch
 from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
                                               single_threaded)
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
+from dexgrasp_agents.planners.seeding import SeedConfig
 from dexgrasp_agents.planners.warm_up import warm_up_observation, warm_up_planner
 from dexgrasp_env.errors import SolverError, unknown_name
 from dexgrasp_env.plan import GraspPlan
@@ -38,6 +41,7 @@ from dexgrasp_env.validation import check_positive
 
 
 LOAD_ROW = ("repair", "always", "off")
+BILEVEL_SEEDS = SeedConfig(ik_iters=15)
 
 
 class BilevelPlanner:
@@ -45,17 +49,19 @@ class BilevelPlanner:
 
     Args (the measurements behind each default: docs/planners.md, "The bilevel planner's
     defaults"):
-        options: scene modelling (model source, density, IK seeding, certificate thresholds).
         budget: latents per batch, latents and seconds at most.
-        refine_config: the refinement's settings; default ``RefineConfig(max_iter=40,
-            lm_iters=20, clearance=0.003, self_clearance=0.005, mu=closure_margin x mu,
-            load_margin=0.25)`` of ``options.certificate`` (the lower level asks for
-            equilibrium at the friction the certificate's ``wrench`` check grants).
+        options: scene modelling; default ``SceneOptions(seeds=BILEVEL_SEEDS, **scene)``: IK
+            seeds from 15 LM iterations (the refinement finishes what they leave).
+        refine_config: the refinement's settings; default
+            :func:`~dexgrasp_agents.planners.bilevel.config.planner_refine_config` of
+            ``options.certificate``.
         seeds_per_latent: IK seeds refined per placement (best first).
         seed_max_residual: IK seeds farther than this (m) from their targets are not refined.
         keep_rejected: how many rejected plans :meth:`attempt` keeps (for studies).
-        execute_rejected: ``plan`` returns the first rejected plan instead of a certified one.
-        quick_sqp_iters: SQP iterations of the quick first refinement pass.
+        execute_rejected: ``plan`` returns the first rejected plan (by the refinement or by the
+            certificate) instead of a certified one.
+        quick_sqp_iters: SQP iterations of the quick first refinement pass after its LM pass
+            (0: the LM pass alone; the final pass then starts from the IK seeds).
         quick_share: fraction of ``budget.max_seconds`` after which no new batch of latents
             starts and the full SQP pass begins (>= 1: every latent gets its quick pass first).
         probes: after each batch the quick pass certified nothing of, the full SQP on this many
@@ -76,20 +82,18 @@ class BilevelPlanner:
     def __init__(self, options: SceneOptions | None = None, budget: LatentBudget | None = None,
                  refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
                  seed_max_residual: float = 0.01, keep_rejected: int = 0,
-                 execute_rejected: bool = False, quick_sqp_iters: int = 1, quick_share: float = 0.5,
+                 execute_rejected: bool = False, quick_sqp_iters: int = 0, quick_share: float = 0.5,
                  load_row: str = "repair", repair_share: float = 0.25, probes: int = 0,
                  cvae_path: str | None = None, warm_up: bool = True, **scene: Any) -> None:
-        self.options = options or SceneOptions(**scene)
+        self.options = options or SceneOptions(**{"seeds": BILEVEL_SEEDS, **scene})
         self.budget = budget or LatentBudget()
-        cert = self.options.certificate
-        self.refine_config = refine_config or RefineConfig(
-            max_iter=40, lm_iters=20, clearance=0.003, self_clearance=0.005,
-            mu=cert.closure_margin * cert.mu, load_margin=0.25)
+        self.refine_config = refine_config or planner_refine_config(self.options.certificate)
         check_positive("seeds_per_latent", seeds_per_latent, integer=True)
         check_positive("seed_max_residual", seed_max_residual)
         self.seeds_per_latent, self.seed_max_residual = int(seeds_per_latent), float(seed_max_residual)
         self.execute_rejected = bool(execute_rejected)
-        self.quick_sqp_iters = int(check_positive("quick_sqp_iters", quick_sqp_iters, integer=True))
+        self.quick_sqp_iters = int(check_positive("quick_sqp_iters", quick_sqp_iters, integer=True,
+                                                  allow_zero=True))
         self.quick_share = float(check_positive("quick_share", quick_share))
         self.probes = int(check_positive("probes", probes, integer=True, allow_zero=True))
         if load_row not in LOAD_ROW:
@@ -157,12 +161,7 @@ class BilevelPlanner:
                     break
             if not found:
                 self._final_pass(scene, pending, clock, out, config)
-        if out.plan is not None:
-            out.plan.metadata["timings"] = clock.report()
-            out.plan.metadata["repeats"] = {"cvae": out.latents, "ik": out.latents,
-                                            "refine": out.refined}
-            out.plan.metadata.update(latents_tried=out.latents, ik_seeds_tried=out.seeds,
-                                     refinements=out.refined)
+        out.record(clock)
         return out, clock
 
     def _warm_up(self) -> None:
@@ -184,7 +183,7 @@ class BilevelPlanner:
         k_all = seeds.q.shape[1]
         pairs = best_seeds(seeds, self.seeds_per_latent, self.seed_max_residual)
         out.reasons["not_refined"] += len(batch) * k_all - len(pairs)
-        quick = replace(config, max_iter=self.quick_sqp_iters)
+        quick = replace(config, max_iter=max(1, self.quick_sqp_iters))
         for b in range(len(batch)):
             items = [(k, seeds.q[b, k]) for bb, k in pairs if bb == b]
             if clock.elapsed() >= self.budget.max_seconds:
@@ -192,7 +191,8 @@ class BilevelPlanner:
                 return False
             if items:
                 found, left = self._latent(scene, batch, seeds, b, items, quick, False, clock, out)
-                pending.extend(Pending(res.violation, len(pending), batch, seeds, b, k, res.q)
+                pending.extend(Pending(res.violation, len(pending), batch, seeds, b, k,
+                                       res.q if self.quick_sqp_iters else seeds.q[b, k])
                                for k, res in left)
                 if found:
                     self._count(out, b + 1, k_all)
@@ -228,7 +228,8 @@ class BilevelPlanner:
         with clock("refine"):
             try:
                 results = refine_batch(q0s, scene.surface, scene.seeder.kin, config,
-                                       table_height=self._table_height(), spheres=self._spheres)
+                                       table_height=self._table_height(), spheres=self._spheres,
+                                       sqp=final or self.quick_sqp_iters > 0)
             except SolverError:  # a lower-level QP the solver could not finish: reject the seeds
                 out.refined += len(ks)
                 out.reasons["refine:solver_error"] += len(ks)
@@ -237,7 +238,8 @@ class BilevelPlanner:
             out.refined += 1
             if not res.success and not final:
                 left.append((k, res))
-                continue
+                if not self.execute_rejected:  # the study executes what the refinement rejected
+                    continue
             if not res.success and len(out.rejected) >= self.keep_rejected:
                 out.reasons["refine"] += 1  # a failed refinement is only certified for studies
                 continue
@@ -288,12 +290,11 @@ class BilevelPlanner:
         return plan if plan.certificate.certified else None
 
     def _table_height(self) -> float:
-        th = self.options.table_height
-        return 0.0 if th is None else float(th)
+        return 0.0 if self.options.table_height is None else float(self.options.table_height)
 
     def _certify(self, scene: PlanningScene, batch, seeds, b: int, k: int, res,
                  clock: StageClock) -> GraspPlan:
         return certify_refined(scene, self.name, batch, seeds, b, k, res, clock)
 
 
-__all__ = ["LOAD_ROW", "Attempts", "BilevelPlanner"]
+__all__ = ["BILEVEL_SEEDS", "LOAD_ROW", "Attempts", "BilevelPlanner"]

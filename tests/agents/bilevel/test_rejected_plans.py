@@ -1,0 +1,50 @@
+"""``execute_rejected``: the plan executed is the first one the planner rejected, and its
+metadata says which stage rejected it (Table 3's "rejected by the refinement" row is the
+paper's "reported infeasible by BO")."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
+from dexgrasp_agents.planners.bilevel.config import planner_refine_config
+from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+from dexgrasp_agents.planners.sampling import LatentBudget
+from dexgrasp_env.certificate.config import CertificateConfig
+from dexgrasp_env.errors import InfeasibleError
+
+
+@pytest.fixture(scope="module")
+def observation():
+    env = gym.make("DexGrasp-v0", object_name="sugar_box")
+    obs, _ = env.reset(seed=0)
+    env.close()
+    return obs
+
+
+def _unreachable():
+    """A 0.05 mm pad band, no LM iterations and one SQP iteration: no refinement meets it."""
+    return replace(planner_refine_config(CertificateConfig()), band=(-0.0045, -0.00445),
+                   inner_margin=0.0, lm_iters=0, max_iter=1)
+
+
+def test_a_rejected_plan_is_where_the_failed_refinement_stopped(observation):
+    planner = BilevelPlanner(budget=LatentBudget(2, 2, 30.0), refine_config=_unreachable(),
+                             execute_rejected=True, warm_up=False)
+    plan = planner.plan(observation, np.random.default_rng(0))
+    assert plan.metadata["refined"] is False
+    assert plan.metadata["refine_message"].startswith("LM: infeasible after 0 iterations")
+    assert "outside the band" in plan.metadata["refine_message"]
+    assert not plan.certificate.certified and plan.certificate.failed
+    np.testing.assert_array_equal(plan.q, plan.metadata["seed_q"])  # 0 iterations: the IK seed
+
+
+def test_without_execute_rejected_the_same_budget_is_infeasible(observation):
+    planner = BilevelPlanner(budget=LatentBudget(2, 2, 30.0), refine_config=_unreachable(),
+                             warm_up=False)
+    with pytest.raises(InfeasibleError):
+        planner.plan(observation, np.random.default_rng(0))
