@@ -59,24 +59,27 @@ def fit_table_plane(points: np.ndarray, rng: np.random.Generator, *, plane_tol: 
     cos_tilt = np.cos(np.deg2rad(max_tilt_deg))
     best: TablePlane | None = None
     triples = rng.integers(0, len(p), size=(int(iterations), 3))
-    for i, j, k in triples:
-        n = np.cross(p[j] - p[i], p[k] - p[i])
-        norm = np.linalg.norm(n)
-        if norm < 1e-12:
-            continue
-        n = n / norm
-        n = -n if n[2] < 0 else n
-        if n[2] < cos_tilt:
-            continue
-        h = p @ n - float(n @ p[i])
-        inliers = np.abs(h) <= plane_tol
-        frac = float(inliers.mean())
+    a, b, c = p[triples[:, 0]], p[triples[:, 1]], p[triples[:, 2]]
+    n = np.cross(b - a, c - a)  # every hypothesis at once, then judged in the order drawn
+    norm = np.linalg.norm(n, axis=1)
+    ok = norm >= 1e-12
+    n = n / np.where(ok, norm, 1.0)[:, None]
+    n = np.where(n[:, 2:3] < 0, -n, n)
+    ok &= n[:, 2] >= cos_tilt
+    n, a = n[ok], a[ok]
+    h = p @ n.T - np.sum(n * a, axis=1)  # (N, K) heights above each hypothesis
+    inliers = np.abs(h) <= plane_tol
+    fractions = inliers.mean(axis=0)
+    below = (h < -plane_tol).sum(axis=0)
+    outliers = np.maximum((~inliers).sum(axis=0), 1)
+    for i in range(len(n)):
+        frac = float(fractions[i])
         if frac < min_table_fraction or (best is not None and frac <= best.inlier_fraction):
             continue
-        if float((h < -plane_tol).sum()) > max_below * max(int((~inliers).sum()), 1):
+        if float(below[i]) > max_below * int(outliers[i]):
             continue  # points under it: an object face, not the table
-        best = TablePlane(_refit(p[inliers], n), 0.0, frac)
-        best = TablePlane(best.normal, -float(best.normal @ p[inliers].mean(0)), frac)
+        best = TablePlane(_refit(p[inliers[:, i]], n[i]), 0.0, frac)
+        best = TablePlane(best.normal, -float(best.normal @ p[inliers[:, i]].mean(0)), frac)
     return best
 
 

@@ -77,7 +77,9 @@ class MeshSurface:
         p = as_array("points", points, (3,), lead=1)
         with serial_queries():
             closest, tri, feat, pseudo = self._distance.closest_features(p)
-            _, sign = self._distance.distance_and_sign(p)
+        # the sign of the closest feature's pseudo-normal, as MeshDistance.distance_and_sign
+        # takes it (the same traversal finds the same feature): one pass over the tree, not two
+        sign = np.sign(np.einsum("ij,ij->i", p - closest, pseudo))
         dist = sign * np.linalg.norm(p - closest, axis=1)
         on_face = feat == FACE
         safe = np.where(np.abs(dist) > _TINY, dist, 1.0)

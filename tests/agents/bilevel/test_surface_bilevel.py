@@ -48,6 +48,20 @@ def test_closest_points_and_normals_match_the_closed_form(box):
     np.testing.assert_allclose(np.linalg.norm(nl, axis=1), 1.0, atol=1e-12)
 
 
+def test_query_distances_agree_with_the_sign_kernel_on_a_hull():
+    """``query`` signs its distances from the closest feature's pseudo-normal itself; the
+    project's signed-distance kernel (a separate pass) is the reference, inside and out."""
+    rng = np.random.default_rng(5)
+    hull = trimesh.convex.convex_hull(rng.normal(scale=0.03, size=(200, 3)))
+    surface = MeshSurface(hull)
+    p = rng.uniform(-0.08, 0.08, size=(2000, 3))
+    q = surface.query(p)
+    reference = surface.signed_distance(p)
+    assert (reference < 0).sum() > 50 and (reference > 0).sum() > 50
+    np.testing.assert_allclose(q.distance, reference, atol=1e-12)
+    np.testing.assert_array_equal(hull.contains(p), q.distance < 0)
+
+
 def _fd(fun, p: np.ndarray, h: float = 1e-7) -> np.ndarray:
     cols = [(fun(p + h * e) - fun(p - h * e)) / (2 * h) for e in np.eye(3)]
     return np.stack(cols, axis=-1)  # (N, 3, 3): d out_i / d p_j
