@@ -8,7 +8,10 @@ Run: ``python benchmarks/bench_planner_rate.py [--objects seen,familiar,novel] [
   ``env.reset(seed=seed + t)``, the planner's rng ``default_rng([seed + t, 0])``), ``bilevel``
   plans once as variant "off" (``--off-kw``, default ``{"screen": null}``: the screen off) and
   once as "on" (``--on-kw``, default ``{}``: the default planner, screen on), alternating which
-  goes first; ``--object-mass known`` states the simulator's mass in each observation. Printed:
+  goes first (the keywords' ``"seeds"`` and ``"refine"`` entries replace fields of the
+  planner's IK seeding and refinement settings, e.g. ``--off-kw '{"quick_sqp_iters": 1,
+  "refine": {"lm_iters": 20}, "seeds": {"ik_iters": 30}}'``); ``--object-mass known`` states
+  the simulator's mass in each observation. Printed:
   certified counts, time to the certified plan (s, median / p25 / p75 over each variant's
   certified objects, and the per-object ratio on the objects both certified), latents drawn and
   the placements the screen rejected. ``--clock cpu``: the planners' stage times and their
@@ -110,11 +113,24 @@ def compare(args, names: list[str]) -> list[dict]:
 
 
 def _variant(kw: dict) -> dict:
-    """BilevelPlanner keywords from JSON: ``"screen": {...}`` (or null) becomes a ScreenConfig."""
+    """BilevelPlanner keywords from JSON: ``"screen": {...}`` (or null) becomes a ScreenConfig,
+    ``"seeds": {...}`` the planner's IK seeding (``BILEVEL_SEEDS``) with these fields replaced,
+    ``"refine": {...}`` its refinement settings (``planner_refine_config``) likewise."""
+    from dataclasses import replace
+
+    from dexgrasp_agents.planners.bilevel.config import planner_refine_config
+    from dexgrasp_agents.planners.bilevel.planner import BILEVEL_SEEDS
     from dexgrasp_agents.planners.screening import ScreenConfig
+    from dexgrasp_env.certificate.config import CertificateConfig
 
     if isinstance(kw.get("screen"), dict):
         kw = {**kw, "screen": ScreenConfig(**kw["screen"])}
+    if isinstance(kw.get("seeds"), dict):
+        kw = {**kw, "seeds": replace(BILEVEL_SEEDS, **kw["seeds"])}
+    if isinstance(kw.get("refine"), dict):
+        base = planner_refine_config(kw.get("certificate") or CertificateConfig())
+        kw = {**{k: v for k, v in kw.items() if k != "refine"},
+              "refine_config": replace(base, **kw["refine"])}
     return kw
 
 
