@@ -57,7 +57,8 @@ class BilevelPlanner:
             ``options.certificate``.
         seeds_per_latent: IK seeds refined per placement (best first).
         seed_max_residual: IK seeds farther than this (m) from their targets are not refined.
-        keep_rejected: how many rejected plans :meth:`attempt` keeps (for studies).
+        keep_rejected: how many rejected plans :meth:`attempt` keeps (studies; a failed
+            refinement kept is certified, and returned if the certificate holds).
         execute_rejected: ``plan`` returns the first rejected plan (by the refinement or by the
             certificate) instead of a certified one.
         quick_sqp_iters: SQP iterations of the quick first refinement pass after its LM pass
@@ -215,8 +216,7 @@ class BilevelPlanner:
         return False
 
     def _count(self, out: Attempts, latents: int, k_all: int) -> None:
-        out.latents += latents
-        out.seeds += latents * k_all
+        out.latents, out.seeds = out.latents + latents, out.seeds + latents * k_all
 
     def _latent(self, scene: PlanningScene, batch, seeds, b: int, items: list, config: RefineConfig,
                 final: bool, clock: StageClock, out: Attempts) -> tuple[bool, list]:
@@ -238,7 +238,7 @@ class BilevelPlanner:
             out.refined += 1
             if not res.success and not final:
                 left.append((k, res))
-                if not self.execute_rejected:  # the study executes what the refinement rejected
+                if len(out.rejected) >= self.keep_rejected:  # studies keep (or execute) it
                     continue
             if not res.success and len(out.rejected) >= self.keep_rejected:
                 out.reasons["refine"] += 1  # a failed refinement is only certified for studies

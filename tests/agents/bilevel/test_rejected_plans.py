@@ -48,3 +48,11 @@ def test_without_execute_rejected_the_same_budget_is_infeasible(observation):
                              warm_up=False)
     with pytest.raises(InfeasibleError):
         planner.plan(observation, np.random.default_rng(0))
+
+
+def test_attempt_keeps_what_the_refinement_rejected(observation):
+    planner = BilevelPlanner(budget=LatentBudget(2, 2, 30.0), refine_config=_unreachable(),
+                             keep_rejected=2, warm_up=False)
+    out, _ = planner.attempt(observation, np.random.default_rng(0))
+    assert out.plan is None and len(out.rejected) == 2
+    assert all(p.metadata["refined"] is False and not p.certificate.certified for p in out.rejected)
