@@ -6,7 +6,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -16,14 +15,6 @@ from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
 from dexgrasp_agents.planners.sampling import LatentBudget
 from dexgrasp_env.certificate.config import CertificateConfig
 from dexgrasp_env.errors import InfeasibleError
-
-
-@pytest.fixture(scope="module")
-def observation():
-    env = gym.make("DexGrasp-v0", object_name="sugar_box")
-    obs, _ = env.reset(seed=0)
-    env.close()
-    return obs
 
 
 def _unreachable():

@@ -3,7 +3,6 @@ scratch, seeded determinism, the budget, and a run through the benchmark machine
 
 from __future__ import annotations
 
-import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -20,14 +19,6 @@ from dexgrasp_env.hand.layout import PAD_BAND
 
 NAMES = {"cvae_only": CVAEOnlyPlanner, "cvae_kinematics": CVAEKinematicsPlanner,
          "bilevel": BilevelPlanner}
-
-
-@pytest.fixture(scope="module")
-def observation():
-    env = gym.make("DexGrasp-v0", object_name="sugar_box")
-    obs, _ = env.reset(seed=0)
-    env.close()
-    return obs
 
 
 @pytest.fixture(scope="module")
