@@ -194,7 +194,8 @@ def rate(args, names: list[str]) -> list[dict]:
                 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 
                 config = replace(config, load=LoadCases.from_certifier(scene.certifier))
-            quick = replace(config, max_iter=planner.quick_sqp_iters)
+            quick = replace(config, max_iter=max(1, planner.quick_sqp_iters))
+            quick_sqp = planner.quick_sqp_iters > 0  # 0: the quick pass is the LM pass alone
             drawn = audit[name] if audit else args.rate_latents
             for bi in range(int(np.ceil(drawn / args.latents_per_batch))):
                 t0 = now()
@@ -214,18 +215,20 @@ def rate(args, names: list[str]) -> list[dict]:
                     todo = [seeds.q[b, k] for k in ks[: planner.seeds_per_latent]]
                     t0 = now()
                     certified = 0
-                    for passing in (quick, config):  # the full SQP from where the quick pass ended
+                    # the full SQP from where the planner's starts it: where the quick pass
+                    # ended after its SQP iterations, or the IK seed after the LM pass alone
+                    for passing, sqp in ((quick, quick_sqp), (config, True)):
                         if not todo:
                             break
                         try:
-                            res = refine_batch(np.stack(todo), scene.surface, kin,
-                                               passing, table_height=0.0, spheres=spheres)
+                            res = refine_batch(np.stack(todo), scene.surface, kin, passing,
+                                               table_height=0.0, spheres=spheres, sqp=sqp)
                         except SolverError:
                             break
-                        todo = []
-                        for r in res:
+                        starts, todo = todo, []
+                        for q_start, r in zip(starts, res):
                             if not r.success:
-                                todo.append(r.q)
+                                todo.append(r.q if quick_sqp else q_start)
                                 continue
                             plan = scene.certifier.prepare(
                                 GraspPlan(q=r.q, contacts=r.points, normals=r.normals, planner="bilevel"))
