@@ -49,9 +49,9 @@ class BilevelPlanner:
 
     Args (the measurements behind each default: docs/planners.md, "The bilevel planner's
     defaults"):
-        budget: latents per batch, latents and seconds at most.
         options: scene modelling; default ``SceneOptions(seeds=BILEVEL_SEEDS, **scene)``: IK
             seeds from 15 LM iterations (the refinement finishes what they leave).
+        budget: latents per batch, latents and seconds at most.
         refine_config: the refinement's settings; default
             :func:`~dexgrasp_agents.planners.bilevel.config.planner_refine_config` of
             ``options.certificate``.
