@@ -128,9 +128,8 @@ def _variant(kw: dict) -> dict:
     if isinstance(kw.get("seeds"), dict):
         kw = {**kw, "seeds": replace(BILEVEL_SEEDS, **kw["seeds"])}
     if isinstance(kw.get("refine"), dict):
-        base = planner_refine_config(kw.get("certificate") or CertificateConfig())
         kw = {**{k: v for k, v in kw.items() if k != "refine"},
-              "refine_config": replace(base, **kw["refine"])}
+              "refine_config": replace(planner_refine_config(CertificateConfig()), **kw["refine"])}
     return kw
 
 

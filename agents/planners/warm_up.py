@@ -12,10 +12,14 @@ its models, before its clock starts.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 import trimesh
+
+from dexgrasp_agents.planners.sampling import LatentBudget
+from dexgrasp_env.errors import InfeasibleError
 
 BOX_SIZE = (0.06, 0.09, 0.12)  # m: a small upright box, graspable by the Allegro tripod
 TABLE_HALF_WIDTH = 0.2  # m
@@ -41,14 +45,9 @@ def warm_up_planner(planner: Any, run: Callable[[], Any], **overrides: Any) -> N
     planner's ``budget`` set to one batch of 2 latents, its ``options`` (if any) on the convex
     hull model (the box has no catalog name for a privileged one), and any attribute
     ``overrides``, restoring them afterwards; ``InfeasibleError`` is expected and ignored (the kernels ran)."""
-    from dexgrasp_agents.planners.sampling import LatentBudget
-    from dexgrasp_env.errors import InfeasibleError
-
     options = getattr(planner, "options", None)
     if options is not None and options.model_source != "convex_hull":
         # the synthetic box is only a cloud: a privileged planner warms up on its hull
-        from dataclasses import replace
-
         overrides = {"options": replace(options, model_source="convex_hull"), **overrides}
     names = ["budget", *overrides]
     saved = {n: getattr(planner, n) for n in names}
