@@ -9,7 +9,7 @@ from dexgrasp_env.errors import unknown_name
 from dexgrasp_env.objects.asset import ObjectAsset
 from dexgrasp_env.objects.assemble import assemble, resolve_mass
 from dexgrasp_env.validation import check_optional_positive
-from dexgrasp_env.objects.catalog import build_shape, catalog_entry
+from dexgrasp_env.objects.catalog import build_shape, catalog_entry, is_catalog_name
 from dexgrasp_env.objects.catalog_data import CATALOG, YCB_MASSES
 from dexgrasp_env.objects.decompose import convex_parts
 from dexgrasp_env.objects.meshfile import MESH_SUFFIXES, find_ycb_mesh, read_mesh
@@ -47,7 +47,7 @@ def load_object(
     check_optional_positive("mass", mass)
     check_optional_positive("density", density)
     text = os.fspath(name)
-    if text in CATALOG:
+    if is_catalog_name(text):
         return _catalog(text, mass, density, scale)
     if text.startswith("ycb:"):
         path = find_ycb_mesh(text[4:], ycb_dir)
