@@ -15,7 +15,7 @@ class ObjectSpec:
 
     Attributes:
         name: the key used in tables, seeds and file names (catalog name, or the mesh file's stem).
-        category: evaluation set (seen, familiar, novel, training, other) or, for a mesh folder,
+        category: evaluation set (seen, familiar, novel, training, dev, other) or, for a mesh folder,
             the folder's name.
         path: the mesh file (None for catalog objects).
         mass: kg for a mesh file (from ``masses.json`` or the folder's default density).
@@ -46,7 +46,9 @@ def category(sets: tuple[str, ...] | list[str] | frozenset[str]) -> str:
     for name in EVAL_SETS:
         if name in sets:
             return name
-    return "training" if "training" in sets else "other"
+    if "training" in sets:
+        return "training"
+    return "dev" if "dev" in sets else "other"
 
 
 __all__ = ["EVAL_SETS", "ObjectSpec", "category"]

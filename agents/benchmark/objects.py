@@ -1,7 +1,8 @@
 """Resolve the benchmark's ``--objects`` argument to :class:`ObjectSpec` entries.
 
-An entry is a catalog set (``seen``, ``familiar``, ``novel``, ``training``, ``all``), a catalog
-name, or a folder of mesh files (one object per file, see :mod:`.folder`); entries are
+An entry is a catalog set (``seen``, ``familiar``, ``novel``, ``training``, ``all``; ``dev`` for
+the development set, on which constants are tuned), a catalog or development-set name, or a
+folder of mesh files (one object per file, see :mod:`.folder`); entries are
 comma-separated, order kept, no duplicates.
 """
 
@@ -12,7 +13,7 @@ from pathlib import Path
 from dexgrasp_agents.benchmark.object_spec import EVAL_SETS, ObjectSpec, category
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 
-OBJECT_SETS = ("all", "training", "seen", "familiar", "novel")
+OBJECT_SETS = ("all", "training", "seen", "familiar", "novel", "dev")
 
 
 def resolve_objects(spec: str | list[str] | tuple[str, ...]) -> list[str]:
@@ -31,6 +32,7 @@ def resolve_object_specs(spec: str | list[str] | tuple[str, ...], *,
         AssetError: a folder holds no mesh file or a bad ``masses.json``.
     """
     from dexgrasp_env.objects import list_objects
+    from dexgrasp_env.objects.catalog import is_catalog_name
 
     items = spec.split(",") if isinstance(spec, str) else list(spec)
     catalog = list(list_objects())
@@ -39,7 +41,7 @@ def resolve_object_specs(spec: str | list[str] | tuple[str, ...], *,
         if item in OBJECT_SETS:
             found = [_catalog_spec(n) for n in
                      (catalog if item == "all" else list_objects(item))]
-        elif item in catalog:
+        elif is_catalog_name(item):
             found = [_catalog_spec(item)]
         elif allow_folders and Path(item).is_dir():
             from dexgrasp_agents.benchmark.folder import folder_objects

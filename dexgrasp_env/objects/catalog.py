@@ -7,33 +7,17 @@ training, seen, familiar and novel sets) and the development set
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
 from dexgrasp_env.errors import unknown_name
-from dexgrasp_env.objects import shapes_basic, shapes_composite, shapes_extra, shapes_revolved
+from dexgrasp_env.objects.builders import BUILDERS
 from dexgrasp_env.objects.catalog_data import CATALOG
 from dexgrasp_env.objects.shapes_basic import Shape
 
 SETS = ("training", "seen", "familiar", "novel", "dev")
-
-BUILDERS: dict[str, Callable[..., Shape]] = {
-    "box": shapes_basic.box,
-    "rounded_box": shapes_basic.rounded_box,
-    "right_prism": shapes_basic.right_prism,
-    "tetrahedron": shapes_basic.tetrahedron,
-    "revolve": shapes_revolved.revolve,
-    "bumpy_sphere": shapes_composite.bumpy_sphere,
-    "studded_brick": shapes_composite.studded_brick,
-    "flat_bottle": shapes_composite.flat_bottle,
-    "ellipsoid": shapes_extra.ellipsoid,
-    "regular_prism": shapes_extra.regular_prism,
-    "pyramid": shapes_extra.pyramid,
-    "box_union": shapes_extra.box_union,
-}
 
 
 @lru_cache(maxsize=1)
@@ -82,3 +66,7 @@ def build_shape(name: str) -> Shape:
 def expected_size(name: str) -> np.ndarray:
     """Catalog bounding-box size (3,) in m of ``name`` in its build frame (x, y, z)."""
     return np.asarray(catalog_entry(name)["size"], dtype=float)
+
+
+__all__ = ["BUILDERS", "SETS", "build_shape", "catalog_entry", "dev_entries", "expected_size",
+           "is_catalog_name", "list_objects"]

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from dexgrasp_env.objects.builders import BUILDERS
 from dexgrasp_env.objects.catalog_data import CATALOG
 
 DEV_SEED = 20261223
@@ -180,8 +181,6 @@ def is_copy(family: str, size: np.ndarray, tolerance: float = COPY_TOLERANCE) ->
 
 
 def _entry(family: str, kind: str, args: dict, down: Any, rng: np.random.Generator) -> dict | None:
-    from dexgrasp_env.objects.catalog import BUILDERS
-
     shape = BUILDERS[kind](**args)
     size = np.asarray(shape.mesh.extents, dtype=float)
     if is_copy(family, size) is not None or not _graspable(size):
