@@ -29,8 +29,10 @@ class Certificate:
     names the others). Terms that were not computed are NaN (or None).
 
     Attributes:
-        certified: every check below passed.
-        failed: names of the checks that failed (empty when certified).
+        certified: every gating check and the capacity passed.
+        failed: names of the gating checks that failed (empty when certified).
+        warnings: names of the checks that failed without gating (reported, not deciding: the
+            simulated capacity decides; see ``CertificateConfig.gates``).
         residual: the wrench-closure QP objective at the plan's forces (N^2, moment rows divided
             by the object size); 0 for an exactly balanced grasp.
         force_ratio: ``|sum f_i| / mean |f_i| * 100`` (percent), as in the paper's Table 2.
@@ -47,14 +49,27 @@ class Certificate:
         mu: friction coefficient the wrench and load checks used (an inscribed pyramid of the
             simulator's elliptic cone).
         critical_mu: the smallest mu at which the three contacts are still wrench-feasible.
-        load: the load cases the forces were certified against (e.g. ``("lift",)``).
-        assumed_mass: object mass (kg) the load cases used.
+        load: the analytic load cases of the squeeze QP (e.g. ``("lift", "dexgraspbench")``).
+        assumed_mass: the stated payload (kg) the plan was certified for; NaN when the mass was
+            unknown (the plan is then certified for ``required_kg``).
         max_normal_force: largest planned normal force (N).
         max_joint_torque: largest finger joint torque ``|J^T f|`` (N m) over the load cases.
+        support_gaps: (3,) per pad, how deep (m) below its contact the nearest observed surface
+            along the contact normal lies (about -2 mm where the cloud shows the surface; NaN
+            on a model that is the object itself; see :mod:`dexgrasp_env.certificate.support`).
+        capacity_kg: the largest payload (kg) the plan held in the simulated ``lift`` protocol on
+            the model (of the payload ladder searched; 0 when none; NaN when not simulated).
+        push_capacity_kg: the same through the six ``six_direction`` pushes (NaN when not
+            simulated).
+        required_kg: the payload (kg) a certified plan holds: the stated mass x the payload
+            margin, or the lightest payload of the ladder when the mass is unknown.
+        analytic_capacity_kg: the heaviest payload (kg) a point-contact model of the squeeze
+            carries in the lift (a cheap proxy; the simulated ``capacity_kg`` decides).
     """
 
     certified: bool = False
     failed: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
     residual: float = float("nan")
     force_ratio: float = float("nan")
     torque_ratio: float = float("nan")
@@ -69,6 +84,11 @@ class Certificate:
     assumed_mass: float = float("nan")
     max_normal_force: float = float("nan")
     max_joint_torque: float = float("nan")
+    support_gaps: tuple[float, float, float] = (float("nan"),) * 3
+    capacity_kg: float = float("nan")
+    push_capacity_kg: float = float("nan")
+    required_kg: float = float("nan")
+    analytic_capacity_kg: float = float("nan")
 
 
 @dataclass(frozen=True)

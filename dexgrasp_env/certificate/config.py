@@ -1,4 +1,8 @@
-"""``CertificateConfig``: every threshold of the grasp certificate, in one frozen dataclass."""
+"""``CertificateConfig``: every threshold of the grasp certificate, in one frozen dataclass.
+
+Which object set each default was chosen on is stated in docs/certificate.md ("Where each
+constant comes from"); none was chosen on the evaluation objects.
+"""
 
 from __future__ import annotations
 
@@ -6,21 +10,27 @@ import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from dexgrasp_env.certificate.capacity import CAPACITY_PROTOCOLS
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand.layout import PAD_BAND
 from dexgrasp_env.sim.presets import preset_friction
 from dexgrasp_env.validation import check_positive
 
 LOAD_CASES = ("lift", "push", "dexgraspbench")
-"""What a certified squeeze must carry (each total force inside its simulator's friction pyramid):
+"""Analytic load cases of the squeeze QP (each total force inside its simulator's pyramid):
 
-- ``lift``: the object's weight plus the lift's acceleration, in the default physics (friction
-  ``default_friction``);
-- ``push``: pushes of ``push_accel`` x mass along +-x, +-y, +-z with gravity off (our
-  ``six_direction`` at the real mass), in the default physics;
+- ``lift``: the design payload's weight plus the lift's acceleration, default physics;
+- ``push``: pushes of ``push_accel`` x the design payload along +-x, +-y, +-z, default physics;
 - ``dexgraspbench``: DexGraspBench's tests (friction ``dexgraspbench_friction``, the object at
-  ``dexgraspbench_mass``): its six pushes of that mass x 10 m/s^2, and its tabletop lift (the same
-  force as gravity plus the lift's acceleration)."""
+  ``dexgraspbench_mass``, whatever its real mass): six pushes of that mass x 10 m/s^2 and its
+  tabletop lift.
+
+The design payload is the stated mass x ``payload_margin``, or the top of ``payload_levels`` when
+no mass is stated (:meth:`dexgrasp_env.certificate.Certifier.design_mass`)."""
+CHECKS = ("limits", "pad_depth", "pad_offset", "clearance", "support", "wrench", "load", "approach")
+"""The certificate's analytic checks (each may gate, :attr:`CertificateConfig.gates`)."""
+DEFAULT_PAYLOADS = (0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0)
+"""kg: the payload ladder a capacity is searched on (the dev set's masses span 0.03-0.8 kg)."""
 
 
 @dataclass(frozen=True)
@@ -31,22 +41,14 @@ class CertificateConfig:
         default_friction, dexgraspbench_friction: the tangential friction of the simulators'
             elliptic cones (default: what the ``default`` and ``dexgraspbench`` physics presets
             set, 1.0 and 0.6).
-        friction_margin: each check uses the square pyramid inscribed in its simulator's cone
-            (``mu = friction / sqrt(2)``) shrunk by this factor.
-        closure_margin: the ``wrench`` check asks the three contacts to be wrench-feasible
-            (force closure, exact test) at ``closure_margin x mu``: the grasp must resist
-            every wrench with this fraction of the friction the simulator offers (so the
-            certificate's ``critical_mu`` is at most ``closure_margin x mu``). 0.5, because the
-            point-contact load model under-predicts the friction MuJoCo's compliant contacts
-            use: before each lift failure of 147 certified records one pad's elliptic cone was
-            saturated (torsion often most of it) while the model's totals used 20-60 % of it;
-            a grasp that needs little friction to close is what kept them (docs/certificate.md,
-            "Friction margin"). 1 = the former check at ``mu``.
-        f_min: smallest normal force (N) of the commanded squeeze (3 N: with 1 N, 9 of 16
-            certified records of a 120-record sample lifted; with 3 N, 15 of 17).
-        f_max: largest normal force (N) of any contact in any load case.
-        torque_margin: fraction of each finger actuator's force range (read from the model)
-            that the joint torques ``J^T f`` may use.
+        friction_margin: the squeeze QP uses the square pyramid inscribed in each simulator's
+            cone (``mu = friction / sqrt(2)``) shrunk by this factor.
+        closure_margin: the ``wrench`` screen asks the three contacts to be force-closed (exact
+            test) at ``closure_margin x mu``; a cheap, permissive screen in front of the
+            simulated capacity, which decides.
+        f_min, f_max: normal force bounds (N) of the commanded squeeze.
+        torque_margin: fraction of each finger actuator's force range that the squeeze QP's
+            joint torques ``J^T f`` may use (the executor scales the squeeze up to the range).
         pad_depth: accepted penetration [min, max] (m, positive inside) of each grasping pad geom
             into the object: the compliant pad band.
         max_pad_offset: largest distance (m) from a pad geom's deepest point to its planned
@@ -55,11 +57,27 @@ class CertificateConfig:
             table, and the pads from the table, at the grasp.
         approach_clearance: the same along the approach path (pads exempt from the object only
             on the close segment).
-        load: the load cases the forces must carry (see :data:`LOAD_CASES`).
-        gravity: m/s^2; lift_accel: the lift's largest upward acceleration (m/s^2; the
-            executor's min-jerk lift of 0.4 m in 2 s peaks near 0.6); load_factor: safety factor
-            on every load; push_accel: the push tests' acceleration (m/s^2);
-            dexgraspbench_mass: the mass DexGraspBench gives every object (kg).
+        support_lateral, support_gap: on an observed model, the observed points within
+            ``support_lateral`` (m) of each pad's contact normal must include one no deeper than
+            ``support_gap`` (m) below the contact (``support``: the cloud shows surface there;
+            :mod:`dexgrasp_env.certificate.support`).
+        capacity: the protocols whose payload capacity is simulated (``lift``,
+            ``six_direction``); a certified plan holds the required payload through each.
+        payload_levels: the payload ladder (kg) capacities are searched on.
+        payload_margin: a stated mass m must be held at ``payload_margin x m`` (the simulator's
+            outcome flips for a few percent of grasps between nearby conditions).
+        formation_mass: the model's mass (kg) while the capacity simulation forms the grasp.
+        load: the squeeze QP's analytic load cases (see :data:`LOAD_CASES`), tried in full, then
+            without ``lift`` and ``push``, then with none (the squeeze alone).
+        gates: the analytic checks that reject a plan before its capacity is simulated (the
+            others are reported as warnings; every check name of the module docstring of
+            :mod:`dexgrasp_env.certificate.certify` may gate). Default: ``limits`` (a joint
+            target out of range is clipped, so the simulation would not run the plan's ``q``)
+            and ``support`` (the simulation runs on the model, which the cloud must show);
+            chosen on the development set (docs/certificate.md).
+        gravity: m/s^2; lift_accel: the lift's largest upward acceleration (m/s^2); load_factor:
+            safety factor on every analytic load; push_accel: the push tests' acceleration
+            (m/s^2); dexgraspbench_mass: the mass DexGraspBench gives every object (kg).
         backoffs: candidate pre-grasp distances (m), tried in order; preshapes: candidate finger
             openings (fractions), tried in order; path_samples: configurations per segment.
     """
@@ -67,15 +85,22 @@ class CertificateConfig:
     default_friction: float = field(default_factory=lambda: preset_friction("default"))
     dexgraspbench_friction: float = field(default_factory=lambda: preset_friction("dexgraspbench"))
     friction_margin: float = 0.9
-    closure_margin: float = 0.5
+    closure_margin: float = 1.0
     f_min: float = 3.0
     f_max: float = 15.0
-    torque_margin: float = 0.8
+    torque_margin: float = 1.0
     pad_depth: tuple[float, float] = (-PAD_BAND[1], -PAD_BAND[0])
     max_pad_offset: float = 0.012
     clearance: float = 0.0
     approach_clearance: float = 0.002
+    support_lateral: float = 0.015
+    support_gap: float = 0.005
+    capacity: tuple[str, ...] = ("lift",)
+    payload_levels: tuple[float, ...] = DEFAULT_PAYLOADS
+    payload_margin: float = 1.2
+    formation_mass: float = 0.1
     load: tuple[str, ...] = ("lift", "dexgraspbench")
+    gates: tuple[str, ...] = ("limits", "support")
     gravity: float = 9.81
     lift_accel: float = 1.0
     load_factor: float = 1.2
@@ -88,7 +113,8 @@ class CertificateConfig:
     def __post_init__(self) -> None:
         for name in ("default_friction", "dexgraspbench_friction", "friction_margin",
                      "closure_margin", "f_min", "f_max", "torque_margin", "max_pad_offset",
-                     "gravity", "load_factor", "push_accel", "dexgraspbench_mass"):
+                     "support_lateral", "support_gap", "payload_margin", "formation_mass", "gravity",
+                     "load_factor", "push_accel", "dexgraspbench_mass"):
             check_positive(name, getattr(self, name))
         check_positive("lift_accel", self.lift_accel, allow_zero=True)
         check_positive("path_samples", self.path_samples, integer=True)
@@ -97,9 +123,13 @@ class CertificateConfig:
         lo, hi = self.pad_depth
         if not 0.0 <= lo < hi:
             raise InvalidArgumentError(f"pad_depth must be [min, max] with 0 <= min < max m, got {self.pad_depth}")
-        bad = [c for c in self.load if c not in LOAD_CASES]
-        if bad:
-            raise InvalidArgumentError(f"unknown load case {bad[0]!r}; valid choices: {', '.join(LOAD_CASES)}")
+        _choices("load case", self.load, LOAD_CASES)
+        _choices("capacity protocol", self.capacity, CAPACITY_PROTOCOLS)
+        _choices("gating check", self.gates, CHECKS)
+        levels = [float(x) for x in self.payload_levels]
+        if not levels or levels != sorted(set(levels)) or levels[0] <= 0:
+            raise InvalidArgumentError(f"payload_levels must be distinct masses > 0 kg in ascending "
+                                       f"order, got {self.payload_levels}")
         if not self.backoffs or not self.preshapes:
             raise InvalidArgumentError("backoffs and preshapes must each list at least one candidate")
 
@@ -109,16 +139,28 @@ class CertificateConfig:
 
     @property
     def mu(self) -> float:
-        """The pyramid coefficient of the squeeze and the wrench test: the smallest of the load
-        cases' (the squeeze acts in every simulator the cases name)."""
-        frictions = [self.default_friction] if set(self.load) - {"dexgraspbench"} or not self.load else []
+        """The pyramid coefficient of the squeeze and the wrench screen: the smallest of the
+        simulators the load cases name (the default physics', and DexGraspBench's with the
+        ``dexgraspbench`` case: a plan is exported to its evaluator too)."""
+        frictions = [self.default_friction]
         if "dexgraspbench" in self.load:
             frictions.append(self.dexgraspbench_friction)
         return self.pyramid_mu(min(frictions))
+
+    @property
+    def min_payload(self) -> float:
+        """The lightest payload (kg) a certified plan holds when no mass is stated."""
+        return float(self.payload_levels[0])
 
     def parameters(self) -> dict[str, Any]:
         """JSON-ready dict of every field (recorded in dataset metadata)."""
         return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
 
 
-__all__ = ["LOAD_CASES", "CertificateConfig"]
+def _choices(kind: str, values: tuple[str, ...], valid: tuple[str, ...]) -> None:
+    bad = [v for v in values if v not in valid]
+    if bad:
+        raise InvalidArgumentError(f"unknown {kind} {bad[0]!r}; valid choices: {', '.join(valid)}")
+
+
+__all__ = ["CHECKS", "DEFAULT_PAYLOADS", "LOAD_CASES", "CertificateConfig"]

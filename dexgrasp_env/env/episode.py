@@ -9,24 +9,14 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numpy as np
 
-from dexgrasp_env.hand.layout import FINGER_SLICES, OPEN_FINGERS, WRIST_POS
+from dexgrasp_env.hand.park import PARK_WRIST, park_q
 
 if TYPE_CHECKING:
     from dexgrasp_env.env.placement import Placement
     from dexgrasp_env.sim.physics import Physics
 
-PARK_WRIST = np.array([0.0, 0.0, 0.6])
-"""Wrist position (m, world) of the parked hand: 0.6 m above the table centre, top-down, open."""
 NONDETERMINISTIC_KEYS = ("wall_time",)
 """``execute_plan`` info keys that measure wall-clock time (kept out of the env's info)."""
-
-
-def park_q(limits: np.ndarray) -> np.ndarray:
-    """(22,) parked hand configuration, clipped into ``limits`` (22, 2)."""
-    q = np.zeros(len(limits))
-    q[WRIST_POS] = PARK_WRIST
-    q[FINGER_SLICES["ff"].start :] = OPEN_FINGERS
-    return np.clip(q, limits[:, 0], limits[:, 1])
 
 
 def settle(

@@ -4,6 +4,8 @@ it is off the table, and all three planned fingertips (th, ff, mf) still touch i
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from dexgrasp_env.execution.config import ExecutionConfig
@@ -16,17 +18,20 @@ MIN_RISE = 0.05
 
 
 def run_lift(physics: Physics, targets: np.ndarray, config: ExecutionConfig,
-             runner: PhaseRunner, object_start: np.ndarray) -> dict:
+             runner: PhaseRunner, object_start: np.ndarray,
+             monitor: Callable[[], None] | None = None) -> dict:
     """Lift and hold from the formed grasp; ``targets`` (22,) are the squeezed actuator targets,
-    ``object_start`` (3,) the object position before execution (m). Returns the info terms."""
+    ``object_start`` (3,) the object position before execution (m); ``monitor`` is called after
+    every control period of the lift and the hold (it may raise to abandon the episode).
+    Returns the info terms."""
     wrist_z_axis = physics.index.hand_qpos[2]
     wrist_start = float(physics.data.qpos[wrist_z_axis])
     obj_before_lift = physics.object_pose()[0]
     lifted = np.array(targets, float)
     z_max = physics.model.jnt_range[physics.index.hand_joints[2], 1]
     lifted[2] = min(max(config.lift_height, targets[2] + MIN_RISE), z_max)
-    runner.ramp("lift", targets, lifted, config.lift_time)
-    runner.hold("hold", config.hold_time)
+    runner.ramp("lift", targets, lifted, config.lift_time, monitor)
+    runner.hold("hold", config.hold_time, monitor)
     obj_end = physics.object_pose()[0]
     wrist_rise = float(physics.data.qpos[wrist_z_axis]) - wrist_start
     rise = float(obj_end[2] - object_start[2])

@@ -11,41 +11,20 @@ from dataclasses import replace
 
 import mujoco
 import numpy as np
-import pyarrow.parquet as pq
-import pytest
 
-from dexgrasp_dataset.config import GenerateConfig
-from dexgrasp_dataset.io.shards import list_shards
 from dexgrasp_dataset.pipeline.verify import verify_shard
-from dexgrasp_dataset.run.generation import generate
-from dexgrasp_env import GraspPlan
 from dexgrasp_env.certificate import Certifier, CertificateConfig
 from dexgrasp_env.execution import execute_plan
 from dexgrasp_env.objects import load_object
 from dexgrasp_env.sim.physics import Physics
 from dexgrasp_env.sim.scene import build_scene
 
-CONFIG = GenerateConfig(rest_poses=1, points=64, max_grasps_per_pose=6, seed=0)
-
-
-@pytest.fixture(scope="module")
-def certified(tmp_path_factory):
-    out = tmp_path_factory.mktemp("certified") / "grasps"
-    summary = generate("gelatin_box", out, CONFIG, workers=1, progress=False)
-    assert not summary.failures, summary.failures
-    rows = pq.read_table(list_shards(out)[0]).to_pydict()
-    assert len(rows["q"]) >= 3, "too few certified records to test"
-    return rows, summary
-
-
-def _plan(rows: dict, k: int) -> GraspPlan:
-    arr = lambda key, shape: np.asarray(rows[key][k], float).reshape(shape)  # noqa: E731
-    return GraspPlan(q=arr("q", (22,)), contacts=arr("contacts", (3, 3)), normals=arr("normals", (3, 3)),
-                     forces=arr("forces", (3, 3)), pregrasp=arr("pregrasp_q", (22,)))
+from certified_records import CONFIG, certified_plan as _plan
 
 
 def _certifier(rows: dict, config: CertificateConfig = CONFIG.certificate) -> Certifier:
-    return Certifier(load_object("gelatin_box"), np.asarray(rows["rest_pose"][0], float), config)
+    asset = load_object("gelatin_box")
+    return Certifier(asset, np.asarray(rows["rest_pose"][0], float), config, mass=asset.mass)
 
 
 def test_records_are_certified_and_reverify(certified):
@@ -60,24 +39,34 @@ def test_records_are_certified_and_reverify(certified):
     assert task["records"] == len(rows["q"]) and task["kinematic_records"] >= task["records"]
 
 
+def _certifier_with_mass(rows: dict, mass: float) -> Certifier:
+    return Certifier(load_object("gelatin_box"), np.asarray(rows["rest_pose"][0], float),
+                     CONFIG.certificate, mass=mass)
+
+
 def test_records_recertify_from_scratch_and_mutations_fail(certified):
     rows, _ = certified
-    cert = _certifier(rows)
+    asset = load_object("gelatin_box")
+    cert = _certifier_with_mass(rows, asset.mass)
     for k in range(len(rows["q"])):
-        assert cert.certify(_plan(rows, k)).certified, cert.certify(_plan(rows, k)).failed
+        c = cert.certify(_plan(rows, k))
+        assert c.certified, c.failed
+        assert c.capacity_kg >= CONFIG.certificate.payload_margin * asset.mass
+        assert c.push_capacity_kg >= CONFIG.certificate.payload_margin * asset.mass
     plan = _plan(rows, 0)
-    weak = replace(plan, forces=0.2 * plan.forces)  # below f_min and too weak for the load
-    assert "load" in cert.certify(weak).failed
+    heavy = _certifier_with_mass(rows, 25.0)  # no three-finger grip of this hand holds 25 kg
+    assert "capacity" in heavy.certify(plan).failed
     q = plan.q.copy()
     q[2] -= 0.02  # the hand 2 cm lower: pads and links dig into the object or the table
     assert not cert.certify(replace(plan, q=q)).certified
     below = plan.q.copy()
     below[2] -= 0.12  # start 12 cm below the grasp: the approach comes up through the table
     below[6:] = plan.pregrasp[6:]
-    assert "approach" in cert.certify(replace(plan, pregrasp=below)).failed
+    through = cert.certify(replace(plan, pregrasp=below))
+    assert not through.certified and "approach" in through.failed + through.warnings
     slippery = _certifier(rows, replace(CONFIG.certificate, default_friction=0.05,
                                         dexgraspbench_friction=0.05))
-    assert {"wrench", "load"} & set(slippery.certify(plan).failed)
+    assert "wrench" in slippery.certify(plan).failed
 
 
 def test_certified_records_lift_in_the_simulator(certified):
@@ -107,5 +96,6 @@ def test_the_wrench_check_keeps_the_closure_friction_margin(certified):
     assert crit[k] > 0.01, "need a record that uses friction to close"
     plan = _plan(rows, k)
     strict = _certifier(rows, replace(cfg, closure_margin=0.9 * crit[k] / cfg.mu))
-    assert "wrench" in strict.certify(plan).failed
-    assert _certifier(rows, replace(cfg, closure_margin=1.0)).certify(plan).certified
+    assert "wrench" in strict.certify(plan, simulate=False).failed
+    loose = _certifier(rows, replace(cfg, closure_margin=1.1 * crit[k] / cfg.mu))
+    assert "wrench" not in loose.certify(plan, simulate=False).failed

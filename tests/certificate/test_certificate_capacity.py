@@ -1,0 +1,148 @@
+"""The simulated payload capacity and the support check: they answer what the simulator says.
+
+The capacity of a certified record must grow when the fingers get stronger and vanish when the
+pads no longer touch the object; a pad that rests where the observed cloud shows nothing must not
+be certified.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+import pyarrow.parquet as pq
+from certified_records import CONFIG, certified_plan
+
+from dexgrasp_dataset.config import GenerateConfig
+from dexgrasp_dataset.io.shards import list_shards
+from dexgrasp_dataset.run.generation import generate
+from dexgrasp_env import GraspPlan
+from dexgrasp_env.certificate import Certifier
+from dexgrasp_env.certificate.capacity import CapacityProbe, bisect_capacity
+from dexgrasp_env.objects import load_object
+
+LADDER = (0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8)
+
+
+@pytest.mark.parametrize("limit, expected", [(0.37, 0.35), (0.01, 0.0), (5.0, 2.8), (0.05, 0.05)])
+@pytest.mark.parametrize("first", [None, 0.05, 1.0, 2.8])
+def test_bisection_finds_the_largest_level_that_holds(limit, expected, first):
+    tested = []
+
+    def holds(m):
+        tested.append(m)
+        return m <= limit
+
+    found = bisect_capacity(LADDER, holds, first)
+    assert found.kg == expected
+    assert len(tested) == len(set(tested)) <= 5  # log2(10) + the first guess
+    assert all(found.tested[m] == (m <= limit) for m in found.tested)
+
+
+def _probe(rows: dict, dz: float = 0.0) -> tuple[CapacityProbe, np.ndarray]:
+    pose = np.asarray(rows["rest_pose"][0], float).copy()
+    return CapacityProbe(load_object("gelatin_box"), pose + np.r_[0.0, 0.0, dz, 0, 0, 0, 0]), pose
+
+
+@pytest.fixture(scope="module")
+def sugar_plans(tmp_path_factory):
+    """Kinematic records of the sugar box (uncertified, no simulation), completed by the
+    certificate's squeeze and pre-grasp; those that pass every check before the capacity."""
+    out = tmp_path_factory.mktemp("sugar")
+    generate("sugar_box", out, GenerateConfig(rest_poses=1, points=96, max_grasps_per_pose=10,
+                                              seed=0, certify=False, certificates=False),
+             workers=1, progress=False)
+    rows = pq.read_table(list_shards(out)[0]).to_pydict()
+    asset, pose = load_object("sugar_box"), np.asarray(rows["rest_pose"][0], float)
+    cert = Certifier(asset, pose)
+    plans = [cert.prepare(GraspPlan(q=np.asarray(rows["q"][k], float),
+                                    contacts=np.asarray(rows["contacts"][k]).reshape(3, 3),
+                                    normals=np.asarray(rows["normals"][k]).reshape(3, 3)),
+                          simulate=False) for k in range(len(rows["q"]))]
+    plans = [p for p in plans if p.certificate.failed == ("capacity",)]
+    assert len(plans) >= 4, "too few sugar-box records pass the checks before the capacity"
+    return asset, pose, plans[:5]
+
+
+def test_capacity_rises_with_the_finger_torque_limit(sugar_plans):
+    """The executor squeezes up to the finger servos' force range: a stronger hand (the range
+    doubled) holds more, a weaker one (halved) no more, grasp by grasp in the main. (Measured on
+    these five records: sums 1.1, 1.1 and 2.25 kg at 0.5, 1 and 2x; one capacity in 1.0 -> 0.5
+    moves either way, the formation's noise, so halving is asserted as "not more".)"""
+    asset, pose, plans = sugar_plans
+    capacity = {}
+    for scale in (0.5, 1.0, 2.0):
+        probe = CapacityProbe(asset, pose)
+        probe.model.actuator_forcerange[probe.physics.index.hand_act[6:]] *= scale
+        capacity[scale] = np.array([probe.lift(p.q, p.forces, p.pregrasp, LADDER).kg for p in plans])
+    assert capacity[0.5].sum() <= capacity[1.0].sum() < capacity[2.0].sum(), capacity
+    rising = capacity[0.5] < capacity[2.0]
+    assert rising.mean() >= 0.6, capacity
+
+
+def test_capacity_is_zero_when_the_pads_leave_the_surface(certified):
+    rows, _ = certified
+    on, _ = _probe(rows)
+    assert on.lift(*_args(rows, 0), LADDER).kg >= 0.1
+    moved = CapacityProbe(load_object("gelatin_box"),
+                          np.asarray(rows["rest_pose"][0], float) + np.r_[0.06, 0.0, 0.0, 0, 0, 0, 0])
+    off = moved.lift(*_args(rows, 0), LADDER)
+    assert off.kg == 0.0 and off.tested and not any(off.tested.values()), off
+
+
+def _args(rows: dict, k: int):
+    plan = certified_plan(rows, k)
+    return plan.q, plan.forces, plan.pregrasp
+
+
+def test_a_pad_where_the_cloud_shows_nothing_is_not_supported(certified):
+    rows, _ = certified
+    asset = load_object("gelatin_box")
+    pose = np.asarray(rows["rest_pose"][0], float)
+    plan = certified_plan(rows, 0)
+    surface = _world_surface(asset, pose, 4000)
+    full = Certifier(asset, pose, CONFIG.certificate, mass=asset.mass, cloud=surface)
+    cert = full.certify(plan, simulate=False)
+    assert "support" not in cert.failed and max(cert.support_gaps) <= 0.0  # surface at the pads
+    contact = _pad_contacts(full, plan)[0]
+    holed = surface[np.linalg.norm(surface - contact, axis=1) > 0.03]  # a 3 cm hole at the thumb
+    cert = Certifier(asset, pose, CONFIG.certificate, mass=asset.mass, cloud=holed).certify(plan)
+    assert "support" in cert.failed and not cert.certified
+    assert cert.support_gaps[0] > CONFIG.certificate.support_gap
+
+
+def _pad_contacts(certifier: Certifier, plan) -> np.ndarray:
+    probe = certifier.probe.probe(plan.q)
+    return np.stack([p.point for p in probe.pads])
+
+
+def _world_surface(asset, pose: np.ndarray, n: int) -> np.ndarray:
+    from dexgrasp_env.rotations import quat_to_mat
+
+    points = trimesh.sample.sample_surface_even(asset.mesh, n, seed=0)[0]
+    return points @ quat_to_mat(pose[3:]).T + pose[:3]
+
+
+def test_the_hull_over_a_concavity_is_not_supported():
+    """An L bracket's observed surface: the hull face that bridges the inner corner has the real
+    surface 1-3 cm below it along its normal (a large support gap), while the hull's faces on
+    the real faces have observed points on them (no gap), however sparse the cloud."""
+    from dexgrasp_env.certificate.support import support_gaps
+    from dexgrasp_env.objects.shapes_extra import box_union
+    from scipy.spatial import cKDTree
+
+    shape = box_union([((0.10, 0.04, 0.02), (0.0, 0.0, 0.0)), ((0.02, 0.04, 0.08), (0.04, 0.0, 0.02))])
+    cloud = trimesh.sample.sample_surface_even(shape.mesh, 800, seed=1)[0]
+    hull = trimesh.convex.convex_hull(cloud)
+    tree = cKDTree(cloud)
+    bridge = np.array([[-0.01, 0.0, 0.06]])  # the middle of the hull face over the inner corner
+    normal = hull.face_normals[hull.nearest.on_surface(bridge)[2]]
+    assert abs(hull.nearest.signed_distance(bridge)[0]) < 0.002 and not shape.mesh.contains(bridge)[0]
+    lateral, gap = CONFIG.certificate.support_lateral, CONFIG.certificate.support_gap
+    assert support_gaps(tree, cloud, bridge, normal, lateral)[0] > 0.01
+    # real faces: the hull's own faces there, sampled anywhere (contacts 2 mm inside, as MuJoCo's)
+    pts, faces = trimesh.sample.sample_surface(hull, 400, seed=2)
+    real = np.abs(shape.mesh.nearest.signed_distance(pts)) < 1e-4
+    normals = hull.face_normals[faces[real]]
+    gaps = support_gaps(tree, cloud, pts[real] - 0.002 * normals, normals, lateral)
+    assert np.mean(gaps <= gap) > 0.97, np.quantile(gaps, [0.5, 0.9, 0.99])
