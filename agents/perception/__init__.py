@@ -5,11 +5,11 @@ box, outlier removal); ``build_model(source, cloud, ...)`` returns an :class:`Ob
 watertight world-frame mesh with its signed-distance surface and an asset for the certificate).
 """
 
-from dexgrasp_agents.perception.model import (DEFAULT_DENSITY, MODEL_SOURCES, ObjectModel,
+from dexgrasp_agents.perception.model import (MODEL_SOURCES, NOMINAL_MASS, ObjectModel,
                                               build_model, convex_hull_model, privileged_model)
 from dexgrasp_agents.perception.segment import (TablePlane, fit_table_plane, remove_outliers,
                                                 segment_object)
 
-__all__ = ["DEFAULT_DENSITY", "MODEL_SOURCES", "ObjectModel", "TablePlane", "build_model",
+__all__ = ["MODEL_SOURCES", "NOMINAL_MASS", "ObjectModel", "TablePlane", "build_model",
            "convex_hull_model", "fit_table_plane", "privileged_model", "remove_outliers",
            "segment_object"]

@@ -10,9 +10,12 @@ Sources (``ObjectModel.source``; results say which one they used):
 
 ``ObjectModel.asset`` is an :class:`~dexgrasp_env.objects.ObjectAsset` of the mesh (origin at its
 centre of mass, identity orientation, so ``pose = (centre of mass, (1, 0, 0, 0))``) for the
-certificate's MuJoCo probe scene and the collision checks; its mass is the planner's assumption
-(``density`` x hull volume for an observed model unless a mass is stated, the true mass for the
-privileged one); ``ObjectModel.mass_source`` says which.
+certificate's MuJoCo scenes and the collision checks. An observed model knows no mass unless the
+task states one (``mass``): a point cloud cannot tell a box of air from a box of sugar, so the
+planner never guesses (the certificate then states the payload a grasp holds instead);
+``ObjectModel.stated_mass`` is that mass or None, ``mass_source`` says which (``stated``,
+``unknown``, or the privileged model's ``true``). The asset of a model without a mass carries
+:data:`NOMINAL_MASS` only because a MuJoCo body needs one; no check reads it.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
+from dexgrasp_agents.perception.complete import complete_underside
 from dexgrasp_env.grasp.mesh_distance import MeshDistance
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.objects import ObjectAsset, load_object
@@ -29,14 +33,13 @@ from dexgrasp_env.rotations import quat_to_mat
 from dexgrasp_env.validation import check_positive
 
 MODEL_SOURCES = ("convex_hull", "privileged")
-MASS_SOURCES = ("density", "stated", "true")
-"""Where a model's assumed mass comes from: ``density`` x hull volume (nothing known), a mass the
+MASS_SOURCES = ("unknown", "stated", "true")
+"""Where a model's mass comes from: ``unknown`` (nothing stated: none is assumed), a mass the
 caller ``stated`` (a payload the task gives, e.g. ``observation["object_mass"]``), or the
 simulator's ``true`` mass (privileged model)."""
-DEFAULT_DENSITY = 900.0
-"""kg/m^3 assumed for an observed object (mass = density x hull volume). Of the 20 evaluation
-objects, the true mass is below this x their hull volume for 19 (the alcohol bottle's 0.80 kg is
-within the certificate's 1.2 load factor of it)."""
+NOMINAL_MASS = 0.1
+"""kg carried by the asset of a model whose mass is unknown (a MuJoCo body needs one); the
+certificate's capacity simulations set their own masses."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,7 +52,6 @@ class ObjectModel:
         asset: the same surface as an asset (object frame, origin at its centre of mass).
         pose: (7,) world pose of ``asset``: position (m) + quaternion (w, x, y, z).
         cloud: (M, 3) the points it was built from (world, m; empty for the privileged model).
-        assumed_mass: kg, the mass the certificate's load cases use.
         mass_source: one of :data:`MASS_SOURCES`.
     """
 
@@ -58,11 +60,12 @@ class ObjectModel:
     asset: ObjectAsset
     pose: np.ndarray
     cloud: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    mass_source: str = "density"
+    mass_source: str = "unknown"
 
     @property
-    def assumed_mass(self) -> float:
-        return float(self.asset.mass)
+    def stated_mass(self) -> float | None:
+        """The mass (kg) the task stated (or the privileged model's true mass); None when unknown."""
+        return None if self.mass_source == "unknown" else float(self.asset.mass)
 
     @property
     def centre(self) -> np.ndarray:
@@ -76,13 +79,15 @@ class ObjectModel:
         return MeshDistance.of(self.mesh).signed_distance(points)
 
 
-def convex_hull_model(cloud: np.ndarray, *, density: float = DEFAULT_DENSITY,
-                      mass: float | None = None, name: str = "observed") -> ObjectModel:
-    """The convex hull model of a segmented object cloud (M, 3) world (m).
+def convex_hull_model(cloud: np.ndarray, *, mass: float | None = None, name: str = "observed",
+                      table_height: float | None = 0.0) -> ObjectModel:
+    """The convex hull model of a segmented object cloud (M, 3) world (m), its unseen underside
+    completed down to the table (:func:`~dexgrasp_agents.perception.complete.complete_underside`).
 
     Args:
-        density: kg/m^3 giving the assumed mass (``density`` x hull volume) when ``mass`` is None.
-        mass: assumed mass (kg), overriding ``density``.
+        mass: the stated mass (kg); None = unknown.
+        table_height: the table's height (m, world z); None: no completion (the hull of the
+            cloud alone).
 
     Raises:
         InvalidArgumentError: fewer than 4 points, or points spanning no volume.
@@ -90,10 +95,10 @@ def convex_hull_model(cloud: np.ndarray, *, density: float = DEFAULT_DENSITY,
     p = np.asarray(cloud, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or len(p) < 4:
         raise InvalidArgumentError(f"cloud must be (M >= 4, 3) in m, got shape {p.shape}")
-    check_positive("density", density)
+    filled = p if table_height is None else np.vstack([p, complete_underside(p, table_height)])
     with np.errstate(invalid="ignore", divide="ignore"):  # a flat hull has no centre of mass
         try:
-            hull = trimesh.convex.convex_hull(p)
+            hull = trimesh.convex.convex_hull(filled)
         except Exception as err:  # noqa: BLE001 - qhull errors on flat or degenerate clouds
             raise InvalidArgumentError(f"the cloud of {len(p)} points spans no volume ({err})") from err
         flat = not hull.is_watertight or not hull.volume > 1e-9
@@ -101,7 +106,7 @@ def convex_hull_model(cloud: np.ndarray, *, density: float = DEFAULT_DENSITY,
         raise InvalidArgumentError(f"the convex hull of {len(p)} points has no volume "
                                    f"({hull.volume:.3g} m^3)")
     if mass is None:
-        return _model(hull, "convex_hull", density * hull.volume, name, p, "density")
+        return _model(hull, "convex_hull", NOMINAL_MASS, name, p, "unknown")
     return _model(hull, "convex_hull", mass, name, p, "stated")
 
 
@@ -137,20 +142,21 @@ def _model(mesh: trimesh.Trimesh, source: str, mass: float, name: str,
 
 
 def build_model(source: str, cloud: np.ndarray, *, object_name: str | None = None,
-                object_pose: np.ndarray | None = None, density: float = DEFAULT_DENSITY,
-                mass: float | None = None) -> ObjectModel:
+                object_pose: np.ndarray | None = None, mass: float | None = None,
+                table_height: float = 0.0) -> ObjectModel:
     """The model of ``source`` (see :data:`MODEL_SOURCES`) from a segmented cloud, or (privileged)
     from the catalog name and the true pose.
 
-    ``mass`` (kg), when given, is the observed model's assumed mass instead of ``density`` x hull
-    volume; the privileged model always has the true mass.
+    ``mass`` (kg), when given, is the observed model's stated mass (None: unknown); the
+    privileged model always has the true mass. ``table_height`` (m): the table the observed
+    object rests on, down to which its hull is completed.
 
     Raises:
         UnknownNameError: an unknown source.
         InvalidArgumentError: the privileged model without ``object_name`` and ``object_pose``.
     """
     if source == "convex_hull":
-        return convex_hull_model(cloud, density=density, mass=mass)
+        return convex_hull_model(cloud, mass=mass, table_height=table_height)
     if source == "privileged":
         if object_name is None or object_pose is None:
             raise InvalidArgumentError("the privileged model needs the observation's 'object' "
@@ -159,5 +165,5 @@ def build_model(source: str, cloud: np.ndarray, *, object_name: str | None = Non
     raise unknown_name("object model source", source, MODEL_SOURCES)
 
 
-__all__ = ["DEFAULT_DENSITY", "MASS_SOURCES", "MODEL_SOURCES", "ObjectModel", "build_model", "convex_hull_model",
+__all__ = ["MASS_SOURCES", "NOMINAL_MASS", "MODEL_SOURCES", "ObjectModel", "build_model", "convex_hull_model",
            "privileged_model"]

@@ -65,7 +65,8 @@ def test_convex_hull_model_encloses_the_cloud(observed):
     model = build_model("convex_hull", cloud)
     assert model.source == "convex_hull" and model.mesh.is_watertight
     assert np.all(model.signed_distance(cloud) <= 1e-9)
-    assert model.assumed_mass == pytest.approx(900.0 * model.mesh.volume)
+    assert model.stated_mass is None and model.mass_source == "unknown"  # no mass guessed
+    assert build_model("convex_hull", cloud, mass=0.3).stated_mass == 0.3
     # the asset is the same surface in its own frame (origin at the centre of mass)
     local = np.asarray(model.asset.sdf_mesh.vertices) + model.pose[:3]
     assert np.allclose(np.sort(local, axis=0), np.sort(model.mesh.vertices, axis=0), atol=1e-12)
