@@ -3,9 +3,9 @@ single-threaded section.
 
 ``PlanningScene.from_observation`` segments the observation's cloud
 (:func:`dexgrasp_agents.perception.segment_object`), builds the object model of the chosen source,
-the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model (its
-assumed mass: ``observation["object_mass"]`` when the task states one, else ``density`` x hull
-volume), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
+the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model and the
+same cloud (its payload: ``observation["object_mass"]`` when the task states one, else unknown:
+the certificate then states the capacity it found), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
 torch thread: after the mesh-distance kernels' first parallel call, numba's OpenMP workers kept
 both cores busy and the torch IK ran 10-20x slower (a 96-problem IK: 0.18 s against 1.9 s).
 """
@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from dexgrasp_agents.perception import DEFAULT_DENSITY, ObjectModel, build_model, segment_object
+from dexgrasp_agents.perception import ObjectModel, build_model, segment_object
 from dexgrasp_agents.planners.bilevel.surface import MeshSurface
 from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig
 from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
@@ -33,14 +33,16 @@ from dexgrasp_env.plan import GraspPlan
 
 @contextmanager
 def single_threaded() -> Iterator[None]:
-    """One numba thread (:func:`~dexgrasp_env.grasp.mesh_distance.serial_queries`) and one torch
-    intra-op thread inside the block (restored after)."""
+    """One numba thread (:func:`~dexgrasp_env.grasp.mesh_distance.serial_queries`), one torch
+    intra-op thread and one BLAS thread (threadpoolctl: OpenBLAS threads made one SLSQP solve
+    6x slower, design notes section 11) inside the block (restored after)."""
     import torch
+    from threadpoolctl import threadpool_limits
 
     saved = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
-        with serial_queries():
+        with serial_queries(), threadpool_limits(limits=1):
             yield
     finally:
         torch.set_num_threads(saved)
@@ -82,8 +84,6 @@ class SceneOptions:
     Attributes:
         model_source: ``"convex_hull"`` (the paper) or ``"privileged"`` (needs the observation's
             ``"object"`` name and ``"object_pose"``; studies only).
-        density: kg/m^3 of the assumed mass of an observed model when the observation states
-            none (:func:`stated_mass`).
         table_height: known table height (m) for the segmentation; None fits the plane.
         seeds: the IK seeding parameters. certificate: the certificate's thresholds.
         hand: hand source.
@@ -93,7 +93,6 @@ class SceneOptions:
     """
 
     model_source: str = "convex_hull"
-    density: float = DEFAULT_DENSITY
     table_height: float | None = None
     seeds: SeedConfig = field(default_factory=SeedConfig)
     certificate: CertificateConfig = field(default_factory=CertificateConfig)
@@ -121,11 +120,13 @@ class PlanningScene:
         name = observation.get("object")
         model = build_model(options.model_source, cloud, object_name=None if name is None else str(name),
                             object_pose=None if pose is None else np.asarray(pose, float),
-                            density=options.density, mass=stated_mass(observation))
+                            mass=stated_mass(observation),
+                            table_height=0.0 if options.table_height is None else options.table_height)
         surface = MeshSurface(model.mesh)
         seeder = GraspSeeder(model, surface, kinematics, options.seeds, hand=options.hand)
+        observed = model.cloud if model.source != "privileged" else None
         certifier = Certifier(model.asset, model.pose, options.certificate,
-                              mass=model.assumed_mass, hand=options.hand)
+                              mass=model.stated_mass, cloud=observed, hand=options.hand)
         screen = None if options.screen is None else PlacementScreen(certifier, seeder, options.screen)
         return cls(cloud, model, surface, seeder, certifier, screen)
 
@@ -139,7 +140,7 @@ class PlanningScene:
 
     def describe(self) -> dict[str, Any]:
         """JSON-ready facts about the model for a plan's metadata."""
-        return {"model_source": self.model.source, "assumed_mass": self.model.assumed_mass,
+        return {"model_source": self.model.source, "stated_mass": self.model.stated_mass,
                 "mass_source": self.model.mass_source,
                 "cloud_points": int(len(self.cloud))}
 
@@ -205,14 +206,4 @@ class StageClock:
         return {**self.seconds, "total": self.elapsed()}
 
 
-def certified_or_checked(scene: PlanningScene, plan: GraspPlan, *, prepare: bool) -> GraspPlan:
-    """``plan`` completed by the certifier (``prepare``: the load QP's forces and a clear
-    pre-grasp) or with the certificate of the plan exactly as given."""
-    from dataclasses import replace
-
-    if prepare:
-        return scene.certifier.prepare(plan)
-    return replace(plan, certificate=scene.certifier.certify(plan))
-
-
-__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "certified_or_checked", "observed_cloud", "single_threaded", "stated_mass"]
+__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "observed_cloud", "single_threaded", "stated_mass"]

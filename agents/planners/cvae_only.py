@@ -35,7 +35,8 @@ def kinematic_plan(scene: PlanningScene, proposals, seeds, b: int, k: int, name:
             "kinematic_feasible": bool(seeds.feasible[b, k]),
             "collision_free": bool(seeds.collision_free[b, k]),
             "cvae_points": proposals.raw[b].tolist()}
-    cert = replace(scene.certifier.certify(plan), signed_distances=tuple(float(d) for d in sd))
+    cert = replace(scene.certifier.certify(plan, simulate=False),
+                   signed_distances=tuple(float(d) for d in sd))
     return replace(plan, certificate=cert, metadata=meta)
 
 

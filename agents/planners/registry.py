@@ -78,8 +78,15 @@ def _bilevel(**kwargs: Any) -> Any:
     return BilevelPlanner(**kwargs)
 
 
+def _bilevel_unrefined(**kwargs: Any) -> Any:
+    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+
+    return BilevelPlanner(refine=False, **kwargs)
+
+
 PLANNERS = PlannerRegistry({"hardcoded": _hardcoded, "cvae_only": _cvae_only,
-                            "cvae_kinematics": _cvae_kinematics, "bilevel": _bilevel})
+                            "cvae_kinematics": _cvae_kinematics, "bilevel": _bilevel,
+                            "bilevel_unrefined": _bilevel_unrefined})
 """The planners ``make_planner`` and ``dexgrasp-bench --planner`` know by name."""
 
 

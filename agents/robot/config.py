@@ -80,9 +80,9 @@ class RobotConfig:
             (tomato soup can, seed 0) and the model spanned the box; the object's lowest
             centimetre that goes with them is restored by the table footprint
             (:mod:`dexgrasp_agents.robot.support`).
-        assumed_object_mass: kg of the observed object in the simulation gate; None = the
-            perception's default density x the model's volume
-            (:data:`dexgrasp_agents.perception.DEFAULT_DENSITY`).
+        assumed_object_mass: kg: the object's mass when the task knows it (the planner then
+            certifies for it and the simulation gate lifts it); None = unknown: the planner
+            states the capacity its plan holds and the gate lifts that.
         max_plans: plans tried before giving up.
         transfer_speed: m/s peak wrist speed of the move from the current pose to the pre-grasp.
         tracking_tolerance: rad; tracking_wrist_tolerance: m; tracking_ticks: a joint (or the

@@ -34,7 +34,7 @@ from dexgrasp_agents.robot.errors import RobotError
 from dexgrasp_agents.robot.frames import invert, transform_points
 from dexgrasp_agents.robot.gate import lift_outcome, simulation_gate
 from dexgrasp_agents.robot.stream import Tracking, stream
-from dexgrasp_agents.robot.support import add_table_footprint, table_plane
+from dexgrasp_agents.robot.support import table_plane
 from dexgrasp_agents.robot.trajectory import Trajectory
 from dexgrasp_env.errors import DexGraspError
 
@@ -80,15 +80,24 @@ def perceive(obs: dict, config: RobotConfig, out: Path, mass: float | None, log:
               smoothing_neighbours=config.smoothing_neighbours)
     mass = mass if mass is not None else config.assumed_object_mass
     plane = table_plane(cloud, config.table_height, rng, config.table_tolerance)
-    hull_points = points if plane is None else add_table_footprint(points, *plane)
-    model = convex_hull_model(hull_points, mass=mass)
+    height = None if plane is None else float(-plane[1] / plane[0][2])
+    model = convex_hull_model(points, mass=mass, table_height=height)
     mesh_path = out / "observed_object.obj"
     model.mesh.export(mesh_path)
     log.write("object_model", source=model.source, path=str(mesh_path), pose=model.pose,
               closed_on_table=plane is not None,
               volume=float(model.mesh.volume), extents=model.mesh.extents,
-              assumed_mass=model.assumed_mass)
+              stated_mass=model.stated_mass)
     return points, model, mesh_path
+
+
+def gate_mass(model: Any, plan: Any) -> float:
+    """The payload (kg) the simulation gate lifts: the stated mass, else the capacity the plan's
+    certificate claims (the gate then confirms that claim), else the model's nominal mass."""
+    if model.stated_mass is not None:
+        return float(model.stated_mass)
+    capacity = float(plan.certificate.capacity_kg)
+    return capacity if np.isfinite(capacity) and capacity > 0 else float(model.asset.mass)
 
 
 def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path: Path,
@@ -98,8 +107,11 @@ def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path:
     number of plans tried, and why the search stopped."""
     seen: list[np.ndarray] = []
     for attempt in range(config.max_plans):
+        observation = {"point_cloud": points}
+        if model.stated_mass is not None:
+            observation["object_mass"] = model.stated_mass
         try:
-            plan = planner.plan({"point_cloud": points}, rng)
+            plan = planner.plan(observation, rng)
         except DexGraspError as err:
             log.write("plan", attempt=attempt, error=f"{type(err).__name__}: {err}")
             return None, attempt, f"the planner found no further plan ({type(err).__name__})"
@@ -110,7 +122,7 @@ def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path:
         seen.append(plan.q)
         log.write("plan", attempt=attempt, planner=plan.planner, q=plan.q,
                   certified=plan.certificate.certified, has_pregrasp=plan.pregrasp is not None)
-        gate = simulation_gate(plan, mesh_path, model.assumed_mass, model.pose, start_q, config,
+        gate = simulation_gate(plan, mesh_path, gate_mass(model, plan), model.pose, start_q, config,
                                seed)
         log.write("sim_validation", attempt=attempt, passed=gate.passed, reasons=gate.reasons,
                   executor=gate.executor, stream=gate.stream)

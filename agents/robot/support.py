@@ -1,14 +1,5 @@
-"""Closing the unseen underside of an object that rests on the table.
-
-Cameras above the table see the object's top and sides but not where it stands, and the table
-removal takes a few millimetres more (``plane_tol``), so the hull of the segmented cloud floats
-above the table: in the simulation gate such a model drops by that gap when it settles, its top
-ending lower than the planner saw it. Adding the cloud's projection onto the table plane makes
-the hull reach the table, as the real object does (it rests there).
-
-Measured on the simulated mustard bottle (seed 0, no noise; 2026-12): the segmented cloud
-started 11.1 mm above the table; its hull dropped 11.9 mm when placed and the gate's executor
-run failed (lift 0.0 m) though the same plan lifts the true bottle.
+"""The table plane of a raw robot cloud (known height, or a RANSAC fit): the plane the observed
+object's model is completed down to (:mod:`dexgrasp_agents.perception.complete`).
 """
 
 from __future__ import annotations
@@ -16,19 +7,6 @@ from __future__ import annotations
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
-
-
-def add_table_footprint(points: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
-    """``points`` (N, 3) plus their projections (N, 3) onto the plane ``normal . x + offset =
-    0`` (``normal`` (3,) unit, pointing up; m), stacked (2N, 3)."""
-    p = np.asarray(points, float)
-    n = np.asarray(normal, float)
-    if p.ndim != 2 or p.shape[1] != 3 or n.shape != (3,):
-        raise InvalidArgumentError(f"points must be (N, 3) and normal (3,), got {p.shape} and "
-                                   f"{n.shape}")
-    n = n / np.linalg.norm(n)
-    height = p @ n + float(offset)
-    return np.concatenate([p, p - height[:, None] * n])
 
 
 def table_plane(cloud: np.ndarray, table_height: float | None, rng: np.random.Generator,
@@ -44,4 +22,4 @@ def table_plane(cloud: np.ndarray, table_height: float | None, rng: np.random.Ge
     return None if plane is None else (np.asarray(plane.normal, float), float(plane.offset))
 
 
-__all__ = ["add_table_footprint", "table_plane"]
+__all__ = ["table_plane"]

@@ -18,7 +18,6 @@ infeasible by BO") or a refined plan the certificate rejected (True).
 
 from __future__ import annotations
 
-import time
 from collections.abc import Mapping
 from dataclasses import replace
 from typing import Any
@@ -26,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from dexgrasp_agents.planners.bilevel.attempts import (Attempts, Pending, best_seeds, certify_refined,
-                                                       take_nearest)
+                                                       take_nearest, unrefined)
 from dexgrasp_agents.planners.bilevel.config import RefineConfig, planner_refine_config
 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.refine import refine_batch
@@ -40,7 +39,7 @@ from dexgrasp_env.plan import GraspPlan
 from dexgrasp_env.validation import check_positive
 
 
-LOAD_ROW = ("repair", "always", "off")
+LOAD_ROW = ("off", "always")
 BILEVEL_SEEDS = SeedConfig(ik_iters=15)
 
 
@@ -67,15 +66,20 @@ class BilevelPlanner:
             starts and the full SQP pass begins (>= 1: every latent gets its quick pass first).
         probes: after each batch the quick pass certified nothing of, the full SQP on this many
             seeds left infeasible so far, nearest to feasible first (0: none before the end).
-        load_row: when the refinement has the ``load`` row at the certificate's load cases
-            (``LoadCases.from_certifier``): ``"repair"`` (default) refines a plan again, with
-            the row, from where it ended when the certificate rejected it for ``load`` alone;
-            ``"always"`` refines every seed with it; ``"off"`` never.
-        repair_share: load repairs start only while this call's repairs used less than this
-            fraction of ``budget.max_seconds``.
+        load_row: ``"always"`` refines every seed with the ``load`` row at the certificate's
+            analytic load cases (``LoadCases.from_certifier``: the design payload); ``"off"``
+            (default) never (the simulated capacity decides, docs/planners.md).
         cvae_path: CVAE checkpoint (None: the shipped one).
         warm_up: plan once on a synthetic box before the first plan (untimed, discarded), so
             that compilation does not eat its budget (:mod:`~dexgrasp_agents.planners.warm_up`).
+        refine: False skips the bilevel refinement (each IK seed goes straight to the
+            certificate; the resampling stays): the ablation that measures what the refinement
+            contributes (``make_planner("bilevel_unrefined")``).
+        capacity_goal: with the object's mass unknown, a certified plan whose simulated
+            capacity reaches this (kg; None: the certificate's top payload level) ends the
+            search; weaker certified plans are kept, and the strongest is returned once
+            ``capacity_patience`` s have passed since the first (or the budget ends). With a
+            stated mass the first certified plan (it holds that mass) is returned.
     """
 
     name = "bilevel"
@@ -84,8 +88,10 @@ class BilevelPlanner:
                  refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
                  seed_max_residual: float = 0.01, keep_rejected: int = 0,
                  execute_rejected: bool = False, quick_sqp_iters: int = 0, quick_share: float = 0.5,
-                 load_row: str = "repair", repair_share: float = 0.25, probes: int = 0,
-                 cvae_path: str | None = None, warm_up: bool = True, **scene: Any) -> None:
+                 load_row: str = "off", probes: int = 0,
+                 cvae_path: str | None = None, warm_up: bool = True,
+                 capacity_goal: float | None = None, capacity_patience: float = 1.0,
+                 refine: bool = True, **scene: Any) -> None:
         self.options = options or SceneOptions(**{"seeds": BILEVEL_SEEDS, **scene})
         self.budget = budget or LatentBudget()
         self.refine_config = refine_config or planner_refine_config(self.options.certificate)
@@ -100,11 +106,14 @@ class BilevelPlanner:
         if load_row not in LOAD_ROW:
             raise unknown_name("load_row", load_row, LOAD_ROW)
         self.load_row = load_row
-        self._cases: LoadCases | None = None
-        self.repair_share = float(check_positive("repair_share", repair_share))
-        self._repair_seconds = 0.0
         self.keep_rejected = max(int(keep_rejected), int(self.execute_rejected))
         self.models = Models(cvae_path, self.options.hand)
+        self.capacity_goal = None if capacity_goal is None else float(check_positive("capacity_goal", capacity_goal))
+        self.capacity_patience = float(check_positive("capacity_patience", capacity_patience, allow_zero=True))
+        self._goal: float | None = None
+        self.refine = bool(refine)
+        if not self.refine:
+            self.name = "bilevel_unrefined"
         self._spheres = None
         self.warm_up, self._warm = bool(warm_up), False
 
@@ -145,12 +154,10 @@ class BilevelPlanner:
             clock = StageClock()  # per-plan stages; the one-time loading above is not counted
             with clock("model"):
                 scene = PlanningScene.from_observation(observation, self.options, kin, rng)
+            self._goal = self._capacity_goal(scene)
             config = self.refine_config
-            if self.load_row != "off":
-                cases = LoadCases.from_certifier(scene.certifier)
-                config = replace(config, load=cases if self.load_row == "always" else None)
-                self._cases = cases
-            self._repair_seconds = 0.0
+            if self.load_row == "always":
+                config = replace(config, load=LoadCases.from_certifier(scene.certifier))
             pending: list[Pending] = []
             found = False
             for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
@@ -158,12 +165,26 @@ class BilevelPlanner:
                 found = self._quick_batch(scene, batch, clock, out, pending, config)
                 if not found and self.probes:
                     found = self._final_pass(scene, pending, clock, out, config, self.probes)
-                if found or clock.elapsed() >= self.quick_share * self.budget.max_seconds:
+                if found or self._out_of_time(clock, out) or \
+                        clock.elapsed() >= self.quick_share * self.budget.max_seconds:
                     break
-            if not found:
+            if not found and not self._out_of_time(clock, out):
                 self._final_pass(scene, pending, clock, out, config)
+        out.finish()
         out.record(clock)
         return out, clock
+
+    def _capacity_goal(self, scene: PlanningScene) -> float | None:
+        """The capacity (kg) that ends the search: None with a stated mass (every certified
+        plan holds it), else ``capacity_goal`` or the certificate's top payload level."""
+        if scene.certifier.mass is not None:
+            return None
+        levels = scene.certifier.config.payload_levels
+        return float(levels[-1]) if self.capacity_goal is None else self.capacity_goal
+
+    def _out_of_time(self, clock: StageClock, out: Attempts) -> bool:
+        """The budget is spent, or the search for a stronger plan than ``out.best`` is over."""
+        return clock.elapsed() >= min(self.budget.max_seconds, out.deadline)
 
     def _warm_up(self) -> None:
         self._warm = True
@@ -187,7 +208,7 @@ class BilevelPlanner:
         quick = replace(config, max_iter=max(1, self.quick_sqp_iters))
         for b in range(len(batch)):
             items = [(k, seeds.q[b, k]) for bb, k in pairs if bb == b]
-            if clock.elapsed() >= self.budget.max_seconds:
+            if self._out_of_time(clock, out):
                 self._count(out, b, k_all)
                 return False
             if items:
@@ -207,7 +228,7 @@ class BilevelPlanner:
         to feasible first, from where the quick pass ended (each leaves ``pending``), until one
         certifies (True) or the time budget ends."""
         for p in take_nearest(pending, limit):
-            if clock.elapsed() >= self.budget.max_seconds:
+            if self._out_of_time(clock, out):
                 return False
             found, _ = self._latent(scene, p.batch, p.seeds, p.b, [(p.k, p.q)], config, True,
                                     clock, out)
@@ -229,7 +250,8 @@ class BilevelPlanner:
             try:
                 results = refine_batch(q0s, scene.surface, scene.seeder.kin, config,
                                        table_height=self._table_height(), spheres=self._spheres,
-                                       sqp=final or self.quick_sqp_iters > 0)
+                                       sqp=final or self.quick_sqp_iters > 0) if self.refine \
+                    else [unrefined(q, batch, b) for q in q0s]
             except SolverError:  # a lower-level QP the solver could not finish: reject the seeds
                 out.refined += len(ks)
                 out.reasons["refine:solver_error"] += len(ks)
@@ -243,14 +265,15 @@ class BilevelPlanner:
             if not res.success and len(out.rejected) >= self.keep_rejected:
                 out.reasons["refine"] += 1  # a failed refinement is only certified for studies
                 continue
-            plan = self._certify(scene, batch, seeds, b, k, res, clock)
-            if (not plan.certificate.certified and res.success and config.load is None
-                    and self._cases is not None and tuple(plan.certificate.failed) == ("load",)
-                    and self._repair_seconds < self.repair_share * self.budget.max_seconds):
-                plan = self._repair_load(scene, batch, seeds, b, k, res, config, clock, out) or plan
+            beat = out.best.certificate.capacity_kg if out.best is not None else None
+            plan = self._certify(scene, batch, seeds, b, k, res, clock, beat)
+            if plan.metadata.get("weaker"):
+                out.reasons["weaker"] += 1
+                continue
             if plan.certificate.certified:
-                out.plan = plan
-                return True, left
+                if out.offer(plan, self._goal, clock.elapsed(), self.capacity_patience):
+                    return True, left
+                continue
             out.reasons["refine" if not res.success else "certificate"] += 1
             out.reasons.update(f"certificate:{f}" for f in plan.certificate.failed)
             if len(out.rejected) < self.keep_rejected:
@@ -260,41 +283,12 @@ class BilevelPlanner:
                     return True, left
         return False, left
 
-    def _repair_load(self, scene: PlanningScene, batch, seeds, b: int, k: int, res,
-                     config: RefineConfig, clock: StageClock, out: Attempts) -> GraspPlan | None:
-        """Refine ``res.q`` again with the ``load`` row (``config``'s iterations) and certify it:
-        the certified plan, or None. Counted under ``load_repair:*`` in ``out.reasons``."""
-        start = time.perf_counter()
-        try:
-            return self._repair_once(scene, batch, seeds, b, k, res, config, clock, out)
-        finally:
-            self._repair_seconds += time.perf_counter() - start
-
-    def _repair_once(self, scene: PlanningScene, batch, seeds, b: int, k: int, res,
-                     config: RefineConfig, clock: StageClock, out: Attempts) -> GraspPlan | None:
-        with clock("refine"):
-            try:
-                again = refine_batch(res.q[None], scene.surface, scene.seeder.kin,
-                                     replace(config, load=self._cases),
-                                     table_height=self._table_height(), spheres=self._spheres)[0]
-            except SolverError:
-                out.reasons["load_repair:solver_error"] += 1
-                return None
-        if not again.success:
-            out.reasons["load_repair:refine"] += 1
-            return None
-        plan = self._certify(scene, batch, seeds, b, k, again, clock)
-        out.reasons["load_repair:certified" if plan.certificate.certified else
-                    "load_repair:certificate"] += 1
-        out.reasons.update(f"load_repair:certificate:{f}" for f in plan.certificate.failed)
-        return plan if plan.certificate.certified else None
-
     def _table_height(self) -> float:
         return 0.0 if self.options.table_height is None else float(self.options.table_height)
 
     def _certify(self, scene: PlanningScene, batch, seeds, b: int, k: int, res,
-                 clock: StageClock) -> GraspPlan:
-        return certify_refined(scene, self.name, batch, seeds, b, k, res, clock)
+                 clock: StageClock, beat: float | None = None) -> GraspPlan:
+        return certify_refined(scene, self.name, batch, seeds, b, k, res, clock, beat)
 
 
 __all__ = ["BILEVEL_SEEDS", "LOAD_ROW", "Attempts", "BilevelPlanner"]

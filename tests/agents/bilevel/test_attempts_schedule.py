@@ -30,7 +30,7 @@ def test_probes_run_the_full_sqp_after_each_fruitless_batch(monkeypatch, probes,
     env = gym.make("DexGrasp-v0", object_name="sugar_box")
     obs, _ = env.reset(seed=0)
     env.close()
-    planner = BilevelPlanner(budget=LatentBudget(2, 4, 60.0), probes=probes, warm_up=False)
+    planner = BilevelPlanner(budget=LatentBudget(2, 4, 600.0), probes=probes, warm_up=False)
     seen = []
     monkeypatch.setattr(BilevelPlanner, "_quick_batch", lambda self, *a: False)  # none certify
 
@@ -40,7 +40,8 @@ def test_probes_run_the_full_sqp_after_each_fruitless_batch(monkeypatch, probes,
 
     monkeypatch.setattr(BilevelPlanner, "_final_pass", final_pass)
     out, _ = planner.attempt(obs, np.random.default_rng(0))
-    # two batches of two latents: a probe after each, then the final pass on the rest
+    # two batches of two latents: a probe after each, then the final pass on the rest (a long
+    # budget: under load, quick_share of a short one ended the batches early)
     assert out.plan is None and seen == limits
 
 

@@ -138,12 +138,10 @@ def test_planner_names_its_load_row_modes():
     from dexgrasp_agents.planners.bilevel.planner import LOAD_ROW, BilevelPlanner
     from dexgrasp_env.errors import UnknownNameError
 
-    with pytest.raises(UnknownNameError, match="repair"):
+    with pytest.raises(UnknownNameError, match="always"):
         BilevelPlanner(load_row="sometimes")
-    with pytest.raises(InvalidArgumentError, match="repair_share"):
-        BilevelPlanner(repair_share=0.0)
     planner = BilevelPlanner()
-    assert planner.load_row == LOAD_ROW[0] == "repair" and 0 < planner.repair_share < 1
+    assert planner.load_row == LOAD_ROW[0] == "off"
     assert planner.refine_config.load is None and planner.refine_config.load_margin > 0
 
 

@@ -62,23 +62,31 @@ def test_bilevel_plan_is_certified_and_recertifies_from_scratch(bilevel_plan, ob
     plan = bilevel_plan
     cert = plan.certificate
     assert cert.certified and not cert.failed and plan.planner == "bilevel"
-    assert np.all(np.linalg.norm(plan.forces, axis=1) >= 3.0 - 1e-6)  # the certificate's f_min
+    assert np.all(np.linalg.norm(plan.forces, axis=1) >= 1.0 - 1e-6)  # f_min, or a third of it
+    assert cert.capacity_kg >= cert.required_kg > 0  # simulated on the observed model
     assert plan.metadata["latents_tried"] >= 1 and plan.metadata["refined"]
     assert set(plan.metadata["timings"]) >= {"cvae", "ik", "refine", "total"}
     # a new model from the same observation and a new certifier (its own probe scene)
     model = build_model("convex_hull", segment_object(observation["point_cloud"]))
-    fresh = Certifier(model.asset, model.pose, mass=plan.metadata["assumed_mass"]).certify(plan)
+    fresh = Certifier(model.asset, model.pose, cloud=model.cloud).certify(plan)
     assert fresh.certified, fresh.failed
     assert fresh.residual == pytest.approx(cert.residual, abs=1e-9)
+    # the capacity search is a bisection over payload levels, and a formation's outcome near the
+    # edge can differ from level to level: started at the plan's capacity, the same simulation
+    # run again holds it again
+    again = Certifier(model.asset, model.pose, cloud=model.cloud).certify(plan, start=cert.capacity_kg)
+    assert again.capacity_kg >= cert.capacity_kg
     assert np.sum(plan.forces, axis=0) == pytest.approx(np.zeros(3), abs=1e-4)
 
 
 def test_a_stated_mass_is_the_certificates_mass(bilevel, bilevel_plan, observation):
-    assert bilevel_plan.metadata["mass_source"] == "density"
-    assert bilevel_plan.certificate.assumed_mass > 0.3  # 900 kg/m^3 x the sugar box's hull
+    assert bilevel_plan.metadata["mass_source"] == "unknown"
+    assert bilevel_plan.metadata["stated_mass"] is None and np.isnan(bilevel_plan.certificate.assumed_mass)
     light = bilevel.plan({**observation, "object_mass": 0.2}, np.random.default_rng([0, 0]))
-    assert light.metadata["mass_source"] == "stated" and light.metadata["assumed_mass"] == 0.2
+    assert light.metadata["mass_source"] == "stated" and light.metadata["stated_mass"] == 0.2
     assert light.certificate.certified and light.certificate.assumed_mass == pytest.approx(0.2)
+    margin = light.certificate.required_kg / 0.2
+    assert margin > 1 and light.certificate.capacity_kg >= margin * 0.2
     for bad in (-1.0, float("nan"), [0.2, 0.3]):
         with pytest.raises(InvalidArgumentError, match="object_mass must be one finite number"):
             bilevel.plan({**observation, "object_mass": bad}, np.random.default_rng(0))

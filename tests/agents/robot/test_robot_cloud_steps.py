@@ -8,7 +8,7 @@ import pytest
 
 from dexgrasp_agents.perception import convex_hull_model
 from dexgrasp_agents.robot.denoise import smooth_cloud
-from dexgrasp_agents.robot.support import add_table_footprint, table_plane
+from dexgrasp_agents.robot.support import table_plane
 from dexgrasp_env.errors import InvalidArgumentError
 
 
@@ -24,7 +24,7 @@ def test_smoothing_shrinks_noise_across_a_face_and_keeps_the_face_in_place():
     np.testing.assert_allclose(smooth_cloud(noisy, k=1), noisy)
 
 
-def test_the_footprint_closes_a_floating_hull_down_to_the_table():
+def test_the_model_closes_a_floating_hull_down_to_the_table():
     rng = np.random.default_rng(1)
     # the visible part of a 6 x 4 x 10 cm box standing on z = 0: sides from 1 cm up, and the top
     sides = np.c_[rng.uniform(-0.03, 0.03, 3000), rng.choice([-0.02, 0.02], 3000),
@@ -32,13 +32,13 @@ def test_the_footprint_closes_a_floating_hull_down_to_the_table():
     top = np.c_[rng.uniform(-0.03, 0.03, 1000), rng.uniform(-0.02, 0.02, 1000),
                 np.full(1000, 0.1)]
     seen = np.concatenate([sides, top])
-    closed = add_table_footprint(seen, *table_plane(seen, 0.0, rng))
-    assert len(closed) == 2 * len(seen) and np.all(closed[len(seen):, 2] == 0.0)
-    floating, grounded = convex_hull_model(seen), convex_hull_model(closed)
+    normal, offset = table_plane(seen, 0.0, rng)
+    assert np.allclose(normal, [0, 0, 1]) and offset == 0.0
+    floating, grounded = convex_hull_model(seen, table_height=None), convex_hull_model(seen)
     assert floating.mesh.bounds[0, 2] == pytest.approx(0.01, abs=1e-3)
     assert grounded.mesh.bounds[0, 2] == pytest.approx(0.0, abs=1e-12)
     assert grounded.mesh.volume == pytest.approx(0.06 * 0.04 * 0.1, rel=0.03)
-    tilted = add_table_footprint(seen, np.array([0.0, 0.6, 0.8]), 0.0)[len(seen):]
-    np.testing.assert_allclose(tilted @ np.array([0.0, 0.6, 0.8]), 0.0, atol=1e-12)
-    with pytest.raises(InvalidArgumentError, match="normal"):
-        add_table_footprint(seen, np.zeros(2), 0.0)
+    raised = convex_hull_model(seen + [0, 0, 0.2], table_height=0.2)
+    assert raised.mesh.bounds[0, 2] == pytest.approx(0.2, abs=1e-12)
+    with pytest.raises(InvalidArgumentError, match="cloud"):
+        convex_hull_model(np.zeros((0, 3)))
