@@ -11,14 +11,11 @@ from dexgrasp_env.hand.layout import PAD_BAND
 
 
 def dataset_certificate() -> CertificateConfig:
-    """The certificate dataset records must pass: every load case (``lift``, the real-mass
-    ``push`` of our ``six_direction`` and DexGraspBench's tests) with the finger actuators' whole
-    force range (``torque_margin`` 1, the range the executor's squeeze is scaled to).
-
-    A record is evaluated under every protocol, so it must carry all of their loads; on the 147
-    records of docs/certificate.md this kept 81 that lift 77/81 and pass ``six_direction`` 79/81,
-    where the lift-only default kept 125 that lift 116 and pass 118."""
-    return CertificateConfig(load=("lift", "push", "dexgraspbench"), torque_margin=1.0)
+    """The certificate dataset records must pass: the record's true mass held, with the payload
+    margin, through the simulated ``lift`` and the ``six_direction`` pushes (a record is replayed
+    under every protocol, so it must hold under each); force closure gates too (the pushes come
+    from every direction: docs/certificate.md)."""
+    return CertificateConfig(capacity=("lift", "six_direction"), gates=("limits", "support", "wrench"))
 
 
 @dataclass(frozen=True)
@@ -71,9 +68,13 @@ class GenerateConfig:
             attempts stops (None: never); max_candidates: only the first this many
             assignments of the seeded order are used (None: all; bounded audits).
         certify: keep only records whose :class:`~dexgrasp_env.certificate.Certifier`
-            certificate holds (their forces become the load QP's squeeze and they carry a
-            certified pre-grasp); False keeps every kinematically feasible record (the paper's
-            dataset, with its internal-force QP forces).
+            certificate holds; False keeps every kinematically feasible record (the paper's
+            dataset), each still with its certificate (``certified``, ``failed`` and every term)
+            when ``certificates`` is on.
+        certificates: compute and store every record's certificate (its forces become the
+            squeeze QP's and it carries the certificate's pre-grasp); False (only with
+            ``certify`` False) stores the bare kinematic records with their internal-force QP
+            forces, without simulating anything.
         certificate: the certificate's thresholds (also accepted as a dict, as stored in
             ``meta/info.json``); default :func:`dataset_certificate`.
         camera_clouds: fused 4-camera clouds rendered per (object, rest pose) the way
@@ -119,6 +120,7 @@ class GenerateConfig:
     hopeless_attempts: int | None = 4000
     max_candidates: int | None = None
     certify: bool = True
+    certificates: bool = True
     certificate: CertificateConfig = field(default_factory=lambda: dataset_certificate())
     camera_clouds: int = 0
 
@@ -126,6 +128,9 @@ class GenerateConfig:
         if isinstance(self.certificate, dict):
             fields = {k: tuple(v) if isinstance(v, list) else v for k, v in self.certificate.items()}
             object.__setattr__(self, "certificate", CertificateConfig(**fields))
+        if self.certify and not self.certificates:
+            raise InvalidArgumentError("certify=True needs certificates=True (a record is kept "
+                                       "only when its certificate holds)")
         if not isinstance(self.certificate, CertificateConfig):
             raise InvalidArgumentError(
                 f"certificate must be a CertificateConfig or its dict, got {type(self.certificate).__name__}")

@@ -7,24 +7,41 @@ from typing import Final
 import numpy as np
 import pyarrow as pa
 
-SCHEMA_VERSION: Final = 2
+SCHEMA_VERSION: Final = 3
 
 CERTIFICATE_COLUMNS: Final = {
     "certified": (pa.bool_(), None),
+    "failed": (pa.string(), None),
+    "squeezed": (pa.bool_(), None),
     "pregrasp_q": (pa.float32(), 22),
     "pad_contacts": (pa.float32(), 9),
     "pad_normals": (pa.float32(), 9),
     "pad_depths": (pa.float32(), 3),
+    "pad_offsets": (pa.float32(), 3),
+    "support_gaps": (pa.float32(), 3),
+    "hand_clearance": (pa.float32(), None),
     "critical_mu": (pa.float32(), None),
     "max_normal_force": (pa.float32(), None),
     "max_joint_torque": (pa.float32(), None),
     "approach_clearance": (pa.float32(), None),
+    "capacity_kg": (pa.float32(), None),
+    "push_capacity_kg": (pa.float32(), None),
+    "required_kg": (pa.float32(), None),
+    "analytic_capacity_kg": (pa.float32(), None),
 }
-"""The certificate's columns (schema version 2): whether the record's certificate holds; the
-certified pre-grasp (22,); each grasping pad geom's real contact point (3 x 3, m, world) and the
-object's outward normal there; the pads' penetration depths (3,) m; the smallest friction
-coefficient at which the real contacts are wrench-feasible; the largest normal force (N) and joint
-torque (N m) over the load cases; the approach path's worst clearance margin (m)."""
+"""The certificate's columns (schema version 3): whether the record's certificate holds; the checks
+that failed, in the order checked, comma-separated ("" when certified; the first is the first that
+failed); whether ``forces`` are the certificate's squeeze at the pads' real contacts (else the
+internal-force QP's at the stored contacts); the certified pre-grasp (22,); each grasping pad geom's real contact point (3 x 3, m,
+world) and the object's outward normal there; the pads' penetration depths (3,) m and distances to
+the planned contacts (3,) m; the pads' support gaps against the observed cloud (3,) m (NaN: the
+true model); the hand's smallest clearance at the grasp (m); the smallest friction coefficient at which
+the real contacts are wrench-feasible; the largest normal force (N) and joint torque (N m) over
+the analytic load cases; the approach path's worst clearance margin (m); the simulated payload
+capacities (kg) through ``lift`` and ``six_direction`` (NaN: not simulated); the payload (kg) a
+certified record holds; the point-contact model's payload estimate (kg). Version 3 (the simulated
+certificate) added failed, squeezed, pad_offsets, support_gaps, hand_clearance and the four
+payload columns."""
 
 SCHEMA: Final = pa.schema(
     [
@@ -143,6 +160,9 @@ def _certificate_columns(values: dict[str, np.ndarray], rows: int) -> list[pa.Ar
     for name, (dtype, width) in CERTIFICATE_COLUMNS.items():
         if dtype == pa.bool_():
             out.append(pa.array(np.asarray(values.get(name, np.zeros(rows, bool)), bool)))
+            continue
+        if dtype == pa.string():
+            out.append(pa.array([str(v) for v in values.get(name, [""] * rows)], pa.string()))
             continue
         shape = (rows, width) if width else (rows,)
         data = np.asarray(values.get(name, np.full(shape, np.nan)), np.float32).reshape(shape)

@@ -1,11 +1,15 @@
 """The last stage of a pose task: contact forces and the grasp certificate of each record.
 
 Each kinematically feasible record first gets the paper's contact forces (the internal-force QP,
-re-verified from its float32 values). With ``config.certify`` the record is then completed and
-certified by :class:`dexgrasp_env.certificate.Certifier` at the task's rest pose: its forces become
-the load QP's squeeze, it gets a certified pre-grasp, and it is kept only when every check holds;
-the failed checks are counted per name (``failed``, a record may fail several) and by the first
-check that failed (``first_failed``, one per record).
+re-verified from its float32 values). Then :class:`dexgrasp_env.certificate.Certifier` completes
+and certifies it at the task's rest pose, on the true object and its true mass: its forces become
+the squeeze QP's, it gets a pre-grasp whose approach is clear, and every term of its certificate
+(the simulated payload capacities included) is stored with it. With ``config.certify`` only the
+certified records are kept; without, every record is kept with its certificate (``certified``,
+``failed``), so that the certificate can be measured against the simulator
+(``benchmarks/bench_certificate.py``): the capacities are then simulated for every record, even
+one an earlier check rejected. Failed checks are counted per name (``failed``, a record may fail
+several) and by the first check that failed (``first_failed``, one per record).
 """
 
 from __future__ import annotations
@@ -31,13 +35,19 @@ def stored_tangents(normals: np.ndarray, rotation: np.ndarray) -> np.ndarray:
     return (friction_tangents(local) @ rotation.T).reshape(*normals.shape[:-1], 2, 3)
 
 
+_TERMS = ("pad_offsets", "support_gaps", "hand_clearance", "critical_mu", "max_normal_force",
+          "max_joint_torque", "approach_clearance", "capacity_kg", "push_capacity_kg", "required_kg",
+          "analytic_capacity_kg")
+"""The certificate's terms stored as they are (docs/dataset.md, the certificate columns)."""
+
+
 class RecordStage:
     """Forces and certificates of one task's records, accumulated in candidate order.
 
     Args:
         cloud: the task's point cloud; config: the run's parameters; length: the moment
             scaling (m, the object size); certifier: the task's certifier, or None (no
-            certification: every record with verified forces is kept).
+            certificate at all: every record with verified forces is kept, as the paper's).
     """
 
     def __init__(self, cloud: PoseCloud, config: GenerateConfig, length: float,
@@ -86,21 +96,24 @@ class RecordStage:
         if self.certifier is None:
             row["pregrasp_q"] = pregrasp_configuration(q.astype(float), 0.1)
             return row
-        plan = self.certifier.prepare(GraspPlan(q=q, contacts=contacts, normals=normals))
+        plan = self.certifier.prepare(GraspPlan(q=q, contacts=contacts, normals=normals),
+                                      exhaustive=not self.cfg.certify)
         cert = plan.certificate
         self.evaluated += 1
         if not cert.certified:
             self.failed.update(cert.failed)
             self.first_failed[cert.failed[0] if cert.failed else "unknown"] += 1
-            return None
+            if self.cfg.certify:
+                return None
         probe = self.certifier.probe.probe(plan.q)
-        row.update(forces=plan.forces, residual=cert.residual, certified=True,
+        squeezed = bool(np.any(plan.forces))
+        if squeezed:
+            row.update(forces=plan.forces, residual=cert.residual)
+        row.update(certified=cert.certified, failed=",".join(cert.failed), squeezed=squeezed,
                    pregrasp_q=plan.pregrasp, pad_depths=np.array(cert.pad_depths),
                    pad_contacts=np.stack([p.point for p in probe.pads]),
                    pad_normals=np.stack([p.normal for p in probe.pads]),
-                   critical_mu=cert.critical_mu, max_normal_force=cert.max_normal_force,
-                   max_joint_torque=cert.max_joint_torque,
-                   approach_clearance=cert.approach_clearance)
+                   **{k: np.array(getattr(cert, k)) for k in _TERMS})
         return row
 
     def columns(self) -> dict[str, np.ndarray]:
@@ -111,7 +124,8 @@ class RecordStage:
         out = {k: np.stack([r[k] for r in self.rows]) if self.rows else np.zeros(shapes[k])
                for k in keys}
         extra = {k for r in self.rows for k in r} - set(keys)
-        out["certificate"] = {k: np.stack([np.asarray(r[k]) for r in self.rows]) for k in extra}
+        out["certificate"] = {k: [r[k] for r in self.rows] if k == "failed" else
+                              np.stack([np.asarray(r[k]) for r in self.rows]) for k in extra}
         return out
 
 

@@ -4,10 +4,13 @@ For each record (float32 values as stored):
 - ``wrench``: ``|sum f|`` and ``|sum (p - c) x f| / L`` (``L`` the object size) at most ``rel``
   times the grasp's force scale ``sum |f_i|``;
 - ``cone``: ``-f_i . n_i >= f_min (1 - rel)`` and ``|f_i . t_ij| <= mu (-f_i . n_i) + rel sum |f|``,
-  the tangents being the object-fixed ones rotated by the stored rest pose;
+  the tangents being the object-fixed ones rotated by the stored rest pose; a record whose forces
+  are its certificate's squeeze (``squeezed``) is checked at the pads' real contacts instead, with
+  the certificate's pyramid and a third of its ``f_min`` (the squeeze's smallest fallback);
 - ``ik``: FK of ``q`` puts each pad within ``ik_tol`` of its target ``p_i - pad_depth n_i``;
 - ``band``: each pad's signed distance to the object lies in ``pad_band``;
 - ``limits``: ``q`` within the joint limits;
+- ``approach``: where the certificate gates on the approach, the pre-grasp's path is clear;
 - ``collision``: MuJoCo finds no hand-object contact outside the three pads, no hand-table
   contact and no hand-hand contact (:class:`~dexgrasp_dataset.pipeline.collision.CollisionChecker`).
 """
@@ -49,13 +52,14 @@ def verify_shard(rows: dict[str, Any], spec: str, config: GenerateConfig,
     n = n / np.linalg.norm(n, axis=2, keepdims=True)
     out = mechanics(p, n, f, rot, config, float(np.linalg.norm(asset.extents)), rel)
     certified = np.asarray(rows.get("certified", [False] * len(q)), bool)
-    if certified.any():  # certified forces balance at the pads' real contacts (world tangents)
+    squeezed = np.asarray(rows.get("squeezed", certified), bool)
+    if squeezed.any():  # a certificate's squeeze balances at the pads' real contacts (world tangents)
         pc, nc = _as(rows, "pad_contacts", (3, 3)), _as(rows, "pad_normals", (3, 3))
         nc = nc / np.linalg.norm(nc, axis=2, keepdims=True)
         cert = mechanics(pc, nc, f, None, config, float(np.linalg.norm(asset.extents)) / 2.0, 1e-4,
-                         mu=config.certificate.mu, f_min=config.certificate.f_min)
+                         mu=config.certificate.mu, f_min=config.certificate.f_min / 3.0)
         for key in ("wrench", "cone"):
-            out[key] = np.where(certified, cert[key], out[key])
+            out[key] = np.where(squeezed, cert[key], out[key])
     out["approach"] = _approach_ok(rows, q, certified, asset, pose, config)
     checker = CollisionChecker(cached_model(spec, config.mesh_density, config.hand, config.physics))
     checker.set_object(pose[:3], pose[3:])
@@ -71,10 +75,12 @@ def verify_shard(rows: dict[str, Any], spec: str, config: GenerateConfig,
 
 def _approach_ok(rows: dict[str, Any], q: np.ndarray, certified: np.ndarray, asset, pose: np.ndarray,
                  config: GenerateConfig) -> np.ndarray:
-    """(B,) bool: the stored pre-grasp's approach path is clear (swept again with MuJoCo);
-    records without a certificate pass (their approach was never claimed)."""
+    """(B,) bool: the stored pre-grasp's approach path is clear (swept again with MuJoCo) where
+    the certificate gates on it (``"approach"`` in its ``gates``); records without a certificate,
+    or whose certificate only warns about the approach (the simulated lift then executes the
+    approach itself), pass: their sweep was never claimed."""
     out = np.ones(len(q), bool)
-    if not certified.any():
+    if not certified.any() or "approach" not in config.certificate.gates:
         return out
     from dexgrasp_env.certificate.approach import path_clearance
     from dexgrasp_env.certificate.probe import SceneProbe

@@ -9,7 +9,8 @@ import pytest
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.generation import RunSummary, generate
 
-TINY = GenerateConfig(rest_poses=2, points=48, max_grasps_per_pose=12, seed=3, certify=False)
+TINY = GenerateConfig(rest_poses=2, points=48, max_grasps_per_pose=12, seed=3, certify=False,
+                      certificates=False)
 """The kinematic pipeline without the certificate (fast); the certified pipeline has its own tests."""
 
 

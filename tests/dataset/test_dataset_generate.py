@@ -57,7 +57,7 @@ def test_records_are_consistent_with_the_cloud(tiny_dataset) -> None:
 def test_info_and_resume(tiny_dataset) -> None:
     out, summary = tiny_dataset
     info = meta.read_info(out)
-    assert info["schema_version"] == 2
+    assert info["schema_version"] == 3
     assert info["parameters"] == TINY.parameters()
     assert info["parameters"]["mu"] == TINY.mu and info["parameters"]["pad_band"] == list(TINY.pad_band)
     again = generate("sugar_box", out, TINY, workers=1, progress=False)
@@ -76,3 +76,27 @@ def test_broken_object_is_reported_and_others_continue(tmp_path: Path) -> None:
     names = [p.name for p in s.written]  # its first rest pose, plus its evaluation pose if another
     assert names[0] == "shard-brick-00.parquet" and all(n.startswith("shard-brick-") for n in names)
     assert len(names) <= 2 and all(pq.read_table(p).num_rows == 3 for p in s.written)
+
+
+def test_uncertified_records_keep_their_certificates(tmp_path: Path) -> None:
+    """``certify=False`` keeps every kinematic record, each with its whole certificate: the
+    verdict, the checks that failed, and both simulated capacities, even where an earlier check
+    failed (the calibration data of benchmarks/bench_certificate.py)."""
+    cfg = GenerateConfig(rest_poses=1, points=48, max_grasps_per_pose=3, seed=3, certify=False)
+    generate("sugar_box", tmp_path / "d", cfg, workers=1, progress=False)
+    rows = pq.read_table(list_shards(tmp_path / "d")[0]).to_pydict()
+    assert len(rows["q"]) == 3
+    for k in range(3):
+        assert rows["certified"][k] == (rows["failed"][k] == "")
+        assert np.isfinite(rows["capacity_kg"][k]) and np.isfinite(rows["push_capacity_kg"][k])
+        assert rows["required_kg"][k] > load_sugar_mass()
+        if rows["certified"][k]:
+            assert rows["capacity_kg"][k] >= rows["required_kg"][k]
+    for check, ok in verify_shard(rows, "sugar_box", cfg).items():
+        assert ok.all(), f"{check} fails for rows {np.flatnonzero(~ok)}"
+
+
+def load_sugar_mass() -> float:
+    from dexgrasp_env.objects import load_object
+
+    return load_object("sugar_box").mass

@@ -106,10 +106,10 @@ def test_attempt_budget_stops_the_task_after_one_block(sugar_pose: dict) -> None
 
 
 def test_a_task_that_certifies_nothing_stops_with_its_reason(sugar_pose: dict) -> None:
-    """Loads a thousand times the object's weight cannot be carried within f_max: no record
-    certifies, and the task ends after ``hopeless_attempts`` instead of trying every candidate."""
+    """A thousand times the object's mass is held by no grasp of this hand: no record certifies,
+    and the task ends after ``hopeless_attempts`` instead of trying every candidate."""
     cfg = GenerateConfig(rest_poses=1, points=48, seed=3, batch=64, hopeless_attempts=1,
-                         certificate=CertificateConfig(load_factor=1000.0))
+                         certificate=CertificateConfig(payload_margin=1000.0))
     res = run_pose("sugar_box", 0, sugar_pose, cfg)
     assert res.error is None, res.error
     c = res.counts
