@@ -20,7 +20,7 @@ from dexgrasp_dataset.seeding import stream_int, stream_seed
 from dexgrasp_env.errors import InvalidArgumentError
 
 MODES = ("plan", "rejected")
-CVAE_PLANNERS = ("cvae_only", "cvae_kinematics", "bilevel")
+CVAE_PLANNERS = ("cvae_only", "cvae_kinematics", "bilevel", "bilevel_unrefined")
 """The planners the group name ``cvae`` stands for in ``--trials`` (the paper ran 6 trials per
 object for them and 3 for the hardcoded baseline)."""
 

@@ -19,6 +19,7 @@ from dexgrasp_agents.benchmark.object_spec import ObjectSpec
 from dexgrasp_agents.benchmark.results import TrialResult
 from dexgrasp_agents.benchmark.schedule import TrialKey
 from dexgrasp_agents.benchmark.store import safe, save_trial
+from dexgrasp_agents.benchmark.truth import truth_terms
 from dexgrasp_env.errors import DexGraspError, InfeasibleError
 
 
@@ -131,7 +132,7 @@ def with_known_mass(observation: dict[str, Any], env: Any) -> dict[str, Any]:
 
 def _plan_and_execute(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey, env_seed: int,
                       seed: int, known_mass: bool = False) -> TrialResult:
-    obs, _ = env.reset(seed=env_seed)
+    obs, reset_info = env.reset(seed=env_seed)
     if known_mass:
         obs = with_known_mass(obs, env)
     base = TrialResult(key.planner, obj.name, obj.category, key.index, env_seed, False, key.mode)
@@ -148,6 +149,7 @@ def _plan_and_execute(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey, en
         info = env.step(plan.action())[4]
     except Exception as err:  # noqa: BLE001 - a bad plan fails this trial only
         return replace(base, plan=record, error=_reason("execute", err), plan_time=plan_time)
+    info = {**info, **truth_terms(env, plan, reset_info["object_pose"])}
     diverged = bool(info.get("diverged", False))
     error = f"execute: diverged ({', '.join(info.get('warnings', []))})" if diverged else None
     return replace(base, success=bool(info["is_success"]) and not diverged, info=jsonable(info),

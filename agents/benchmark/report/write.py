@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 from dexgrasp_agents.benchmark.jsonable import jsonable, scalar_terms
+from dexgrasp_agents.benchmark.report.certified import certified_table
 from dexgrasp_agents.benchmark.report.constraints import table2, table3, table4
 from dexgrasp_agents.benchmark.report.diversity import write_grid
 from dexgrasp_agents.benchmark.report.html import write_index
@@ -26,8 +27,8 @@ TRIAL_COLUMNS = ("planner", "object", "category", "mode", "trial", "env_seed", "
 def report_tables(result: BenchmarkResult) -> list[Table]:
     """Every table of the report, in page order."""
     return [summary_table(result), *[category_table(result, c) for c in result.categories()],
-            agreement_table(result), table2(result), table3(result), table4(result),
-            table5(result)]
+            certified_table(result), agreement_table(result), table2(result), table3(result),
+            table4(result), table5(result)]
 
 
 def write_trials_csv(result: BenchmarkResult, path: Path) -> None:
