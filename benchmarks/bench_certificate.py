@@ -14,11 +14,13 @@ are written once, atomically):
   pose, ``lift`` and ``six_direction``, default physics, real mass;
 - ``planner``: what a planner sees: the env's fused camera cloud of the object at that pose, the
   planner's observed model (segmented, convex hull, underside completed), the certificate on that
-  model and that cloud with the mass unknown (its capacities through both protocols simulated on
-  the model), and that prepared plan executed on the real object, both protocols.
+  model and that cloud with the mass unknown (the planner's ``CertificateConfig()``, with the
+  capacities through both protocols simulated on the model), and that prepared plan executed on
+  the real object, both protocols.
 
-A record is predicted to hold a protocol at its real mass ``m`` when its certificate's checks
-before the capacity all pass and the capacity reaches ``margin x m``. Printed per set and mode:
+A record is predicted to hold a protocol at its real mass ``m`` when its mode's gating checks
+pass (``dataset_certificate().gates`` or ``CertificateConfig().gates``) and the capacity reaches
+``margin x m``. Printed per set and mode:
 the confusion matrix against ``lift`` and ``six_direction``, per object, the first failed check
 against the outcome, and precision / recall / precision lower bound over each margin and over
 the closure and support thresholds, with the lowest thresholds whose precision lower bound (95%
@@ -46,7 +48,6 @@ CAPACITY = {"lift": "capacity_kg", "six_direction": "push_capacity_kg"}
 MARGINS = (0.8, 1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0)
 CLOSURE = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 4.0)
 SUPPORT = (0.0, 0.001, 0.002, 0.003, 0.005, 0.01, 1.0)
-PRE_CAPACITY = ("limits", "pad_depth", "pad_offset", "clearance", "support", "wrench", "approach")
 TERMS = ("critical_mu", "capacity_kg", "push_capacity_kg", "required_kg", "approach_clearance",
          "hand_clearance", "max_normal_force", "analytic_capacity_kg")
 
@@ -109,19 +110,35 @@ def _planner_row(t: dict, envs, k: int, config) -> dict:
     return {**row, **_outcomes(*envs, pose, plan.action(), k)}
 
 
+def planner_certificate():
+    """The planner's certificate (``CertificateConfig()``) with both capacities simulated, so
+    that ``six_direction`` is calibrated too (the planner itself simulates ``lift`` only)."""
+    from dataclasses import replace
+
+    from dexgrasp_env.certificate import CertificateConfig
+
+    return replace(CertificateConfig(), capacity=("lift", "six_direction"))
+
+
+def _gates() -> dict[str, frozenset[str]]:
+    """The checks that gate before the capacity, per mode: the dataset's and the planner's."""
+    from dexgrasp_dataset.config import dataset_certificate
+
+    return {"dataset": frozenset(dataset_certificate().gates),
+            "planner": frozenset(planner_certificate().gates)}
+
+
 def _shard_task(args: tuple[str, str, str]) -> str:
     """Judge every record of one shard in both modes; writes (atomically) and returns its file."""
     import gymnasium as gym
 
     import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
     from dexgrasp_dataset.io.shards import atomic_write_bytes
-    from dexgrasp_dataset.config import dataset_certificate
-    from dataclasses import replace
 
     shard, name, target = args
     t = pq.read_table(shard).to_pydict()
     envs = [gym.make("DexGrasp-v0", object_name=name, protocol=p) for p in PROTOCOLS]
-    config = replace(dataset_certificate())
+    config = planner_certificate()
     rows = []
     try:
         for k in range(len(t["q"])):
@@ -172,9 +189,9 @@ def _mass(rows: list[dict]) -> dict[str, float]:
 
 
 def _pre_ok(row: dict, closure: float | None = None, support: float | None = None) -> bool:
-    """The checks before the capacity hold (optionally with another closure ratio of the pyramid
-    mu, or another support radius, re-judged from the stored terms)."""
-    failed = {f for f in row["failed"].split(",") if f} & set(PRE_CAPACITY)
+    """The mode's gating checks hold (optionally with force closure at another ratio of the
+    pyramid mu, or another support gap, re-judged from the stored terms)."""
+    failed = {f for f in row["failed"].split(",") if f} & _GATES[row["mode"]]
     if closure is not None:
         failed.discard("wrench")  # the squeeze part of the check rarely fails alone
         if not row["critical_mu"] <= closure * _MU:
@@ -193,6 +210,7 @@ def _closure_mu() -> float:
 
 
 _MU = _closure_mu()  # the pyramid coefficient the wrench screen's closure ratio multiplies
+_GATES = _gates()
 
 
 def _predict(rows, mass, protocol, margin=1.2, closure=None, support=None) -> np.ndarray:
@@ -234,7 +252,7 @@ def _per_check(rows, mass, protocol) -> list[str]:
     first, held = Counter(), Counter()
     pred = _predict(rows, mass, protocol)
     for r, p in zip(rows, pred):
-        failed = [f for f in r["failed"].split(",") if f and f in PRE_CAPACITY]
+        failed = [f for f in r["failed"].split(",") if f and f in _GATES[r["mode"]]]
         name = failed[0] if failed else ("certified" if p else "capacity")
         first[name] += 1
         held[name] += bool(r[protocol])

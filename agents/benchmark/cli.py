@@ -49,8 +49,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--default-density", type=float, default=None,
                    help="kg/m^3 for mesh-folder objects missing from masses.json (default 500)")
     p.add_argument("--object-mass", default="assumed",
-                   help="assumed (the planner knows no mass: density x hull volume, the paper's "
-                        "setting) or known (each observation states the simulator's mass as "
+                   help="assumed (the planner is told no mass: it certifies a payload capacity, "
+                        "kg, and prefers the grasp with the larger one; the paper's setting) or known (each observation states the simulator's mass as "
                         "'object_mass', kg, as a task giving its payload would)")
     p.add_argument("--no-render", action="store_true", help="skip the rendered images")
     p.add_argument("--video", action="store_true",
