@@ -12,6 +12,26 @@ from dexgrasp_env.errors import AssetError, InvalidArgumentError
 if TYPE_CHECKING:
     from dexgrasp_env.objects import ObjectAsset
 
+OBJECT_MASS_RANGE = (1e-3, 100.0)
+"""kg: the object masses the scene accepts (a gram to 100 kg). MuJoCo itself refuses far lighter
+bodies only once their inertia rounds to zero (about 1e-12 kg for a gelatin box), with a raw
+``ValueError``; nothing a hand grasps lies outside this range."""
+
+
+def check_object_mass(mass: object) -> None:
+    """Raise unless ``mass`` is None or a number (kg) inside :data:`OBJECT_MASS_RANGE`."""
+    if mass is None:
+        return
+    lo, hi = OBJECT_MASS_RANGE
+    try:
+        ok = bool(np.isfinite(float(mass)) and lo <= float(mass) <= hi)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        ok = False
+    if not ok or isinstance(mass, bool):
+        raise InvalidArgumentError(
+            f"object_mass must be a finite number of kg in [{lo:g}, {hi:g}], got {mass!r}"
+        )
+
 
 def load_env_asset(
     name: str, path: str | None = None, mass: float | None = None
@@ -24,14 +44,12 @@ def load_env_asset(
     Raises:
         UnknownNameError: ``name`` is not in the catalog (the message lists it).
         AssetError: ``path`` does not exist or cannot be read as a mesh.
-        InvalidArgumentError: ``mass`` is not a finite number > 0 (or missing for a mesh file).
+        InvalidArgumentError: ``mass`` is not a number in :data:`OBJECT_MASS_RANGE` kg (or
+            missing for a mesh file).
     """
     from dexgrasp_env.objects import load_object
 
-    if mass is not None and not (np.isfinite(mass) and mass > 0):
-        raise InvalidArgumentError(
-            f"object_mass must be a finite number > 0 kg, got {mass!r}"
-        )
+    check_object_mass(mass)
     if path is None:
         return load_object(name, mass=mass)
     if not Path(path).is_file():
@@ -43,4 +61,4 @@ def load_env_asset(
     return load_object(str(path), mass=mass)
 
 
-__all__ = ["load_env_asset"]
+__all__ = ["OBJECT_MASS_RANGE", "check_object_mass", "load_env_asset"]

@@ -14,6 +14,7 @@ from dexgrasp_env.env.config import EnvConfig
 from dexgrasp_env.env.episode import deterministic_info, park_q, reward_terms, settle
 from dexgrasp_env.env.placement import DEFAULT_XY_RANGE, DEFAULT_YAW_RANGE
 from dexgrasp_env.env.reset_options import RESET_OPTIONS, check_options, placement_for
+from dexgrasp_env.env.resting import check_settled
 from dexgrasp_env.sim.render import FrameRenderer
 from dexgrasp_env.env.observation import observe, reset_info
 from dexgrasp_env.env.spaces import action_space, observation_space, parse_action
@@ -34,7 +35,9 @@ class DexGraspEnv(gym.Env):
     :func:`~dexgrasp_env.objects.eval_rest_index`), turned by a seeded yaw ``U(-30, 30) deg``
     about world z and shifted by ``U(-2, 2) cm`` in x and y (the paper's trials re-placed the
     object by hand); ``options={"object_pose": (7,)}`` instead places it exactly at that pose
-    (COM position m, quaternion w, x, y, z; world), with no yaw or offset. It then lets the
+    (COM position m, quaternion w, x, y, z; world), with no yaw or offset, and refuses
+    (``InvalidArgumentError`` naming it) a pose the object does not stay at while settling
+    (below the table top or in the air: :mod:`dexgrasp_env.env.resting`). It then lets the
     object settle for ``settle_time`` (0.5 s) with the hand parked 0.6 m above the table, open,
     and observes.
     ``step(action)`` executes the whole plan with :func:`dexgrasp_env.execution.execute_plan`
@@ -190,7 +193,11 @@ class DexGraspEnv(gym.Env):
         self._placement = placement_for(self.asset, options, self._rest_cache, self.np_random,
                                         self.config.yaw_range, self.config.xy_range)
         mujoco.mj_resetData(self.model, self.data)
+        self._ready = False
         settle(self.physics, self._park, self._placement, self.config.settle_time)
+        if options.get("object_pose") is not None:
+            check_settled((self._placement.position, self._placement.quat),
+                          self.physics.object_pose(), self.config.settle_time)
         self._ready = True
         return self._observe(), reset_info(self.object_name, self._placement, self.physics)
 

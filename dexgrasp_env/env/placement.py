@@ -41,6 +41,12 @@ def base_orientation(
     """The un-yawed orientation: the catalog eval pose, or rest pose ``rest_pose`` of ``rest_quats``."""
     if rest_pose is None:
         return np.asarray(asset.eval_quat, dtype=np.float64)
+    if isinstance(rest_pose, (bool, np.bool_)) or not isinstance(rest_pose, (int, np.integer)):
+        raise InvalidArgumentError(
+            f"rest_pose must be an integer index or None, got {rest_pose!r} "
+            f"({type(rest_pose).__name__}); {asset.name!r} has {len(rest_quats)} rest poses, "
+            f"valid choices: 0..{len(rest_quats) - 1} or None (catalog pose)"
+        )
     if not 0 <= int(rest_pose) < len(rest_quats):
         raise InvalidArgumentError(
             f"rest_pose {rest_pose!r} out of range; {asset.name!r} has {len(rest_quats)} rest "

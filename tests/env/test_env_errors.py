@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 from envtools import fast_env
@@ -50,6 +52,15 @@ def test_bad_numbers():
         DexGraspEnv(object_mass=-0.2, point_cloud_mode="surface")
 
 
+@pytest.mark.parametrize("mass", [1e-12, 1e6, float("nan"), "heavy", True])
+def test_object_mass_outside_the_range_names_value_and_range(mass):
+    """A mass MuJoCo cannot simulate (1e-12 kg: 'inertia must have positive eigenvalues', a raw
+    ValueError before) is refused up front, naming the value and the valid range."""
+    with pytest.raises(InvalidArgumentError,
+                       match=rf"object_mass must be a finite number of kg in \[0.001, 100\], got {re.escape(repr(mass))}"):
+        DexGraspEnv(object_name="gelatin_box", object_mass=mass, point_cloud_mode="surface")
+
+
 def test_bad_actions(env):
     env.reset(seed=0)
     good = env.action_space.sample()
@@ -77,6 +88,12 @@ def test_step_needs_reset(env):
 def test_bad_reset_options(env):
     with pytest.raises(InvalidArgumentError, match="rest_pose 99 out of range"):
         env.reset(seed=0, options={"rest_pose": 99})
+    for bad in ("a", 1.5, True):  # "a" raised Python's own ValueError from int() before
+        with pytest.raises(InvalidArgumentError,
+                           match=rf"rest_pose must be an integer index or None, got {re.escape(repr(bad))}"
+                                 r".*valid choices: 0\.\.\d+ or None"):
+            env.reset(seed=0, options={"rest_pose": bad})
+    env.reset(seed=0, options={"rest_pose": np.int64(0)})  # numpy integers are indices too
     with pytest.raises(
         UnknownNameError, match=r"reset option 'colour'.*object_name, object_pose, rest_pose"
     ):
@@ -94,6 +111,22 @@ def test_bad_object_pose_names_the_value(env, pose, match):
     with pytest.raises(InvalidArgumentError, match="exclude each other"):
         env.reset(seed=0, options={"object_pose": np.r_[0, 0, 0.1, 1, 0, 0, 0],
                                    "rest_pose": 0})
+
+
+@pytest.mark.parametrize("z, moved", [(-0.05, "through the table"), (0.3, "in the air")])
+def test_object_pose_that_does_not_settle_is_refused_naming_it(env, z, moved):
+    """Below the table the object fell through it (ended 0.7 m down), in the air it dropped
+    onto the table: both were ordinary failed episodes before, with no word of the pose."""
+    pose = np.r_[0.0, 0.0, z, 1.0, 0.0, 0.0, 0.0]
+    with pytest.raises(InvalidArgumentError,
+                       match=rf"object_pose \[0.0, 0.0, {z}, 1.0, 0.0, 0.0, 0.0\] does not settle "
+                             r"on the table: in [\d.]+ s the object moved \d+"):
+        env.reset(seed=0, options={"object_pose": pose})
+    with pytest.raises(InvalidArgumentError, match="call reset"):  # no episode was started
+        env.step(env.action_space.sample())
+    _, info = env.reset(seed=0)  # the env stays usable
+    _, again = env.reset(seed=0, options={"object_pose": info["object_pose"]})  # a resting pose
+    assert np.allclose(again["object_pose"][:3], info["object_pose"][:3], atol=2e-3), moved
 
 
 def test_bad_pregrasp_q_names_the_key(env):
