@@ -41,11 +41,33 @@ class TablePlane:
         return points @ self.normal + self.offset
 
 
-def _cloud(points: np.ndarray) -> np.ndarray:
+MAX_COORDINATE = 100.0
+"""m: the largest coordinate a point of a tabletop scene may have (world or robot base frame).
+A scene spans a few metres; a point beyond this is a units or frame error (or a sensor's
+placeholder value), and a few such points, coinciding, would pass the outlier filter as each
+other's neighbours and reach the hull."""
+
+
+def _finite_rows(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``points`` as (N, 3) float and the (N,) mask of its finite rows; raises for a bad shape or
+    a finite point farther than :data:`MAX_COORDINATE` from the origin."""
     p = np.asarray(points, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3:
         raise InvalidArgumentError(f"points must have shape (N, 3) in m, got {p.shape}")
-    return p[np.all(np.isfinite(p), axis=1)]
+    finite = np.all(np.isfinite(p), axis=1)
+    far = finite & (np.abs(np.where(finite[:, None], p, 0.0)).max(axis=1) > MAX_COORDINATE)
+    if far.any():
+        first = int(np.flatnonzero(far)[0])
+        raise InvalidArgumentError(
+            f"points must lie within {MAX_COORDINATE:g} m of the origin in every coordinate "
+            f"(m, a tabletop scene); got {int(far.sum())} of {len(p)} farther, e.g. point "
+            f"{first} = {p[first].tolist()}: check the units (m) and the frame")
+    return p, finite
+
+
+def _cloud(points: np.ndarray) -> np.ndarray:
+    p, finite = _finite_rows(points)
+    return p[finite]
 
 
 def fit_table_plane(points: np.ndarray, rng: np.random.Generator, *, plane_tol: float = 0.004,
@@ -91,16 +113,24 @@ def _refit(inliers: np.ndarray, guess: np.ndarray) -> np.ndarray:
 
 
 def remove_outliers(points: np.ndarray, k: int = 16, std_ratio: float = 3.0) -> np.ndarray:
-    """(N,) bool mask of the points kept by the statistical outlier filter (module docstring)."""
-    p = _cloud(points)
+    """(N,) bool mask over ``points`` (N, 3) m of the points kept by the statistical outlier
+    filter (module docstring); rows with a NaN or inf entry are never kept.
+
+    Raises:
+        InvalidArgumentError: a bad shape, ``k``, or a point beyond :data:`MAX_COORDINATE`.
+    """
+    p, finite = _finite_rows(points)
     check_positive("k", k, integer=True)
-    if len(p) <= k:
-        return np.ones(len(p), bool)
-    dist, _ = cKDTree(p).query(p, k=k + 1)
+    keep = finite.copy()
+    q = p[finite]
+    if len(q) <= k:
+        return keep
+    dist, _ = cKDTree(q).query(q, k=k + 1)
     mean = dist[:, 1:].mean(axis=1)
     centre = float(np.median(mean))
     scale = 1.4826 * float(np.median(np.abs(mean - centre)))
-    return mean <= centre + std_ratio * max(scale, 1e-6)
+    keep[finite] = mean <= centre + std_ratio * max(scale, 1e-6)
+    return keep
 
 
 def segment_object(points: np.ndarray, *, table_height: float | None = None,
@@ -143,4 +173,4 @@ def segment_object(points: np.ndarray, *, table_height: float | None = None,
     return p
 
 
-__all__ = ["TablePlane", "fit_table_plane", "remove_outliers", "segment_object"]
+__all__ = ["MAX_COORDINATE", "TablePlane", "fit_table_plane", "remove_outliers", "segment_object"]
