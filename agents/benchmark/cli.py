@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from dexgrasp_env.errors import DexGraspError
 
@@ -81,7 +82,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     if result.out_dir is not None:
         print(f"\nwrote the report to {result.out_dir / 'index.html'} (and report.md, tables/, "
               "results.json)")
-    return 0
+    return _crash_status(result)
+
+
+def _crash_status(result: Any) -> int:
+    """1 (with a warning and the first traceback on stderr) when any trial crashed, else 0."""
+    crashed = result.crashed()
+    if not crashed:
+        return 0
+    first = crashed[0]
+    print(f"dexgrasp-bench: warning: {len(crashed)} of {len(result.trials)} trial(s) crashed (an "
+          "exception that is not a DexGraspError; counted as failed, 'crashed' in every table). "
+          f"First: {first.planner}/{first.object}#{first.trial}: {first.error}\n"
+          f"{(first.traceback or '').rstrip()}", file=sys.stderr)
+    return 1
 
 
 if __name__ == "__main__":

@@ -24,7 +24,11 @@ class TrialResult:
         info: every JSON-ready info term of the env step; plan: the executed plan or None.
         error: message when planning or execution failed, else None.
         plan_time, exec_time: wall-clock seconds of planning and of execution (None: not run).
-        diverged: MuJoCo reported a warning: no measurement, left out of every count.
+        diverged: MuJoCo reported a divergence warning: a failed trial, counted beside every
+            rate.
+        crashed: planning or execution raised an exception that is not a
+            :class:`~dexgrasp_env.errors.DexGraspError` (a bug, not a verdict): a failed trial,
+            counted apart from "no plan" in every table; traceback: its traceback text.
         image: the trial's rendered frame, relative to the run folder (None: not rendered).
         export: the DexGraspBench grasp file written for it, relative to the export folder;
             export_error: why it could not be written (None when written or not asked for).
@@ -46,6 +50,14 @@ class TrialResult:
     image: str | None = None
     export: str | None = None
     export_error: str | None = None
+    crashed: bool = False
+    traceback: str | None = None
+
+    @property
+    def no_plan(self) -> bool:
+        """The planner raised a :class:`~dexgrasp_env.errors.DexGraspError` (e.g.
+        ``InfeasibleError``): no plan to execute, and no crash."""
+        return bool(self.error and self.error.startswith("plan:")) and not self.crashed
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict of every field (the per-trial file's ``"result"``)."""
@@ -55,7 +67,10 @@ class TrialResult:
     def from_dict(cls, doc: dict[str, Any]) -> TrialResult:
         """The inverse of :meth:`to_dict` (unknown keys are ignored)."""
         names = {f.name for f in dataclasses.fields(cls)}
-        return cls(**{k: v for k, v in doc.items() if k in names})
+        fields = {k: v for k, v in doc.items() if k in names}
+        if "crashed" not in doc:  # written before crashes were counted apart
+            fields["crashed"] = " (unexpected): " in str(doc.get("error") or "")
+        return cls(**fields)
 
     @property
     def certificate(self) -> dict[str, Any]:
@@ -66,6 +81,17 @@ class TrialResult:
     def metadata(self) -> dict[str, Any]:
         """The executed plan's ``metadata`` dict (empty without a plan)."""
         return dict((self.plan or {}).get("metadata") or {})
+
+
+@dataclass(frozen=True)
+class Tally:
+    """Counts of a selection of trials: ``successes`` of ``trials``; of the failed ones,
+    ``crashed`` (an unexpected exception) and ``diverged`` (MuJoCo blew up)."""
+
+    successes: int
+    trials: int
+    crashed: int = 0
+    diverged: int = 0
 
 
 @dataclass
@@ -100,13 +126,25 @@ class BenchmarkResult:
 
     def counts(self, planner: str | None = None, object_name: str | None = None,
                category: str | None = None, mode: str = "plan") -> tuple[int, int]:
-        """(successes, trials) of the matching trials; diverged trials count in neither."""
-        sel = [t for t in self.select(planner, object_name, category, mode) if not t.diverged]
-        return sum(t.success for t in sel), len(sel)
+        """(successes, trials) of the matching trials; a crashed or diverged trial is a trial
+        that failed (:meth:`tally` says how many of each)."""
+        sel = self.select(planner, object_name, category, mode)
+        return sum(t.success and not (t.diverged or t.crashed) for t in sel), len(sel)
+
+    def tally(self, planner: str | None = None, object_name: str | None = None,
+              category: str | None = None, mode: str = "plan") -> Tally:
+        """Successes, trials, crashed and diverged trials of the matching trials."""
+        sel = self.select(planner, object_name, category, mode)
+        ok, n = self.counts(planner, object_name, category, mode)
+        return Tally(ok, n, sum(t.crashed for t in sel), sum(t.diverged for t in sel))
 
     def diverged(self) -> list[TrialResult]:
-        """The trials whose simulation diverged (left out of every count)."""
+        """The trials whose simulation diverged (failed trials)."""
         return [t for t in self.trials if t.diverged]
+
+    def crashed(self) -> list[TrialResult]:
+        """The trials whose planner or execution raised an unexpected exception (failed)."""
+        return [t for t in self.trials if t.crashed]
 
     def categories(self) -> list[str]:
         """Categories present, the paper's order first (seen, familiar, novel)."""
@@ -119,4 +157,4 @@ class BenchmarkResult:
         return ok / n if n else float("nan")
 
 
-__all__ = ["BenchmarkResult", "TrialResult"]
+__all__ = ["BenchmarkResult", "Tally", "TrialResult"]

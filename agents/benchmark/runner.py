@@ -3,7 +3,7 @@
 Every trial's outcome depends only on its key and the run's settings (:mod:`.schedule`), so the
 results are the same for any worker count and backend; with ``out_dir`` each trial is stored as
 it ends (:mod:`.store`) and a later run with the same folder and settings runs only the missing
-ones.
+ones and the crashed ones (a crash is a bug, not a result: after the fix they run again).
 """
 
 from __future__ import annotations
@@ -168,7 +168,7 @@ def _resume(root: Path | None, keys: list[TrialKey], settings: dict) -> dict[Tri
     if root is None:
         return {}
     found = {k: load_trial(root, k, settings) for k in keys}
-    return {k: r for k, r in found.items() if r is not None}
+    return {k: r for k, r in found.items() if r is not None and not r.crashed}  # crashes rerun
 
 
 def _jobs(keys: list[TrialKey], done: dict, specs: list[ObjectSpec], settings: dict,

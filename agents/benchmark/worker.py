@@ -10,6 +10,7 @@ in the calling process (one worker) may carry a planner instance instead.
 from __future__ import annotations
 
 import time
+import traceback
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -114,6 +115,14 @@ def _reason(stage: str, err: Exception) -> str:
     return f"{stage}: {type(err).__name__}{kind}: {err}"
 
 
+def _crash(err: Exception) -> dict[str, Any]:
+    """``crashed`` and ``traceback`` of a trial that raised ``err`` (inside its ``except``): a
+    :class:`DexGraspError` is a verdict on the plan, anything else a crash."""
+    if isinstance(err, DexGraspError):
+        return {}
+    return {"crashed": True, "traceback": traceback.format_exc()}
+
+
 def run_trial(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey,
               settings: dict[str, Any]) -> TrialResult:
     """Reset with the trial's placement seed, plan with its generator, execute; never raises for
@@ -141,13 +150,14 @@ def _plan_and_execute(env: Any, planner: Any, obj: ObjectSpec, key: TrialKey, en
     except Exception as err:  # noqa: BLE001 - any planner failure fails this trial, not the run
         info = {"plan_rejections": err.rejections} if isinstance(err, InfeasibleError) else {}
         return replace(base, error=_reason("plan", err), info=info,
-                       plan_time=time.perf_counter() - start)
+                       plan_time=time.perf_counter() - start, **_crash(err))
     plan_time = time.perf_counter() - start
     record = _plan_record(plan)
     try:
         info = env.step(plan.action())[4]
     except Exception as err:  # noqa: BLE001 - a bad plan fails this trial only
-        return replace(base, plan=record, error=_reason("execute", err), plan_time=plan_time)
+        return replace(base, plan=record, error=_reason("execute", err), plan_time=plan_time,
+                       **_crash(err))
     diverged = bool(info.get("diverged", False))
     error = f"execute: diverged ({', '.join(info.get('warnings', []))})" if diverged else None
     return replace(base, success=bool(info["is_success"]) and not diverged, info=jsonable(info),

@@ -37,3 +37,23 @@ class TimedTripod:
         meta = {"timings": {"ik": t1 - t0, "refine": t2 - t1, "total": t2 - t0},
                 "repeats": {"ik": 1, "refine": int(rng.integers(1, 4))}}
         return GraspPlan(q=base.q, certificate=cert, planner=self.name, metadata=meta)
+
+
+class Crashing:
+    """A planner with a bug: every ``plan`` raises ``ZeroDivisionError`` (not a DexGraspError)."""
+
+    name = "crashing"
+
+    def plan(self, observation, rng: np.random.Generator) -> GraspPlan:
+        return 1 / 0
+
+
+class Refusing:
+    """A planner that finds nothing: every ``plan`` raises ``InfeasibleError``."""
+
+    name = "refusing"
+
+    def plan(self, observation, rng: np.random.Generator) -> GraspPlan:
+        from dexgrasp_env.errors import InfeasibleError
+
+        raise InfeasibleError("no grasp certifies", {"certificate:load": 3})

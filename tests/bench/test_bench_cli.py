@@ -99,6 +99,32 @@ def test_bad_flags_name_the_valid_choices(flag, value, expected, capsys):
     assert err.startswith("dexgrasp-bench: error: ") and expected in err, err
 
 
+def test_a_crashing_planner_is_counted_apart_warned_about_and_fails_the_run(tmp_path, capsys):
+    """Before: exit 0, and report.md / index.html said 'No plan 1/1' as for an InfeasibleError;
+    the crash text was only in trials.csv and results.json."""
+    out = tmp_path / "run"
+    argv = ["--planners", "bench_testplanners:Crashing,bench_testplanners:Refusing", "--objects",
+            "gelatin_box", "--trials", "1", "--point-cloud", "surface", "--n-points", "128",
+            "--no-render", "--out", str(out), "--quiet"]
+    assert main(argv) == 1
+    printed = capsys.readouterr()
+    assert "dexgrasp-bench: warning: 1 of 2 trial(s) crashed" in printed.err
+    assert "Traceback (most recent call last)" in printed.err and "ZeroDivisionError" in printed.err
+    rows = {r.split("|")[1].strip(): [c.strip() for c in r.split("|")[2:-1]]
+            for r in printed.out.splitlines() if r.startswith("| bench_testplanners:")}
+    crashing, refusing = rows["bench_testplanners:Crashing"], rows["bench_testplanners:Refusing"]
+    assert crashing[-3:] == ["0/1", "1/1", "0/1"] and refusing[-3:] == ["1/1", "0/1", "0/1"]
+    assert "0/1 (0.0%), 1 crashed" in crashing
+    report = (out / "report.md").read_text()
+    assert "**Warning: 1 trial(s) crashed**" in report and "ZeroDivisionError" in report
+    assert "Crashed (sim)" in report and "0/1 (0.0%), 1 crashed" in report
+    page = (out / "index.html").read_text()
+    assert "Warning: 1 trial(s) crashed" in page and "<th>Crashed (sim)</th>" in page
+    assert "0/1 (0.0%), 1 crashed" in page
+    assert main(argv) == 1  # resumed: the crashed trial runs again, the refused one is read back
+    assert "1 of 2 trial(s) crashed" in capsys.readouterr().err
+
+
 def test_planner_alias_and_import_path():
     from dexgrasp_agents.benchmark.cli import build_parser
 

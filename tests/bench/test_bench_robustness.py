@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 from dexgrasp_agents import PLANNERS, make_planner, register_planner, run_benchmark
 from dexgrasp_agents.benchmark.report.success import format_report, summary_table
-from dexgrasp_agents.benchmark.results import BenchmarkResult, TrialResult
+from dexgrasp_agents.benchmark.report.causes import failure_cause
+from dexgrasp_agents.benchmark.results import BenchmarkResult, Tally, TrialResult
 from dexgrasp_agents.planners import HardcodedPlanner, PlannerRegistry
 
 from dexgrasp_env.errors import InvalidArgumentError
@@ -33,7 +34,9 @@ def test_a_planner_crash_fails_that_trial_only():
     first, second = result.trials
     assert planner.calls == 2 and len(result.trials) == 2
     assert not first.success and first.error.startswith("plan: RuntimeError (unexpected): solver blew up")
-    assert second.error is None and second.info  # the run went on and executed the next plan
+    assert first.crashed and "Traceback" in first.traceback and "solver blew up" in first.traceback
+    assert second.error is None and second.info and not second.crashed  # the run went on
+    assert result.crashed() == [first] and result.tally().crashed == 1
     with pytest.raises(InvalidArgumentError, match="runs in-process only"):
         run_benchmark(_Exploding(), "gelatin_box", workers=2, progress=False)
 
@@ -72,16 +75,37 @@ def test_tables_count_per_planner_object_category_and_overall():
     # paper totals over the run's objects: sugar box 3/3 (seen), chips can 2/3 (familiar)
     assert rows["hardcoded (Hardcoded)"][1:] == ["2/3 (66.7%)", "3/3 (100.0%)", "1/3 (33.3%)",
                                                  "2/3 (66.7%)", "3/6 (50.0%)", "5/6 (83.3%)",
-                                                 "0/6"]
-    assert rows["mine"][1:3] == ["2/3 (66.7%)", "-"] and rows["mine"][-1] == "1/3"
+                                                 "0/6", "0/6", "0/6"]
+    assert rows["mine"][1:3] == ["2/3 (66.7%)", "-"] and rows["mine"][-3:] == ["1/3", "0/3", "0/3"]
 
 
-def test_diverged_trials_are_no_measurement():
-    trials = [_trial("p", "sugar_box", "seen", 0, True), _trial("p", "sugar_box", "seen", 1, False),
-              _trial("p", "sugar_box", "seen", 2, False, diverged=True)]
+def test_diverged_and_crashed_trials_are_failed_trials_counted_beside_every_rate():
+    """Before, a diverged trial left the numerator and the denominator (2 lifts in 3 trials
+    printed 2/2, 100%), while 'No plan' in the same table divided by 3; a crash read as 'No plan'."""
+    trials = [_trial("p", "sugar_box", "seen", 0, True), _trial("p", "sugar_box", "seen", 1, True),
+              _trial("p", "sugar_box", "seen", 2, False, diverged=True,
+                     error="execute: diverged (mjWARN_BADQACC)"),
+              _trial("p", "pear", "novel", 0, False, crashed=True,
+                     error="plan: ZeroDivisionError (unexpected): division by zero"),
+              _trial("p", "pear", "novel", 1, False, error="plan: InfeasibleError: none")]
     result = BenchmarkResult(trials)
-    assert result.counts() == (1, 2) and result.counts("p", "sugar_box") == (1, 2)
-    assert "1 diverged trial(s) left out of every count: p/sugar_box#2" in summary_table(result).note
+    assert result.counts() == (2, 5) and result.counts("p", "sugar_box") == (2, 3)
+    assert result.tally("p", "sugar_box") == Tally(2, 3, 0, 1)
+    assert result.tally("p", category="novel") == Tally(0, 2, 1, 0)
+    row = summary_table(result).rows[0]
+    assert row[1] == "2/3 (66.7%), 1 diverged" and row[3] == "0/2 (0.0%), 1 crashed"
+    assert row[-5] == "2/5 (40.0%), 1 crashed, 1 diverged"
+    assert row[-3:] == ["1/5", "1/5", "1/5"]  # no plan, crashed, diverged: apart
+    assert summary_table(result).header[-3:] == ["No plan (sim)", "Crashed (sim)", "Diverged (sim)"]
+    text = format_report(result)
+    cells = {r.split("|")[1].strip(): r.split("|")[2].strip() for r in text.splitlines()
+             if r.startswith("| ")}
+    assert cells["sugar_box"] == "2/3 (66.7%), 1 diverged"  # the per-object tables
+    assert cells["pear"] == "0/2 (0.0%), 1 crashed"
+    assert "1 crashed trial(s): p/pear#0." in text and "1 diverged trial(s): p/sugar_box#2." in text
+    assert failure_cause(trials[3]) == "crashed in plan (ZeroDivisionError)"
+    old = {k: v for k, v in trials[3].to_dict().items() if k not in ("crashed", "traceback")}
+    assert TrialResult.from_dict(old).crashed  # files written before: read from the error text
 
 
 def test_ray_backend_without_ray_says_how_to_get_it():

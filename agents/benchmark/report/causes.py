@@ -1,6 +1,7 @@
 """Why a trial failed, read from its recorded terms (no threshold of ours decides an outcome).
 
-The cause of a failed trial is the first that applies of: the planning error (for a planner
+The cause of a failed trial is the first that applies of: a crash (an unexpected exception in
+planning or execution), the planning error (for a planner
 that raised :class:`~dexgrasp_env.errors.InfeasibleError` with its rejection counts, the reason
 that rejected the most candidates), the execution
 error, a divergence, an approach collision (``info["approach_collision"]``), joints clipped at
@@ -25,6 +26,8 @@ def failure_cause(t: TrialResult) -> str | None:
     if t.error:
         stage, _, rest = t.error.partition(": ")
         kind = rest.split(":", 1)[0]
+        if t.crashed:
+            return f"crashed in {stage} ({kind.replace(' (unexpected)', '')})"
         top = _top_rejection(info.get("plan_rejections") or {})
         if stage == "plan" and top:
             return f"plan failed ({kind}; most rejected by {top})"

@@ -11,7 +11,7 @@ from dexgrasp_agents.benchmark.results import BenchmarkResult
 STYLE = ("body{font-family:sans-serif;margin:1.5em;max-width:1400px}"
          "table{border-collapse:collapse;margin:.5em 0;font-size:13px}"
          "td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
-         "th{background:#eee}.note{color:#555;font-size:12px;max-width:1000px}"
+         "th{background:#eee}.warn{color:#a00}.note{color:#555;font-size:12px;max-width:1000px}"
          ".imgs{display:flex;flex-wrap:wrap;gap:8px}.imgs figure{margin:0;font-size:11px}"
          ".imgs img{width:220px}")
 
@@ -37,6 +37,18 @@ def _videos(result: BenchmarkResult, image: str) -> list[str]:
             if result.out_dir is not None and (result.out_dir / f"{stem}{ext}").is_file()]
 
 
+def _crash_warning(result: BenchmarkResult) -> list[str]:
+    """The crashed trials' warning with the first traceback (nothing when none crashed)."""
+    crashed = result.crashed()
+    if not crashed:
+        return []
+    first = crashed[0]
+    return [f'<p class="warn"><b>Warning: {len(crashed)} trial(s) crashed</b> (an exception that '
+            "is not a DexGraspError: a bug, counted as failed and listed as 'crashed' in every "
+            f"table). First: {escape(first.planner)}/{escape(first.object)}#{first.trial}: "
+            f"{escape(first.error or '')}</p><pre>{escape(first.traceback or '')}</pre>"]
+
+
 def write_index(result: BenchmarkResult, tables: list[Table], diversity: list[dict],
                 path: Path) -> None:
     """Write the page: settings, tables, plots, diversity grids, the per-trial images, files."""
@@ -48,6 +60,7 @@ def write_index(result: BenchmarkResult, tables: list[Table], diversity: list[di
              f"{result.seed}, point cloud {escape(str(s.get('point_cloud')))}, trials "
              f"{escape(str(s.get('trials')))}, {len(result.trials)} trials "
              f"({s.get('resumed', 0)} resumed from files).</p>",
+             *_crash_warning(result),
              "<p>" + " · ".join(f'<a href="#{t.key}">{escape(t.title)}</a>' for t in tables)
              + "</p>"]
     parts += [table_html(t) for t in tables]

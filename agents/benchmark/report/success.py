@@ -6,7 +6,7 @@ from __future__ import annotations
 from dexgrasp_agents.benchmark.paper_data import PAPER_METHODS, PAPER_PER_OBJECT, PAPER_TOTALS
 from dexgrasp_agents.benchmark.report.stats import frac, pct
 from dexgrasp_agents.benchmark.report.table import Table
-from dexgrasp_agents.benchmark.results import BenchmarkResult
+from dexgrasp_agents.benchmark.results import BenchmarkResult, Tally
 
 SOURCE = ("Paper: hardware trials (6 per object for the CVAE methods, 3 for the hardcoded "
           "baseline; the ablations on the seen objects only), totals over this run's objects "
@@ -32,8 +32,14 @@ def _paper_cell(value: tuple[int, int] | None) -> str:
     return "-" if value is None else f"{frac(*value)} ({pct(*value)})"
 
 
-def _sim_cell(ok: int, n: int) -> str:
-    return f"{frac(ok, n)} ({pct(ok, n)})" if n else "-"
+def _sim_cell(tally: Tally) -> str:
+    """``"ok/n (pct)"``, then the failed trials that crashed or diverged, when there are any."""
+    if not tally.trials:
+        return "-"
+    extra = [f"{k} {name}" for k, name in ((tally.crashed, "crashed"),
+                                           (tally.diverged, "diverged")) if k]
+    cell = f"{frac(tally.successes, tally.trials)} ({pct(tally.successes, tally.trials)})"
+    return cell + (f", {', '.join(extra)}" if extra else "")
 
 
 def category_table(result: BenchmarkResult, category: str) -> Table:
@@ -43,9 +49,9 @@ def category_table(result: BenchmarkResult, category: str) -> Table:
     rows = []
     for name in result.objects(category):
         rows.append([name] + [c for p in planners for c in (
-            _sim_cell(*result.counts(p, name)), _paper_cell(_paper(p, name, True)))])
+            _sim_cell(result.tally(p, name)), _paper_cell(_paper(p, name, True)))])
     rows.append([f"**{category} total**"] + [c for p in planners for c in (
-        _sim_cell(*result.counts(p, category=category)),
+        _sim_cell(result.tally(p, category=category)),
         _paper_cell(_paper(p, category, False, result.objects(category))))])
     title = f"{category.capitalize()} objects grasp statistics ({result.protocol}, {result.physics})"
     return Table(f"objects_{category}", title, header, rows, SOURCE)
@@ -57,40 +63,46 @@ def summary_table(result: BenchmarkResult) -> Table:
     header = ["Planner"] + [f"{c.capitalize()} ({len(result.objects(c))}) {w}"
                             for c in cats for w in ("sim", "paper")]
     header += [f"Overall ({len(result.objects())}) {w}" for w in ("sim", "paper")]
-    header.append("No plan (sim)")
+    header += ["No plan (sim)", "Crashed (sim)", "Diverged (sim)"]
     rows = []
     for p in result.planners():
         row: list[object] = [p if p not in PAPER_METHODS else f"{p} ({PAPER_METHODS[p]})"]
         for c in cats:
-            row += [_sim_cell(*result.counts(p, category=c)),
+            row += [_sim_cell(result.tally(p, category=c)),
                     _paper_cell(_paper(p, c, False, result.objects(c)))]
-        row += [_sim_cell(*result.counts(p)),
+        row += [_sim_cell(result.tally(p)),
                 _paper_cell(_paper(p, "overall", False, result.objects()))]
         trials = result.select(p)
-        row.append(frac(sum(bool(t.error and t.error.startswith("plan:")) for t in trials),
-                        len(trials)))
+        row += [frac(sum(t.no_plan for t in trials), len(trials)),
+                frac(sum(t.crashed for t in trials), len(trials)),
+                frac(sum(t.diverged for t in trials), len(trials))]
         rows.append(row)
-    note = SOURCE + " 'No plan': trials whose planner raised (e.g. InfeasibleError); they count as failures."
-    bad = result.diverged()
-    if bad:
-        note += (f" {len(bad)} diverged trial(s) left out of every count: "
-                 + ", ".join(f"{t.planner}/{t.object}#{t.trial}" for t in bad))
+    note = SOURCE + (" 'No plan': trials whose planner found none (it raised a DexGraspError, e.g. "
+                     "InfeasibleError). 'Crashed': trials whose planner or execution raised any "
+                     "other exception (a bug; its traceback is in trials.csv and results.json). "
+                     "'Diverged': trials whose simulation blew up. All three count as failures, "
+                     "and every rate names its crashed and diverged trials beside it.")
+    for kind, bad in (("crashed", result.crashed()), ("diverged", result.diverged())):
+        if bad:
+            note += (f" {len(bad)} {kind} trial(s): "
+                     + ", ".join(f"{t.planner}/{t.object}#{t.trial}" for t in bad) + ".")
     return Table("table1", "Table 1: object grasping statistics", header, rows, note)
 
 
 def per_object_rows(result: BenchmarkResult) -> Table:
     """Long form for CSV: one row per planner and object with ours and the paper's counts."""
-    header = ["planner", "object", "category", "successes", "trials", "paper_successes",
-              "paper_trials"]
+    header = ["planner", "object", "category", "successes", "trials", "crashed", "diverged",
+              "paper_successes", "paper_trials"]
     rows = []
     for p in result.planners():
         for name in result.objects():
-            ok, n = result.counts(p, name)
-            if not n:
+            tally = result.tally(p, name)
+            if not tally.trials:
                 continue
             cat = result.select(p, name)[0].category
             paper = _paper(p, name, True) or (None, None)
-            rows.append([p, name, cat, ok, n, *paper])
+            rows.append([p, name, cat, tally.successes, tally.trials, tally.crashed,
+                         tally.diverged, *paper])
     return Table("per_object", "Successes per planner and object", header, rows)
 
 
@@ -107,7 +119,8 @@ def agreement_table(result: BenchmarkResult) -> Table:
             ok, n = result.counts(p, name)
             if paper is None or not n or abs(ok / n - paper[0] / paper[1]) <= 1 / 3 + 1e-9:
                 continue
-            rows.append([p, name, frac(ok, n), frac(*paper), main_cause(result.select(p, name))])
+            rows.append([p, name, _sim_cell(result.tally(p, name)), frac(*paper),
+                         main_cause(result.select(p, name))])
     agree = sum(1 for p in result.planners() for o in result.objects()
                 if _paper(p, o, True) and result.counts(p, o)[1]) - len(rows)
     note = (f"{agree} (planner, object) pairs agree with the paper within one trial in three; "

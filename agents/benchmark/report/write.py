@@ -20,7 +20,8 @@ from dexgrasp_agents.benchmark.results import BenchmarkResult
 from dexgrasp_agents.benchmark.store import safe
 
 TRIAL_COLUMNS = ("planner", "object", "category", "mode", "trial", "env_seed", "success",
-                 "error", "plan_time", "exec_time", "diverged", "image", "export")
+                 "error", "plan_time", "exec_time", "diverged", "crashed", "image", "export",
+                 "traceback")
 
 
 def report_tables(result: BenchmarkResult) -> list[Table]:
@@ -58,7 +59,8 @@ def write_report(result: BenchmarkResult) -> dict[str, Path]:
     diversity = [write_grid(result, p, o, out / f"diversity_{safe(p)}_{safe(o)}.png")
                  for o in (result.settings.get("render_all") or [])
                  if o in result.objects() for p in result.planners()]
-    md = ["# dexgrasp-bench report", _settings_line(result), *[t.markdown() for t in tables],
+    md = ["# dexgrasp-bench report", _settings_line(result), *crash_lines(result),
+          *[t.markdown() for t in tables],
           "### Diversity (Fig. 4)", *[_diversity_line(d) for d in diversity]]
     files["markdown"] = out / "report.md"
     files["markdown"].write_text("\n\n".join(md) + "\n")
@@ -92,6 +94,19 @@ def _settings_line(result: BenchmarkResult) -> str:
             f"trials, {s.get('resumed', 0)} resumed from files.")
 
 
+def crash_lines(result: BenchmarkResult) -> list[str]:
+    """A warning paragraph when trials crashed (empty list otherwise): how many, and the first
+    one's traceback, so a bug in a planner cannot pass for an infeasible grasp."""
+    crashed = result.crashed()
+    if not crashed:
+        return []
+    first = crashed[0]
+    return [f"**Warning: {len(crashed)} trial(s) crashed** (an exception that is not a "
+            f"DexGraspError: a bug, counted as failed and listed as 'crashed' in every table). "
+            f"First: {first.planner}/{first.object}#{first.trial} ({first.mode}): {first.error}",
+            "```text\n" + (first.traceback or first.error or "").rstrip() + "\n```"]
+
+
 def _diversity_line(d: dict) -> str:
     img = f" ![grid]({d['image']})" if d.get("image") else ""
     plural = "" if d["distinct"] == 1 else "s"
@@ -99,4 +114,4 @@ def _diversity_line(d: dict) -> str:
             f"clustered at {d['radius_m'] * 100:.0f} cm) among {d['successes']} successes.{img}")
 
 
-__all__ = ["TRIAL_COLUMNS", "report_tables", "write_report", "write_trials_csv"]
+__all__ = ["TRIAL_COLUMNS", "crash_lines", "report_tables", "write_report", "write_trials_csv"]
