@@ -13,7 +13,8 @@ from pathlib import Path
 import mujoco
 
 from dexgrasp_env.objects import ObjectAsset, list_objects, load_object
-from dexgrasp_env.objects.catalog import SETS
+from dexgrasp_env.errors import unknown_name
+from dexgrasp_env.objects.catalog import SETS, is_catalog_name
 
 
 def is_mesh_path(spec: str) -> bool:
@@ -29,6 +30,10 @@ def expand_objects(specs: str | list[str]) -> list[str]:
     for item in (s.strip() for s in items):
         names = list_objects() if item == "all" else list_objects(item) if item in SETS else [item]
         out.extend(n for n in names if n and n not in out)
+    for name in out:  # a typo is bad input: refused before any work, not a failed task
+        if not (is_catalog_name(name) or name.startswith("ycb:") or is_mesh_path(name)):
+            raise unknown_name("object, object set or mesh path", name,
+                               [*list_objects(), *SETS, "all", "ycb:<name>", "<mesh file path>"])
     return out
 
 

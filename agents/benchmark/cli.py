@@ -13,7 +13,8 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from dexgrasp_env.errors import DexGraspError
+from dexgrasp_env.cli import run_command
+from dexgrasp_env.errors import EXIT_DONE, EXIT_FAILED
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -61,23 +62,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the process exit status (2 on bad arguments)."""
+    """Entry point; returns the exit status (docs/cli.md): 0 done, 1 a trial crashed, 2 bad
+    input (a flag, a planner, an object) or bad data (a trial file of another run)."""
+    args = build_parser().parse_args(argv)
+    return run_command("dexgrasp-bench", lambda: _run(args))
+
+
+def _run(args: argparse.Namespace) -> int:
     from dexgrasp_agents.benchmark.report.success import format_report
     from dexgrasp_agents.benchmark.runner import run_benchmark
 
-    args = build_parser().parse_args(argv)
-    try:
-        result = run_benchmark(
-            args.planners, args.objects, args.trials, protocol=args.protocol,
-            physics=args.physics, seed=args.seed, out_dir=args.out, workers=args.workers,
-            backend=args.backend, point_cloud=args.point_cloud, point_noise=args.point_noise,
-            n_points=args.n_points, rejected_trials=args.rejected_trials,
-            export_dir=args.export_dexgraspbench, default_density=args.default_density,
-            object_mass=args.object_mass,
-            render=not args.no_render, video=args.video, progress=not args.quiet)
-    except DexGraspError as err:
-        print(f"dexgrasp-bench: error: {err}", file=sys.stderr)
-        return 2
+    result = run_benchmark(
+        args.planners, args.objects, args.trials, protocol=args.protocol,
+        physics=args.physics, seed=args.seed, out_dir=args.out, workers=args.workers,
+        backend=args.backend, point_cloud=args.point_cloud, point_noise=args.point_noise,
+        n_points=args.n_points, rejected_trials=args.rejected_trials,
+        export_dir=args.export_dexgraspbench, default_density=args.default_density,
+        object_mass=args.object_mass,
+        render=not args.no_render, video=args.video, progress=not args.quiet)
     print(format_report(result))
     if result.out_dir is not None:
         print(f"\nwrote the report to {result.out_dir / 'index.html'} (and report.md, tables/, "
@@ -89,13 +91,13 @@ def _crash_status(result: Any) -> int:
     """1 (with a warning and the first traceback on stderr) when any trial crashed, else 0."""
     crashed = result.crashed()
     if not crashed:
-        return 0
+        return EXIT_DONE
     first = crashed[0]
     print(f"dexgrasp-bench: warning: {len(crashed)} of {len(result.trials)} trial(s) crashed (an "
           "exception that is not a DexGraspError; counted as failed, 'crashed' in every table). "
           f"First: {first.planner}/{first.object}#{first.trial}: {first.error}\n"
           f"{(first.traceback or '').rstrip()}", file=sys.stderr)
-    return 1
+    return EXIT_FAILED
 
 
 if __name__ == "__main__":

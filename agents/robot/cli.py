@@ -5,9 +5,10 @@
                   [--point-noise M] [--max-plans N] --out DIR
 
 Writes ``DIR/decisions.jsonl`` (every decision) and ``DIR/observed_object.obj`` (the model).
-Exit status: 0 executed (or a complete dry run), 2 no plan passed the simulation gate (or
-perception failed), 3 a robot error while connecting or executing, 1 a bad argument or setup
-(e.g. the ``real`` extra missing: the one-line message names it). docs/robot.md.
+Exit status (docs/cli.md): 0 executed (or a complete dry run); 1 no plan passed the simulation
+gate (the planner found none or raised: its message on stderr; perception failed; the gate
+failed); 2 a bad argument, config file or setup (e.g. the ``real`` extra missing: the one-line
+message names it); 3 a robot error while connecting or executing. docs/robot.md.
 """
 
 from __future__ import annotations
@@ -45,23 +46,24 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (see the module docstring)."""
     args = build_parser().parse_args(argv)
+    from dexgrasp_env.cli import run_command
+
+    return run_command("dexgrasp-plan", lambda: _run(args))
+
+
+def _run(args: argparse.Namespace) -> int:
     from dexgrasp_agents.planners import make_planner
     from dexgrasp_agents.robot.config import load_config
     from dexgrasp_agents.robot.factory import make_robot
     from dexgrasp_agents.robot.pipeline import run_pipeline
-    from dexgrasp_env.errors import DexGraspError
 
-    try:
-        config = load_config(args.config)
-        if args.max_plans is not None:
-            config = replace(config, max_plans=args.max_plans)
-        planner = make_planner(args.planner)
-        robot = make_robot(args.robot, config, object_spec=args.object,
-                           object_mass=args.object_mass, seed=args.seed,
-                           point_noise=args.point_noise, dry_run=args.dry_run)
-    except DexGraspError as err:
-        print(f"dexgrasp-plan: error: {err}", file=sys.stderr)
-        return 1
+    config = load_config(args.config)
+    if args.max_plans is not None:
+        config = replace(config, max_plans=args.max_plans)
+    planner = make_planner(args.planner)
+    robot = make_robot(args.robot, config, object_spec=args.object,
+                       object_mass=args.object_mass, seed=args.seed,
+                       point_noise=args.point_noise, dry_run=args.dry_run)
     result = run_pipeline(robot, planner, config, args.out, seed=args.seed)
     stream = sys.stdout if result.exit_code == 0 else sys.stderr
     print(f"dexgrasp-plan: {result.message} (log: {os.path.join(args.out, 'decisions.jsonl')})",

@@ -18,6 +18,7 @@ import numpy as np
 
 from dexgrasp_agents.robot.frames import as_transform
 from dexgrasp_agents.robot.safety import SafetyLimits
+from dexgrasp_env.env.assets import OBJECT_MASS_RANGE
 from dexgrasp_env.errors import AssetError, InvalidArgumentError, unknown_name
 from dexgrasp_env.execution import ExecutionConfig
 from dexgrasp_env.validation import check_positive
@@ -115,8 +116,12 @@ class RobotConfig:
         for name in ("control_rate", "table_tolerance", "transfer_speed", "tracking_tolerance",
                      "tracking_wrist_tolerance"):
             check_positive(name, getattr(self, name))
-        if self.assumed_object_mass is not None:
-            check_positive("assumed_object_mass", self.assumed_object_mass)
+        if self.assumed_object_mass is not None:  # the gate's scene must be able to hold it
+            lo, hi = OBJECT_MASS_RANGE
+            mass = check_positive("assumed_object_mass", self.assumed_object_mass)
+            if not lo <= mass <= hi:
+                raise InvalidArgumentError(f"assumed_object_mass must be in [{lo:g}, {hi:g}] kg "
+                                           f"(the simulation gate's range), got {mass!r}")
         for name in ("max_plans", "tracking_ticks", "max_cloud_points"):
             check_positive(name, getattr(self, name), integer=True)
         check_positive("smoothing_neighbours", self.smoothing_neighbours, allow_zero=True,

@@ -6,11 +6,14 @@ act on it without reading the source.
 
 from __future__ import annotations
 
-from dexgrasp_env.errors import DexGraspError
+from dexgrasp_env.errors import EXIT_BAD_INPUT, EXIT_ROBOT, DexGraspError
 
 
 class RobotError(DexGraspError, RuntimeError):
-    """Base class of every error a :class:`~dexgrasp_agents.robot.base.Robot` raises."""
+    """Base class of every error a :class:`~dexgrasp_agents.robot.base.Robot` raises (exit
+    status :data:`~dexgrasp_env.errors.EXIT_ROBOT`, docs/cli.md)."""
+
+    exit_code = EXIT_ROBOT
 
 
 class RobotNotConnectedError(RobotError):
@@ -39,7 +42,10 @@ class TrackingError(RobotError):
 
 class MissingExtraError(RobotError, ImportError):
     """An optional dependency of a robot adapter is not installed; the message names the extra
-    (``pip install -e ".[real]"``) and the missing module."""
+    (``pip install -e ".[real]"``) and the missing module. A setup error, not the robot's: exit
+    status :data:`~dexgrasp_env.errors.EXIT_BAD_INPUT`."""
+
+    exit_code = EXIT_BAD_INPUT
 
 
 __all__ = ["LimitViolationError", "MissingExtraError", "RobotConnectionError", "RobotError",

@@ -14,11 +14,18 @@
 
 Every step is logged to ``DIR/decisions.jsonl`` (:mod:`dexgrasp_agents.robot.decisions`). A
 robot error (disconnect, timeout, tracking, limits) is logged as ``abort`` with its name and
-message; the ticks sent before it are in the log already.
+message; the ticks sent before it are in the log already. An error raised by the planner or
+inside the simulation gate also ends in ``abort``, with its type, message and (for an exception
+that is not a DexGraspError) traceback; nothing is sent to the robot.
+
+Exit codes (docs/cli.md): 0 executed (or a complete dry run), 1 no plan passed the gate (the
+planner found none or raised, perception failed, the gate failed to run), 2 an error inside the
+gate that names bad input (e.g. an object mass outside the scene's range), 3 a robot error.
 """
 
 from __future__ import annotations
 
+import traceback
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,11 +43,22 @@ from dexgrasp_agents.robot.gate import lift_outcome, simulation_gate
 from dexgrasp_agents.robot.stream import Tracking, stream
 from dexgrasp_agents.robot.support import add_table_footprint, table_plane
 from dexgrasp_agents.robot.trajectory import Trajectory
-from dexgrasp_env.errors import DexGraspError
+from dexgrasp_env.errors import EXIT_DONE, EXIT_FAILED, EXIT_ROBOT, DexGraspError
 
-EXIT_EXECUTED, EXIT_NOT_VALIDATED, EXIT_ROBOT_ERROR = 0, 2, 3
+EXIT_EXECUTED, EXIT_NOT_VALIDATED, EXIT_ROBOT_ERROR = EXIT_DONE, EXIT_FAILED, EXIT_ROBOT
 """Exit codes: executed (or a complete dry run); no plan passed the gate (or perception failed);
-the robot failed while connecting or executing."""
+the robot failed while connecting or executing (docs/cli.md)."""
+
+
+@dataclass(frozen=True)
+class Search:
+    """The outcome of step 4: the validated trajectory (None if no plan passed), the plans tried,
+    why the search stopped, and the exit code if it ended without one."""
+
+    trajectory: Trajectory | None
+    tried: int
+    why: str
+    exit_code: int = EXIT_NOT_VALIDATED
 
 
 @dataclass(frozen=True)
@@ -93,30 +111,53 @@ def perceive(obs: dict, config: RobotConfig, out: Path, mass: float | None, log:
 
 def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path: Path,
                         start_q: np.ndarray, config: RobotConfig, log: DecisionLog,
-                        rng: np.random.Generator, seed: int) -> tuple[Trajectory | None, int, str]:
-    """Step 4: the trajectory of the first plan that passed the gate (None if none did), the
-    number of plans tried, and why the search stopped."""
+                        rng: np.random.Generator, seed: int) -> Search:
+    """Step 4: the trajectory of the first plan that passed the gate, or why none did. A planner
+    that raises ends the search (its error and message logged with the ``plan`` event); an
+    exception inside the gate ends it too (logged with ``sim_validation``), with the error's
+    exit code (a DexGraspError's own, else :data:`EXIT_NOT_VALIDATED`)."""
     seen: list[np.ndarray] = []
     for attempt in range(config.max_plans):
         try:
             plan = planner.plan({"point_cloud": points}, rng)
-        except DexGraspError as err:
-            log.write("plan", attempt=attempt, error=f"{type(err).__name__}: {err}")
-            return None, attempt, f"the planner found no further plan ({type(err).__name__})"
+        except Exception as err:  # noqa: BLE001 - logged and reported, never sent on
+            log.write("plan", attempt=attempt, **_error_terms(err))
+            found = "found no further plan" if attempt else "found no plan"
+            return Search(None, attempt, f"the planner {found}: {_describe(err)}")
         if any(np.allclose(plan.q, q) for q in seen):
             log.write("plan", attempt=attempt, duplicate=True, note="the planner returned a "
                       "plan already tried; no further plans")
-            return None, attempt, "the planner returned a plan already tried"
+            return Search(None, attempt, "the planner returned a plan already tried")
         seen.append(plan.q)
         log.write("plan", attempt=attempt, planner=plan.planner, q=plan.q,
                   certified=plan.certificate.certified, has_pregrasp=plan.pregrasp is not None)
-        gate = simulation_gate(plan, mesh_path, model.assumed_mass, model.pose, start_q, config,
-                               seed)
+        try:
+            gate = simulation_gate(plan, mesh_path, model.assumed_mass, model.pose, start_q,
+                                   config, seed)
+        except Exception as err:  # noqa: BLE001 - the gate could not judge: nothing passes
+            log.write("sim_validation", attempt=attempt, passed=False, **_error_terms(err))
+            code = err.exit_code if isinstance(err, DexGraspError) else EXIT_NOT_VALIDATED
+            return Search(None, attempt + 1, f"the simulation gate failed on plan {attempt}: "
+                          f"{_describe(err)}", code)
         log.write("sim_validation", attempt=attempt, passed=gate.passed, reasons=gate.reasons,
                   executor=gate.executor, stream=gate.stream)
         if gate.passed:
-            return gate.trajectory, attempt + 1, "passed"
-    return None, config.max_plans, f"the limit of {config.max_plans} plans was reached"
+            return Search(gate.trajectory, attempt + 1, "passed")
+    return Search(None, config.max_plans, f"the limit of {config.max_plans} plans was reached")
+
+
+def _describe(err: BaseException) -> str:
+    """``"<Type>: <message>"``, marked unexpected for an exception that is not a DexGraspError."""
+    kind = "" if isinstance(err, DexGraspError) else " (unexpected)"
+    return f"{type(err).__name__}{kind}: {err}"
+
+
+def _error_terms(err: BaseException) -> dict[str, Any]:
+    """The log terms of an error: its description, and the traceback of an unexpected one."""
+    terms: dict[str, Any] = {"error": _describe(err)}
+    if not isinstance(err, DexGraspError):
+        terms["traceback"] = traceback.format_exc()
+    return terms
 
 
 def execute(robot: Robot, trajectory: Trajectory, config: RobotConfig, log: DecisionLog,
@@ -165,17 +206,22 @@ def run_pipeline(robot: Robot, planner: Any, config: RobotConfig, out_dir: str |
                 except DexGraspError as err:
                     return _abort(log, EXIT_NOT_VALIDATED, f"perception failed: {err}", 0)
                 start_q = q_from_action(obs, invert(config.T_base_world))
-                trajectory, tried, why = find_validated_plan(planner, points, model, mesh_path,
-                                                             start_q, config, log, rng, seed)
-                if trajectory is None:
-                    return _abort(log, EXIT_NOT_VALIDATED, f"no plan passed the simulation "
-                                  f"gate ({tried} tried; {why}); nothing was sent to the "
-                                  "robot", tried)
-                sent, outcome = execute(robot, trajectory, config, log, realtime)
+                search = find_validated_plan(planner, points, model, mesh_path, start_q,
+                                             config, log, rng, seed)
+                tried = search.tried
+                if search.trajectory is None:
+                    return _abort(log, search.exit_code, f"no plan passed the simulation "
+                                  f"gate ({tried} tried; {search.why}); nothing was sent to "
+                                  "the robot", tried)
+                sent, outcome = execute(robot, search.trajectory, config, log, realtime)
         except RobotError as err:
             sent = sum(e["event"] == "command" for e in log.events)
-            return _abort(log, EXIT_ROBOT_ERROR, f"robot error after {sent} ticks: "
+            return _abort(log, err.exit_code, f"robot error after {sent} ticks: "
                           f"{type(err).__name__}: {err}", tried, error=type(err).__name__)
+        except Exception as err:  # noqa: BLE001 - a bug: the log still ends with why
+            code = err.exit_code if isinstance(err, DexGraspError) else EXIT_FAILED
+            return _abort(log, code, f"the pipeline failed: {_describe(err)}", tried,
+                          **_error_terms(err))
         event = "dry_run_complete" if robot.dry_run else "executed"
         log.write(event, ticks=sent, outcome=outcome)
         message = (f"{'dry run: ' if robot.dry_run else ''}{sent} ticks "
@@ -188,5 +234,5 @@ def _abort(log: DecisionLog, code: int, message: str, tried: int, **extra: Any) 
     return PipelineResult(False, code, message, tried)
 
 
-__all__ = ["EXIT_EXECUTED", "EXIT_NOT_VALIDATED", "EXIT_ROBOT_ERROR", "PipelineResult",
+__all__ = ["EXIT_EXECUTED", "EXIT_NOT_VALIDATED", "EXIT_ROBOT_ERROR", "PipelineResult", "Search",
            "execute", "find_validated_plan", "perceive", "run_pipeline"]

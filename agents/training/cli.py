@@ -14,7 +14,8 @@ import sys
 
 from dexgrasp_agents.models.config import PRESETS, preset
 from dexgrasp_agents.training.config import TrainConfig
-from dexgrasp_env.errors import DexGraspError
+from dexgrasp_env.cli import run_command
+from dexgrasp_env.errors import EXIT_DONE
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -48,40 +49,37 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit status (docs/cli.md): 0 done, 2 bad input or bad data (a
+    flag, the dataset folder, a checkpoint file)."""
     a = _parser().parse_args(argv)
     if a.model == "export-cvae":
-        return _export(a.src, a.dst)
+        return run_command("dexgrasp-train", lambda: _export(a.src, a.dst))
+    return run_command("dexgrasp-train", lambda: _train(a))
+
+
+def _train(a: argparse.Namespace) -> int:
     from dexgrasp_agents.training.loop import train
 
     overrides = {k: v for k, v in (("latent_dim", a.latent_dim), ("alpha", a.alpha),
                                    ("num_points", a.num_points)) if v is not None}
-    try:
-        cfg = preset(a.preset, **overrides)
-        tc = TrainConfig(data=a.data, out=a.out, epochs=a.epochs, batch_size=a.batch_size,
-                         lr=a.lr, lr_final=min(a.lr_final, a.lr), seed=a.seed, jitter=a.jitter,
-                         test_per_object=a.test_per_object, camera_clouds=a.camera_clouds,
-                         device=a.device, threads=a.threads,
-                         progress=not a.no_progress)
-        row = train(cfg, tc)
-    except DexGraspError as e:
-        print(f"dexgrasp-train: error: {e}", file=sys.stderr)
-        return 2
+    cfg = preset(a.preset, **overrides)
+    tc = TrainConfig(data=a.data, out=a.out, epochs=a.epochs, batch_size=a.batch_size,
+                     lr=a.lr, lr_final=min(a.lr_final, a.lr), seed=a.seed, jitter=a.jitter,
+                     test_per_object=a.test_per_object, camera_clouds=a.camera_clouds,
+                     device=a.device, threads=a.threads, progress=not a.no_progress)
+    row = train(cfg, tc)
     print("final:", {k: (round(v, 5) if isinstance(v, float) else v) for k, v in row.items()})
     print(f"run: {tc.out} (last.pt, best.pt, log.csv, curves.png)")
-    return 0
+    return EXIT_DONE
 
 
 def _export(src: str, dst: str) -> int:
     from dexgrasp_agents.models.checkpoint import export_checkpoint, read_checkpoint
 
-    try:
-        out = export_checkpoint(src, dst)
-    except DexGraspError as e:
-        print(f"dexgrasp-train: error: {e}", file=sys.stderr)
-        return 2
+    out = export_checkpoint(src, dst)
     ck = read_checkpoint(out)
     print(f"wrote {out} ({out.stat().st_size / 1e6:.2f} MB, epoch {ck['epoch']})")
-    return 0
+    return EXIT_DONE
 
 
 if __name__ == "__main__":

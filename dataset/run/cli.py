@@ -17,7 +17,7 @@ from pathlib import Path
 
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import BACKENDS
-from dexgrasp_env.errors import DexGraspError
+from dexgrasp_env.cli import run_command
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -147,15 +147,12 @@ def _export(a: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``dexgrasp-dataset`` console script; returns the exit code."""
+    """Entry point of the ``dexgrasp-dataset`` console script; returns the exit status
+    (docs/cli.md: 0 done, 1 ran and failed (a task failed), 2 bad input or bad data)."""
     a = _parser().parse_args(argv)
-    try:
-        commands = {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export,
-                    "validate": _validate, "add-camera-clouds": _add_clouds}
-        return commands[a.command](a)
-    except DexGraspError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    commands = {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export,
+                "validate": _validate, "add-camera-clouds": _add_clouds}
+    return run_command("dexgrasp-dataset", lambda: commands[a.command](a))
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ def test_unknown_object_fails_with_exit_code(tmp_path: Path, capsys) -> None:
     code = main(["generate", "--objects", "no_such_thing", "--points", "32", "--rest-poses", "1",
                  "--workers", "1", "--out", str(tmp_path / "o"), "--no-progress"])
     err = capsys.readouterr().err
-    assert code == 1 and "no_such_thing" in err and "valid choices" in err
+    assert code == 2 and "no_such_thing" in err and "valid choices" in err  # bad input (docs/cli.md)
 
 
 def test_bad_parameters_are_rejected(tmp_path: Path, capsys) -> None:

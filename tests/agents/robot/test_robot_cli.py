@@ -59,7 +59,7 @@ def test_missing_real_extra_gives_one_line_naming_it(monkeypatch, capsys, tmp_pa
     _hide_real_modules(monkeypatch)
     code = main(["--robot", "franka_allegro", "--planner", "hardcoded", "--out", str(tmp_path)])
     err = capsys.readouterr().err.strip()
-    assert code == 1 and len(err.splitlines()) == 1
+    assert code == 2 and len(err.splitlines()) == 1  # a setup error: bad input (docs/cli.md)
     assert "'real' extra" in err and 'pip install -e ".[real]"' in err
     with pytest.raises(MissingExtraError, match="franky"):
         make_robot("franka_allegro", RobotConfig())
@@ -72,7 +72,7 @@ def test_missing_real_extra_from_a_fresh_process(tmp_path):
             f"{str(tmp_path)!r}]))")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120)
-    assert proc.returncode == 1 and proc.stderr.strip().count("\n") == 0
+    assert proc.returncode == 2 and proc.stderr.strip().count("\n") == 0
     assert "'real' extra" in proc.stderr
 
 
