@@ -30,7 +30,9 @@ from dexgrasp_dataset.io.dexgraspbench_hand import (FINGER_KP, HandObjectScene, 
                                                     pregrasp_q, root_qpos, scaled_forces, squeeze_q,
                                                     surface_contact_q)
 from dexgrasp_dataset.io.dexgraspbench_object import lowest_point, write_object_folder
-from dexgrasp_dataset.io.meta import object_specs, read_info
+from dexgrasp_dataset.io.manifest import require_intact
+from dexgrasp_dataset.io.meta import read_info
+from dexgrasp_dataset.io.models import replay_objects
 from dexgrasp_dataset.io.shards import list_shards, safe_name
 from dexgrasp_env.errors import InvalidArgumentError
 
@@ -159,10 +161,12 @@ def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path, *,
     root, out = Path(dataset_dir), Path(out_dir).resolve()
     objects = Path(objects_dir).resolve() if objects_dir else out.parent / f"{out.name}_objects"
     params = read_info(root)["parameters"]
-    specs = object_specs(root)
+    shards = list_shards(root)
+    require_intact(root, shards)
+    specs = {name: obj.spec for name, obj in replay_objects(root).items()}  # replayable as made
     kin = cached_kinematics(params["hand"])
     summary = ExportSummary()
-    for shard in list_shards(root):
+    for shard in shards:
         cols = _rows(shard)
         for row, name in enumerate(cols["object"]):
             spec = specs.get(name, name)

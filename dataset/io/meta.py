@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.errors import DatasetError, InvalidArgumentError
 from dexgrasp_dataset.io.shards import atomic_write_bytes, safe_name
 
 
@@ -24,15 +24,35 @@ def write_json(path: Path, payload: dict[str, Any]) -> None:
 
 
 def read_json(path: Path) -> dict[str, Any]:
-    """Read a JSON document written by :func:`write_json`."""
-    return json.loads(Path(path).read_text())
+    """Read a JSON document written by :func:`write_json` (a JSON object).
+
+    Raises:
+        DatasetError: the file is unreadable, not JSON, or not a JSON object (naming the file).
+    """
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise DatasetError(f"{path} is not a readable JSON file ({type(err).__name__}: {err}); "
+                           f"{_REPAIR.get(path.name, _REPAIR_OTHER)}") from err
+    if not isinstance(doc, dict):
+        raise DatasetError(f"{path} must hold a JSON object, got {type(doc).__name__}; "
+                           f"{_REPAIR.get(path.name, _REPAIR_OTHER)}")
+    return doc
+
+
+_REPAIR = {"info.json": "it holds the run's parameters and seeds: restore it from a copy, or "
+                        "generate the dataset again into a new folder",
+           "manifest.json": "delete it: rerunning generate rebuilds it from the shards that read "
+                            "correctly and regenerates the others"}
+_REPAIR_OTHER = "delete it to recompute it (generate resumes)"
 
 
 def write_info(out_dir: Path, info: dict[str, Any]) -> None:
     """Write ``meta/info.json``; on resume the generation parameters must match the stored ones."""
     path = meta_dir(out_dir) / "info.json"
     if path.exists():
-        old = read_json(path).get("parameters", {})
+        old = read_info(out_dir)["parameters"]
         new = info.get("parameters", {})
         diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         if diff:
@@ -43,16 +63,42 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
             )
         merged = read_json(path)
         merged["objects"] = sorted(set(merged.get("objects", [])) | set(info.get("objects", [])))
-        info = {**info, "objects": merged["objects"]}
+        models = {**merged.get("object_models", {}), **info.get("object_models", {})}
+        info = {**info, "objects": merged["objects"], "object_models": models}
     write_json(path, info)
 
 
+def record_object_models(out_dir: Path, models: dict[str, dict[str, Any]]) -> None:
+    """Add ``models`` (object name -> :func:`object_model`) to ``meta/info.json``."""
+    info = read_info(out_dir)
+    merged = {**info.get("object_models", {}), **models}
+    if merged != info.get("object_models"):
+        write_json(Path(out_dir) / "meta" / "info.json", {**info, "object_models": merged})
+
+
+def object_model(spec: str, mass: float, mesh_sha256: str | None) -> dict[str, Any]:
+    """What replaying an object's records needs: the spec it was generated from (catalog name,
+    ``ycb:`` name or mesh path), the mass (kg) the generator simulated and, for a mesh file, the
+    SHA-256 of its bytes (so a changed file is refused, not replayed as something else)."""
+    return {"spec": spec, "mass": float(mass), "mesh_sha256": mesh_sha256}
+
+
 def read_info(out_dir: Path) -> dict[str, Any]:
-    """Read ``meta/info.json`` of a dataset folder."""
+    """Read ``meta/info.json`` of a dataset folder.
+
+    Raises:
+        InvalidArgumentError: no ``meta/info.json`` (not a dataset folder).
+        DatasetError: it is corrupt or lacks its ``parameters`` (naming the file).
+    """
     path = Path(out_dir) / "meta" / "info.json"
     if not path.is_file():
         raise InvalidArgumentError(f"{out_dir} is not a dataset folder: no meta/info.json")
-    return read_json(path)
+    info = read_json(path)
+    for key, kind in (("parameters", dict), ("objects", list)):
+        if not isinstance(info.get(key), kind):
+            raise DatasetError(f"{path} lacks its {key!r} ({kind.__name__}); "
+                               f"{_REPAIR['info.json']}")
+    return info
 
 
 def object_meta_path(out_dir: Path, object_name: str) -> Path:
@@ -63,8 +109,13 @@ def object_meta_path(out_dir: Path, object_name: str) -> Path:
 def object_specs(out_dir: Path) -> dict[str, str]:
     """Object name -> the spec it was generated from (catalog name, ``ycb:`` name or mesh path),
     from the ``meta/object-*.json`` files of a dataset folder."""
-    return {d["name"]: d["spec"]
-            for d in map(read_json, sorted((Path(out_dir) / "meta").glob("object-*.json")))}
+    out = {}
+    for path in sorted((Path(out_dir) / "meta").glob("object-*.json")):
+        doc = read_json(path)
+        if not isinstance(doc.get("name"), str) or not isinstance(doc.get("spec"), str):
+            raise DatasetError(f"{path} lacks the object's 'name' and 'spec'; {_REPAIR_OTHER}")
+        out[doc["name"]] = doc["spec"]
+    return out
 
 
 def failure_path(out_dir: Path, object_name: str, pose_index: int | None) -> Path:
@@ -83,9 +134,11 @@ __all__ = [
     "list_failures",
     "meta_dir",
     "object_meta_path",
+    "object_model",
     "object_specs",
     "read_info",
     "read_json",
+    "record_object_models",
     "write_info",
     "write_json",
 ]

@@ -27,6 +27,7 @@ import torch
 
 from dexgrasp_dataset.io.augment import augment_batch, move_to_pose
 from dexgrasp_dataset.io.camera_clouds import PoseClouds, read_pose_clouds
+from dexgrasp_dataset.io.manifest import require_intact
 from dexgrasp_dataset.io.meta import read_info
 from dexgrasp_dataset.io.shards import clouds_path, list_clouds, list_shards
 from dexgrasp_env.errors import InvalidArgumentError
@@ -52,12 +53,17 @@ class DatasetReader:
 
     Args:
         path: the folder written by ``dexgrasp-dataset generate`` (published shards only).
+
+    Raises:
+        InvalidArgumentError: not a dataset folder; DatasetError: a corrupt ``meta/info.json``,
+            or a shard whose footer does not read or whose row count is not the manifest's.
     """
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
         self.info: dict[str, Any] = read_info(self.path)
         self.shards = list_shards(self.path)
+        require_intact(self.path, self.shards)
         self._dataset = pads.dataset([str(s) for s in self.shards], format="parquet")
         self._pose_clouds: dict[tuple[str, int], PoseClouds] = {}
 

@@ -2,6 +2,7 @@
 
     dexgrasp-dataset generate --objects training --rest-poses 4 --points 256 --workers 2 \
         --seed 0 --out data/grasps
+    dexgrasp-dataset check data/grasps            # broken or missing shards (exit 2)
     dexgrasp-dataset stats data/grasps            # counts + data/grasps/stats.png
     dexgrasp-dataset export-dexgraspbench data/grasps data/dexgraspbench
     dexgrasp-dataset validate data/grasps --protocol lift --out data/grasps-lift.parquet
@@ -18,6 +19,7 @@ from pathlib import Path
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import BACKENDS
 from dexgrasp_env.cli import run_command
+from dexgrasp_env.errors import EXIT_BAD_INPUT, EXIT_DONE
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -67,10 +69,15 @@ def _parser() -> argparse.ArgumentParser:
                    help="computed (default): opened only as far as needed for DexGraspBench's "
                         "motion (wrist and fingers together); record: each record's pregrasp_q "
                         "(certified for our two-stage approach) where its straight path is clear")
+    k = sub.add_parser("check", help="check every shard against meta/manifest.json (footer, row "
+                       "count, content hash), that no shard is missing and every object replays "
+                       "as generated; exit 2 if not")
+    k.add_argument("dir")
     v = sub.add_parser("validate", help="replay every record in DexGrasp-v0 at its rest pose")
     v.add_argument("dir")
     v.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")
-    v.add_argument("--physics", default="default", help="default or dexgraspbench")
+    v.add_argument("--physics", default=None,
+                   help="default or dexgraspbench; default: the dataset's own (meta/info.json)")
     v.add_argument("--workers", type=int, default=1)
     v.add_argument("--out", required=True, help="output Parquet file, one row per record")
     v.add_argument("--no-progress", action="store_true")
@@ -78,6 +85,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _validate(a: argparse.Namespace) -> int:
+    from dexgrasp_dataset.io.models import replay_settings
     from dexgrasp_dataset.run.validate import validate
 
     t = validate(a.dir, a.out, protocol=a.protocol, physics=a.physics, workers=a.workers,
@@ -86,9 +94,20 @@ def _validate(a: argparse.Namespace) -> int:
     cert = t.column("certified").to_pylist() if t.num_rows else []
     div = sum(bool(d) for d in t.column("diverged").to_pylist()) if "diverged" in t.column_names else 0
     n_cert = sum(cert)
-    print(f"{a.protocol} ({a.physics}): {sum(ok)}/{len(ok)} records succeeded; certified "
+    physics = a.physics or replay_settings(a.dir)["physics"]
+    print(f"{a.protocol} ({physics}): {sum(ok)}/{len(ok)} records succeeded; certified "
           f"{sum(o for o, c in zip(ok, cert) if c)}/{n_cert}; diverged {div}; wrote {a.out}")
     return 0
+
+
+def _check(a: argparse.Namespace) -> int:
+    from dexgrasp_dataset.run.check import check_dataset
+
+    report = check_dataset(a.dir)
+    stream = sys.stdout if report.intact else sys.stderr
+    for line in report.lines():
+        print(line, file=stream)
+    return EXIT_DONE if report.intact else EXIT_BAD_INPUT
 
 
 def _generate(a: argparse.Namespace) -> int:
@@ -99,6 +118,8 @@ def _generate(a: argparse.Namespace) -> int:
                          camera_clouds=a.camera_clouds)
     s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend,
                  progress=not a.no_progress)
+    for name, why in sorted(s.repaired.items()):
+        print(f"regenerated broken shard {name}: {why}", file=sys.stderr)
     print(f"wrote {len(s.written)} shards ({s.records} grasps), skipped {len(s.skipped)} finished "
           f"shards, in {s.seconds:.1f} s")
     if a.camera_clouds:
@@ -151,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
     (docs/cli.md: 0 done, 1 ran and failed (a task failed), 2 bad input or bad data)."""
     a = _parser().parse_args(argv)
     commands = {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export,
-                "validate": _validate, "add-camera-clouds": _add_clouds}
+                "validate": _validate, "add-camera-clouds": _add_clouds, "check": _check}
     return run_command("dexgrasp-dataset", lambda: commands[a.command](a))
 
 

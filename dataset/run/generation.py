@@ -2,10 +2,15 @@
 
 1. ``meta/info.json`` is written (or checked against the stored parameters when resuming) and
    temporaries of a killed run are removed.
-2. Objects without ``meta/object-<name>.json`` get their rest poses (one task per object).
-3. Every (object, rest pose) without a published shard becomes one task; its records come back to
-   this process, which publishes the shard atomically. Failures are written to
-   ``meta/failed-*.json`` and reported; the other tasks go on.
+2. Objects without ``meta/object-<name>.json`` get their rest poses (one task per object); the
+   mass each was simulated with (and its mesh file's hash) goes to ``info.json``'s
+   ``object_models``, so that the records can be replayed faithfully.
+3. Every (object, rest pose) without an intact published shard becomes one task: a shard on disk
+   is skipped only if its footer reads and its row count and content hash are those of
+   ``meta/manifest.json`` (:mod:`dexgrasp_dataset.io.manifest`); a broken one is deleted and
+   regenerated (``RunSummary.repaired``), an unlisted readable one adopted. Its records come back
+   to this process, which publishes the shard atomically and lists it in the manifest. Failures
+   are written to ``meta/failed-*.json`` and reported; the other tasks go on.
 4. With ``config.camera_clouds`` K > 0: every published shard without a
    ``clouds-<object>-<pose>.parquet`` gets its K camera clouds
    (:mod:`dexgrasp_dataset.run.camera_clouds`), published atomically the same way.
@@ -24,6 +29,7 @@ from dexgrasp_dataset.io import meta
 from dexgrasp_dataset.caches import expand_objects, is_mesh_path
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import make_pool
+from dexgrasp_dataset.io.manifest import read_manifest, record_shard, shard_problem
 from dexgrasp_dataset.io.schema import SCHEMA_VERSION, records_table
 from dexgrasp_dataset.io.shards import publish_shard, remove_stale_temporaries, safe_name, shard_path
 from dexgrasp_dataset.run.task import ObjectPlan, PoseResult, plan_object, run_pose
@@ -42,6 +48,7 @@ class RunSummary:
     seconds: float = 0.0
     clouds_written: list[Path] = field(default_factory=list)
     clouds_skipped: list[Path] = field(default_factory=list)
+    repaired: dict[str, str] = field(default_factory=dict)  # shard name -> what was wrong
 
 
 def _info(config: GenerateConfig, objects: list[str]) -> dict[str, Any]:
@@ -77,6 +84,8 @@ def _plans(pool: Any, specs: list[str], config: GenerateConfig, out: Path,
         meta.failure_path(out, key, None).unlink(missing_ok=True)
         meta.write_json(meta.object_meta_path(out, key), plan.__dict__)
         plans.append(plan)
+    meta.record_object_models(out, {p.name: meta.object_model(p.spec, p.mass, p.mesh_sha256)
+                                    for p in plans if p.mass is not None})
     return sorted(plans, key=lambda p: specs.index(p.spec) if p.spec in specs else len(specs))
 
 
@@ -155,15 +164,29 @@ def _camera_clouds(pool: Any, out: Path, config: GenerateConfig, summary: RunSum
 def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path,
                summary: RunSummary) -> list[tuple[str, int, dict, GenerateConfig]]:
     jobs = []
+    listed = read_manifest(out)
     for plan in plans:
         for k, pose in enumerate(plan.poses):
             i = int(pose.get("index", k))  # the pose's index in the object's shared rest-pose list
             path = shard_path(out, plan.name, i)
-            if path.exists():
+            if path.exists() and _intact(out, path, listed.get(path.name), summary):
                 summary.skipped.append(path)
             else:
                 jobs.append((plan.spec, i, pose, config))
     return jobs
+
+
+def _intact(out: Path, path: Path, entry: dict | None, summary: RunSummary) -> bool:
+    """Whether the shard on disk can be skipped: intact against its manifest entry (an unlisted
+    readable shard is adopted into the manifest); a broken one is deleted, its problem kept."""
+    problem = shard_problem(path, entry)
+    if problem is None:
+        if entry is None:
+            record_shard(out, path)
+        return True
+    summary.repaired[path.name] = problem
+    path.unlink()
+    return False
 
 
 def _publish(res: PoseResult, out: Path, summary: RunSummary) -> None:
@@ -178,6 +201,7 @@ def _publish(res: PoseResult, out: Path, summary: RunSummary) -> None:
                           c["assignment"], c["residual"], c.get("certificate"))
     path = shard_path(out, res.name, res.pose_index)
     publish_shard(table, path)
+    record_shard(out, path)
     meta.failure_path(out, key, res.pose_index).unlink(missing_ok=True)
     summary.written.append(path)
     summary.records += table.num_rows

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dexgrasp_dataset.io.meta import list_failures, object_specs, read_json
+from dexgrasp_dataset.io.meta import list_failures, read_json
+from dexgrasp_dataset.io.models import replay_objects
 from dexgrasp_dataset.io.reader import load
 
 
@@ -77,7 +78,7 @@ def _examples(dataset_dir: str | Path) -> dict[str, np.ndarray]:
 
     reader = load(dataset_dir)
     params = reader.info["parameters"]
-    specs = object_specs(Path(dataset_dir))
+    specs = {name: obj.spec for name, obj in replay_objects(dataset_dir).items()}
     t = reader.table(["object", "q", "rest_pose"])
     out: dict[str, np.ndarray] = {}
     for i, name in enumerate(t.column("object").to_pylist()):

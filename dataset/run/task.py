@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dexgrasp_dataset.caches import cached_asset, cached_kinematics, cached_model
+from dexgrasp_dataset.io.models import mesh_file_sha256
 from dexgrasp_dataset.pipeline.reach import cached_reach
 from dexgrasp_dataset.pipeline.candidates import candidate_assignments
 from dexgrasp_dataset.pipeline.collision import CollisionChecker
@@ -28,12 +29,16 @@ from dexgrasp_env.certificate import Certifier
 
 @dataclass
 class ObjectPlan:
-    """Result of :func:`plan_object`: the object's name and rest poses, or the error."""
+    """Result of :func:`plan_object`: the object's name and rest poses, or the error; ``mass``
+    (kg) is what the generator simulated, ``mesh_sha256`` the hash of the mesh file's bytes (a
+    mesh path or a ``ycb:`` object; None for catalog objects)."""
 
     spec: str
     name: str = ""
     poses: list[dict] = field(default_factory=list)
     error: str | None = None
+    mass: float | None = None
+    mesh_sha256: str | None = None
 
 
 @dataclass
@@ -64,7 +69,8 @@ def plan_object(spec: str, config: GenerateConfig) -> ObjectPlan:
             chosen.append(int(evaluated))
         out = [{"index": k, "quat": poses[k].quat.tolist(), "position": poses[k].position.tolist(),
                 "frequency": poses[k].frequency} for k in chosen]
-        return ObjectPlan(spec=spec, name=asset.name, poses=out)
+        return ObjectPlan(spec=spec, name=asset.name, poses=out, mass=float(asset.mass),
+                          mesh_sha256=mesh_file_sha256(spec))
     except Exception:  # noqa: BLE001 - reported per object, the run continues
         return ObjectPlan(spec=spec, error=traceback.format_exc())
 

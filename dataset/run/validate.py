@@ -2,7 +2,12 @@
 
 Each record runs as one episode: ``reset(options={"object_pose": rest_pose})`` places the object
 exactly where the record was planned, and ``step`` executes the record's ``q``, forces and (when the
-dataset stores one) its certified pre-grasp under the chosen protocol and physics preset. One
+dataset stores one) its certified pre-grasp under the chosen protocol and physics preset. The
+scene is the one the records were generated in, read from the dataset's metadata
+(:mod:`dexgrasp_dataset.io.models`): its hand, its physics preset (unless another is asked
+for), each object with the mass the generator simulated (a mesh file must still exist with the
+same bytes); a dataset that cannot be replayed so, or a shard that disagrees with the manifest,
+is refused with a :class:`~dexgrasp_env.errors.DatasetError` naming it. One
 output row per record: ``object``, ``rest_pose_index``, ``row`` (the record's index in its shard),
 ``certified`` and every scalar ``info`` term (``is_success``, ``diverged``, ``lift_height`` ...;
 nested terms as JSON text). Shards are the unit of work, so any worker count gives the same rows.
@@ -19,10 +24,11 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from tqdm import tqdm
 
-from dexgrasp_dataset.io.meta import object_specs
+from dexgrasp_dataset.io.manifest import require_intact
+from dexgrasp_dataset.io.models import ReplayObject, replay_objects, replay_settings
 from dexgrasp_dataset.io.shards import atomic_write_bytes, list_shards
 from dexgrasp_dataset.run.pool import make_pool
-from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.errors import DatasetError, InvalidArgumentError
 
 
 def _scalar(value: Any) -> Any:
@@ -33,16 +39,16 @@ def _scalar(value: Any) -> Any:
     return json.dumps(value, default=lambda v: np.asarray(v).tolist())
 
 
-def replay_shard(shard: str, spec: str, protocol: str, physics: str) -> list[dict[str, Any]]:
-    """Rows of :mod:`this module <dexgrasp_dataset.run.validate>` for one shard file."""
+def replay_shard(shard: str, obj: ReplayObject, protocol: str, physics: str,
+                 hand: str = "builtin") -> list[dict[str, Any]]:
+    """Rows of :mod:`this module <dexgrasp_dataset.run.validate>` for one shard file of ``obj``."""
     import gymnasium as gym
 
     import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
 
     t = pq.read_table(shard).to_pydict()
-    kwargs = {"object_name": spec} if not Path(spec).suffix else {"object_path": spec}
-    env = gym.make("DexGrasp-v0", protocol=protocol, physics=physics, point_cloud_mode="surface",
-                   n_points=64, **kwargs)
+    env = gym.make("DexGrasp-v0", protocol=protocol, physics=physics, hand=hand,
+                   point_cloud_mode="surface", n_points=64, **obj.env_kwargs())
     rows = []
     try:
         for k in range(len(t["q"])):
@@ -61,25 +67,32 @@ def replay_shard(shard: str, spec: str, protocol: str, physics: str) -> list[dic
     return rows
 
 
-def _task(args: tuple[str, str, str, str]) -> list[dict[str, Any]]:
+def _task(args: tuple[str, ReplayObject, str, str, str]) -> list[dict[str, Any]]:
     return replay_shard(*args)
 
 
 def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift",
-             physics: str = "default", workers: int = 1, progress: bool = True) -> pa.Table:
+             physics: str | None = None, workers: int = 1, progress: bool = True) -> pa.Table:
     """Replay every record of ``dataset_dir``; writes and returns the table (see module docstring).
+
+    Args:
+        physics: the replay's physics preset; None = the dataset's own (``meta/info.json``).
 
     Raises:
         InvalidArgumentError: the folder holds no shards.
+        DatasetError: a corrupt ``meta/info.json``, a shard that disagrees with the manifest, or
+            an object that cannot be replayed as it was generated.
     """
     root = Path(dataset_dir)
     shards = list_shards(root)
     if not shards:
         raise InvalidArgumentError(f"no shard-*.parquet in {root}; expected a dataset folder")
-    specs = object_specs(root)
+    scene = replay_settings(root)
+    require_intact(root, shards)
+    models = replay_objects(root)
     objects = {s: pq.read_table(s, columns=["object"]).column(0) for s in shards}
-    jobs = [(str(s), specs.get(col[0].as_py(), col[0].as_py()), protocol, physics)
-            for s, col in objects.items() if len(col)]  # a task may have certified no record
+    jobs = [(str(s), _model(models, col[0].as_py(), s), protocol, physics or scene["physics"],
+             scene["hand"]) for s, col in objects.items() if len(col)]  # a task may keep no record
     pool = make_pool("process", workers)
     rows: list[dict[str, Any]] = []
     try:
@@ -95,6 +108,13 @@ def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift"
     pq.write_table(table, sink)
     atomic_write_bytes(Path(out), sink.getvalue().to_pybytes())
     return table
+
+
+def _model(models: dict[str, ReplayObject], name: str, shard: Path) -> ReplayObject:
+    if name not in models:
+        raise DatasetError(f"{shard} holds records of {name!r}, which meta/ does not describe "
+                           f"(objects: {', '.join(sorted(models)) or 'none'}): cannot replay it")
+    return models[name]
 
 
 __all__ = ["replay_shard", "validate"]
