@@ -3,12 +3,14 @@
 Spawned workers start clean (a parent holding an EGL renderer makes forked workers hang) and are
 pinned to one BLAS/torch/numba thread each, so ``N`` workers use ``N`` cores and results do not
 depend on thread scheduling. ``--backend ray`` runs the same worker functions through
-``ray.util.multiprocessing.Pool`` (the optional ``ray`` extra; ``RAY_ADDRESS`` selects a cluster).
+``ray.util.multiprocessing.Pool`` (the optional ``ray`` extra, also in ``dev``; ``RAY_ADDRESS``
+selects a cluster, else a small local instance is started for the run and shut down after it).
 """
 
 from __future__ import annotations
 
 import os
+import sys
 from typing import Any
 
 from dexgrasp_env.errors import InvalidArgumentError
@@ -83,14 +85,57 @@ def make_pool(backend: str, workers: int) -> Any:
 
         return multiprocessing.get_context("spawn").Pool(workers, initializer=init_worker)
     if backend == "ray":
-        try:
-            from ray.util.multiprocessing import Pool as RayPool
-        except ImportError as exc:
-            raise InvalidArgumentError(
-                "backend 'ray' needs the optional extra: pip install 'dexgrasp[ray]'"
-            ) from exc
-        return RayPool(processes=workers, initializer=init_worker)
+        return ray_pool(workers)
     raise InvalidArgumentError(f"unknown backend {backend!r}; valid choices: {', '.join(BACKENDS)}")
 
 
-__all__ = ["BACKENDS", "init_worker", "make_pool"]
+class _RayPool:
+    """``ray.util.multiprocessing.Pool`` that shuts down the local Ray instance it started."""
+
+    def __init__(self, pool: Any, started: bool) -> None:
+        self._pool, self._started = pool, started
+
+    def imap_unordered(self, func: Any, jobs: Any) -> Any:
+        """Apply ``func`` to each job on the Ray workers, results as they finish."""
+        return self._pool.imap_unordered(func, jobs)
+
+    def terminate(self) -> None:
+        """Stop the workers now."""
+        self._pool.terminate()
+
+    def close(self) -> None:
+        """No more tasks."""
+        self._pool.close()
+
+    def join(self) -> None:
+        """Wait for the workers; shut down the local Ray instance if this pool started it."""
+        self._pool.join()
+        if self._started:
+            import ray
+
+            ray.shutdown()
+
+
+def ray_pool(workers: int) -> _RayPool:
+    """A Ray pool of ``workers`` processes: on the cluster ``RAY_ADDRESS`` names, on a Ray
+    already initialised by the caller, or else on a small local instance started here
+    (``workers`` CPUs, no dashboard, the workers' ``PYTHONPATH`` this process's ``sys.path``, as
+    a spawned worker's) and shut down by ``join``."""
+    try:
+        import ray
+        from ray.util.multiprocessing import Pool as RayPool
+    except ImportError as exc:
+        raise InvalidArgumentError(
+            "backend 'ray' needs the optional extra: pip install 'dexgrasp[ray]'"
+        ) from exc
+    started = not ray.is_initialized()
+    if started:
+        address = os.environ.get("RAY_ADDRESS") or None
+        path = os.pathsep.join(p for p in sys.path if p)  # workers import what this process can
+        local = {} if address else {"num_cpus": workers,
+                                    "runtime_env": {"env_vars": {"PYTHONPATH": path}}}
+        ray.init(address=address, include_dashboard=False, log_to_driver=False, **local)
+    return _RayPool(RayPool(processes=workers, initializer=init_worker), started)
+
+
+__all__ = ["BACKENDS", "init_worker", "make_pool", "ray_pool"]

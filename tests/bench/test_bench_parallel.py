@@ -47,6 +47,16 @@ def test_two_workers_give_the_same_results(serial, tmp_path):
     assert len(rejected) == 2 and not any(t.certificate["certified"] for t in rejected)
 
 
+def test_the_ray_backend_gives_the_same_results(serial, tmp_path):
+    """A small local Ray instance (2 workers, started and shut down by the run) gives the
+    process backend's results; Ray is a dev dependency, so CI runs this."""
+    import ray
+
+    on_ray = run_benchmark(PLANNERS, "sugar_box,soda_can", 2, out_dir=tmp_path, workers=2,
+                           backend="ray", rejected_trials=1, report=False, **FAST)
+    assert _outcome(on_ray) == _outcome(serial) and not ray.is_initialized()
+
+
 def test_resume_runs_only_the_missing_trials(serial, tmp_path):
     shutil.copytree(serial.out_dir / "trials", tmp_path / "trials")
     keys = [TrialKey(t.planner, t.object, t.mode, t.trial) for t in serial.trials]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import pytest
 from dexgrasp_agents import PLANNERS, make_planner, register_planner, run_benchmark
 from dexgrasp_agents.benchmark.report.success import format_report, summary_table
@@ -108,11 +110,7 @@ def test_diverged_and_crashed_trials_are_failed_trials_counted_beside_every_rate
     assert TrialResult.from_dict(old).crashed  # files written before: read from the error text
 
 
-def test_ray_backend_without_ray_says_how_to_get_it():
-    try:
-        import ray  # noqa: F401
-    except ImportError:
-        with pytest.raises(InvalidArgumentError, match=r"backend 'ray' needs the optional extra"):
-            run_benchmark("hardcoded", "sugar_box", 1, backend="ray", progress=False)
-    else:
-        pytest.skip("ray is installed: the missing-extra error cannot occur")
+def test_ray_backend_without_ray_says_how_to_get_it(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # as if the extra were not installed
+    with pytest.raises(InvalidArgumentError, match=r"backend 'ray' needs the optional extra"):
+        run_benchmark("hardcoded", "sugar_box", 1, backend="ray", progress=False)

@@ -1,4 +1,4 @@
-"""Worker pools: argument errors, and the Ray backend producing the same records (if installed)."""
+"""Worker pools: argument errors, and the Ray backend producing the same records."""
 
 from __future__ import annotations
 
@@ -20,10 +20,15 @@ def test_pool_arguments() -> None:
         make_pool("dask", 1)
 
 
-def test_ray_backend_same_records(tiny_dataset, tmp_path: Path) -> None:
-    pytest.importorskip("ray")
+def test_ray_backend_gives_the_process_backends_records(tiny_dataset, tmp_path: Path) -> None:
+    """Ray is a dev dependency (CI runs this, it does not skip): a small local Ray instance with
+    two workers writes the records the process backend wrote, byte for byte, and is shut down."""
+    import ray
+
     out, _ = tiny_dataset
     s = generate("sugar_box", tmp_path / "ray", TINY, workers=2, backend="ray", progress=False)
-    assert not s.failures
-    for shard in sorted(out.glob("shard-*.parquet")):
-        assert repr(pq.read_table(tmp_path / "ray" / shard.name).to_pylist()) == repr(pq.read_table(shard).to_pylist())
+    assert not s.failures and s.records > 0 and not ray.is_initialized()
+    shards = sorted(out.glob("shard-*.parquet"))
+    assert [p.name for p in sorted((tmp_path / "ray").glob("shard-*.parquet"))] == [p.name for p in shards]
+    for shard in shards:
+        assert (tmp_path / "ray" / shard.name).read_bytes() == shard.read_bytes(), shard.name
