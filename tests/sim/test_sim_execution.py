@@ -93,8 +93,26 @@ def test_six_direction_reports_every_push_and_restores_the_model(pinched_box):
                         config=ExecutionConfig(push_mass=0.1))
     assert list(info["directions"]) == ["-x", "+x", "-y", "+y", "-z", "+z"]
     assert info["push_mass"] == pytest.approx(0.1)
-    assert info["is_success"] == all(d["success"] for d in info["directions"].values())
+    # the pinch holds against 1 N in every direction: measured 10-11.5 mm and 4-6 deg from the
+    # pose before the grasp (most of it from forming the grasp), against the limits 5 cm and
+    # 15 deg (the old check, is_success == all(successes), held for any verdict)
+    assert info["is_success"] is True
+    for name, d in info["directions"].items():
+        assert d["success"] and d["displacement"] < 0.02 and d["rotation"] < np.deg2rad(10), name
+    assert info["object_displacement"] == max(d["displacement"] for d in info["directions"].values())
     assert np.array_equal(phys.model.opt.gravity, gravity)
     assert phys.model.body_mass[phys.index.object_body] == mass
-    # with 1 N pushes a tripod holding a 0.5 kg box moves it only by millimetres upwards
-    assert info["directions"]["+z"]["displacement"] < 0.05
+
+
+def test_six_direction_fails_an_open_hand_at_its_first_push(pinched_box):
+    """The protocol stops at the first direction that moves the object 5 cm or turns it 15 deg:
+    with no grip the first push (-x) carries the floating box away."""
+    _, phys, q, _ = pinched_box
+    open_hand = q.copy()
+    open_hand[6:] = OPEN_FINGERS
+    info = execute_plan(phys, open_hand, NO_FORCE, protocol="six_direction",
+                        config=ExecutionConfig(push_mass=0.1))
+    assert info["is_success"] is False
+    assert list(info["directions"]) == ["-x"] and not info["directions"]["-x"]["success"]
+    first = info["directions"]["-x"]
+    assert first["displacement"] >= 0.05 or first["rotation"] >= np.deg2rad(15)
