@@ -4,14 +4,24 @@ Setting (the calibration of ``ExecutionConfig.squeeze_gain_kp``): the sugar box 
 4.4 cm side lies along world x, floating (gravity and table off, as in six_direction), a
 top-down pinch with the pads on its faces (``inset=0``: thumb on -x, index and middle on +x),
 planned forces thumb +F x, index and middle -F/2 x each (balanced). After the approach, close,
-squeeze and settle, each pad's contacts with the object are summed in the world frame; their
-component along the planned direction (the face normal) must be within 30% of the plan. The
-calibration commands the plan's forces exactly (``squeeze_torque_fraction=0``); the default grip,
-which scales the plan's squeeze up to the finger actuators' range, is tested against what it
-commands (``GraspRecord.squeeze_forces``).
-Measured (2026-12): default preset, gain 1.5: 1.22 / 1.06 / 0.98 x the plan at F = 2 / 4 / 8 N;
-dexgraspbench preset, gain 1 (its ``grasp + J^T f / kp``): 1.19 / 1.06 / 0.99. The former
-default gain 3.5 gave 2.43 / 1.96 / 0.60 and fails this test.
+squeeze and settle (the state the lift or the pushes start from), each pad's contacts with the
+object are summed in the world frame and projected on the planned direction (the face normal).
+
+What is asserted, and why these numbers (measured 2026-12, gains 1.5 default / 1 dexgraspbench):
+- each face's total normal force (the thumb's; index + middle) within **10%** of the plan at
+  F = 4 and 8 N: 1.064 / 0.978 (default), 1.061 / 0.991 (dexgraspbench). These totals are what
+  the squeeze law sets; how the +x face's total splits between index and middle also depends on
+  friction at the pads, so each finger is held to 15% (worst: dexgraspbench, F = 4 N, index
+  1.119);
+- at F = 2 N the compliant pads' stiffening gives 1.22x (default) / 1.19x: the gain is
+  calibrated for 4-8 N, where the executor's grip puts real plans (it scales them up to the
+  actuators' range); that regime is asserted too, so a change of the pads shows here.
+Under ``default`` the force is not steady at that instant: the pads' damped contact (solref -300
+-400, a 1.3 s time constant) lets the fingers sink on, and 1 s later the same squeeze holds
+0.76-0.95x. The calibration commands the plan's forces exactly (``squeeze_torque_fraction=0``);
+the default grip, which scales the plan's squeeze up to the finger actuators' range, is tested
+against what it commands (``GraspRecord.squeeze_forces``). The former default gain 3.5 gave
+2.43 / 1.96 / 0.60 and fails these tests.
 """
 
 from __future__ import annotations
@@ -30,7 +40,9 @@ from dexgrasp_env.hand.layout import FINGER_SLICES
 from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.presets import model_preset
 
-TOLERANCE = 0.30
+TOLERANCE = 0.10  # each face's total normal force, F = 4-8 N
+FINGER_TOLERANCE = 0.15  # each finger's (the split of one face's total between two fingers)
+GRIP_TOLERANCE = 0.20  # the grip-scaled squeeze's face totals, commanded at the force limit
 EXACT = ExecutionConfig(squeeze_torque_fraction=0.0)
 
 
@@ -62,19 +74,41 @@ def squeeze_and_measure(phys, q, forces, config, record=None):
         return pad_forces(phys)
 
 
-@pytest.mark.parametrize("preset", ["default", "dexgraspbench"])
-@pytest.mark.parametrize("thumb_force", [2.0, 8.0])
-def test_squeeze_delivers_the_planned_normal_forces(make_physics, box_pinch, preset,
-                                                    thumb_force):
+def _pinch(make_physics, box_pinch, preset):
     asset, phys = make_physics("sugar_box", preset)
     place(phys, asset, yaw=np.pi / 2)
-    q = box_pinch(phys, asset, inset=0.0)
-    planned = np.array([[thumb_force, 0, 0], [-thumb_force / 2, 0, 0], [-thumb_force / 2, 0, 0]])
-    measured = squeeze_and_measure(phys, q, planned, EXACT)
+    return phys, box_pinch(phys, asset, inset=0.0)
+
+
+def _normal_ratios(measured, planned):
+    """(3,) each finger's delivered normal force over the plan's, and (2,) the same for each
+    face: the thumb's (-x) and index + middle (+x)."""
     direction = planned / np.linalg.norm(planned, axis=1, keepdims=True)
     normal = np.einsum("ij,ij->i", measured, direction)
-    ratio = normal / np.linalg.norm(planned, axis=1)
-    assert np.all(np.abs(ratio - 1.0) < TOLERANCE), (preset, thumb_force, ratio, measured)
+    want = np.linalg.norm(planned, axis=1)
+    faces = np.array([normal[0] / want[0], normal[1:].sum() / want[1:].sum()])
+    return normal / want, faces
+
+
+@pytest.mark.parametrize("preset", ["default", "dexgraspbench"])
+@pytest.mark.parametrize("thumb_force", [4.0, 8.0])
+def test_squeeze_delivers_the_planned_normal_forces(make_physics, box_pinch, preset,
+                                                    thumb_force):
+    phys, q = _pinch(make_physics, box_pinch, preset)
+    planned = np.array([[thumb_force, 0, 0], [-thumb_force / 2, 0, 0], [-thumb_force / 2, 0, 0]])
+    measured = squeeze_and_measure(phys, q, planned, EXACT)
+    fingers, faces = _normal_ratios(measured, planned)
+    assert np.all(np.abs(faces - 1.0) < TOLERANCE), (preset, thumb_force, faces, measured)
+    assert np.all(np.abs(fingers - 1.0) < FINGER_TOLERANCE), (preset, thumb_force, fingers)
+
+
+@pytest.mark.parametrize("preset", ["default", "dexgraspbench"])
+def test_a_light_squeeze_is_over_delivered_as_measured(make_physics, box_pinch, preset):
+    """F = 2 N, below the calibrated range: the pads deliver 1.19-1.22x (module docstring)."""
+    phys, q = _pinch(make_physics, box_pinch, preset)
+    planned = np.array([[2.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0]])
+    _, faces = _normal_ratios(squeeze_and_measure(phys, q, planned, EXACT), planned)
+    assert np.all((faces > 1.1) & (faces < 1.3)), (preset, faces)
 
 
 def test_the_former_gain_over_squeezes(make_physics, box_pinch):
@@ -84,7 +118,7 @@ def test_the_former_gain_over_squeezes(make_physics, box_pinch):
     q = box_pinch(phys, asset, inset=0.0)
     planned = np.array([[2.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0]])
     measured = squeeze_and_measure(phys, q, planned, ExecutionConfig(squeeze_gain_kp=3.5, squeeze_torque_fraction=0.0))
-    assert measured[0, 0] > (1 + TOLERANCE) * planned[0, 0]
+    assert measured[0, 0] > 2.0 * planned[0, 0]
 
 
 @pytest.mark.parametrize("preset", ["default", "dexgraspbench"])
@@ -117,6 +151,7 @@ def test_the_grip_scales_the_squeeze_to_the_actuator_range_and_delivers_it(make_
     used = max(np.max(np.abs(jac[i][:, FINGER_SLICES[f]].T @ commanded[i]) / limit[FINGER_SLICES[f]])
                for i, f in enumerate(GRASP_FINGERS))
     assert used == pytest.approx(1.0, rel=0.05), used  # measured at the settled state, not the ramp's
-    direction = commanded / np.linalg.norm(commanded, axis=1, keepdims=True)
-    ratio = np.einsum("ij,ij->i", measured, direction) / np.linalg.norm(commanded, axis=1)
-    assert np.all(np.abs(ratio - 1.0) < TOLERANCE), (ratio, measured, commanded)
+    # at the actuators' force limit the servo saturates: the faces get 0.85x of the command
+    # (fingers 0.80-0.90x), which is why the plan's own forces are calibrated without the grip
+    fingers, faces = _normal_ratios(measured, commanded)
+    assert np.all(np.abs(faces - 1.0) < GRIP_TOLERANCE), (faces, fingers, measured, commanded)
