@@ -98,8 +98,8 @@ class GraspPlan:
     Attributes:
         q: (22,) hand configuration (design convention, see :mod:`dexgrasp_env.hand.layout`).
         contacts: (3, 3) planned contact points on the object surface, world frame (m), ordered
-            (thumb, index, middle).
-        normals: (3, 3) outward unit surface normals at the contacts, world frame.
+            (thumb, index, middle); all NaN when unknown (a partly non-finite array is refused).
+        normals: (3, 3) outward unit surface normals at the contacts, world frame (same rule).
         forces: (3, 3) planned forces the hand applies to the object (N), world frame; zeros ask
             the executor for its default squeeze.
         fingers: which hand finger takes each contact (default ``("th", "ff", "mf")``).
@@ -128,6 +128,9 @@ class GraspPlan:
             arr = np.array(getattr(self, name), dtype=np.float64)
             if arr.shape != (3, 3):
                 raise InvalidArgumentError(f"{name} must have shape (3, 3), got {arr.shape}")
+            if not (np.isfinite(arr).all() or np.isnan(arr).all()):
+                raise InvalidArgumentError(f"{name} must be finite, or all NaN when unknown; got "
+                                           f"{arr.tolist()}")
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "forces", _array("forces", self.forces, (3, 3)))

@@ -147,3 +147,17 @@ def test_unknown_hand_and_physics_preset():
         UnknownNameError, match=r"physics preset 'bullet'.*default, dexgraspbench"
     ):
         DexGraspEnv(physics="bullet")
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_a_plan_with_partly_non_finite_contacts_is_refused(bad):
+    """One non-finite contact entry (the pad_offset check once skipped it and the plan certified)
+    is refused by name; all-NaN contacts stay the documented 'unknown'."""
+    from dexgrasp_env import GraspPlan
+
+    contacts = np.zeros((3, 3))
+    contacts[1, 2] = bad
+    for name in ("contacts", "normals"):
+        with pytest.raises(InvalidArgumentError, match=rf"{name} must be finite, or all NaN"):
+            GraspPlan(q=np.zeros(22), **{name: contacts})
+    assert np.isnan(GraspPlan(q=np.zeros(22)).contacts).all()
