@@ -40,6 +40,9 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--no-certify", action="store_true",
                    help="keep every kinematically feasible record (the paper's dataset) instead "
                         "of only those whose grasp certificate holds")
+    g.add_argument("--no-certificates", action="store_true",
+                   help="with --no-certify: do not compute each record's certificate either "
+                        "(kinematic records only, no simulation; certificate columns NaN)")
     g.add_argument("--camera-clouds", type=int, default=0, metavar="K",
                    help="also store K fused 4-camera clouds per rest pose, rendered as "
                         "DexGrasp-v0 observes under seeded yaws and shifts "
@@ -115,6 +118,7 @@ def _generate(a: argparse.Namespace) -> int:
 
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu,
                          max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify,
+                         certificates=not a.no_certificates,
                          camera_clouds=a.camera_clouds)
     s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend,
                  progress=not a.no_progress)

@@ -9,7 +9,8 @@ for), each object with the mass the generator simulated (a mesh file must still 
 same bytes); a dataset that cannot be replayed so, or a shard that disagrees with the manifest,
 is refused with a :class:`~dexgrasp_env.errors.DatasetError` naming it. One
 output row per record: ``object``, ``rest_pose_index``, ``row`` (the record's index in its shard),
-``certified`` and every scalar ``info`` term (``is_success``, ``diverged``, ``lift_height`` ...;
+``certified``, the stored certificate's scalar terms (:func:`certificate_terms`: ``failed``,
+``capacity_kg``, ``push_capacity_kg`` ...) and every scalar ``info`` term (``is_success``, ``diverged``, ``lift_height`` ...;
 nested terms as JSON text). Shards are the unit of work, so any worker count gives the same rows.
 """
 
@@ -25,6 +26,7 @@ import pyarrow.parquet as pq
 from tqdm import tqdm
 
 from dexgrasp_dataset.io.manifest import require_intact
+from dexgrasp_dataset.io.schema import CERTIFICATE_COLUMNS
 from dexgrasp_dataset.io.models import ReplayObject, replay_objects, replay_settings
 from dexgrasp_dataset.io.shards import atomic_write_bytes, list_shards
 from dexgrasp_dataset.run.pool import make_pool
@@ -37,6 +39,22 @@ def _scalar(value: Any) -> Any:
     if isinstance(value, (int, float, np.integer, np.floating, str)) or value is None:
         return value.item() if isinstance(value, np.generic) else value
     return json.dumps(value, default=lambda v: np.asarray(v).tolist())
+
+
+def certificate_terms(columns: dict[str, list], k: int) -> dict[str, Any]:
+    """Record ``k``'s stored certificate as scalar row terms: every scalar certificate column
+    (``failed``, ``capacity_kg``, ``push_capacity_kg``, ``required_kg``, ``critical_mu`` ...) under
+    its own name, and the pads' largest support gap and offset (m); absent columns are left out
+    (datasets before schema 3), so replayed outcome and certificate sit side by side."""
+    out: dict[str, Any] = {}
+    for name, (_, width) in CERTIFICATE_COLUMNS.items():
+        if name in columns and width is None and name != "certified":
+            value = columns[name][k]
+            out[name] = value if isinstance(value, (str, bool)) or value is None else float(value)
+    for name in ("support_gaps", "pad_offsets"):
+        if name in columns and columns[name][k] is not None:
+            out[f"{name.removesuffix('s')}_max"] = float(np.max(columns[name][k]))
+    return out
 
 
 def replay_shard(shard: str, obj: ReplayObject, protocol: str, physics: str,
@@ -60,6 +78,7 @@ def replay_shard(shard: str, obj: ReplayObject, protocol: str, physics: str,
             info = env.step(action)[4]
             row = {"object": t["object"][k], "rest_pose_index": int(t["rest_pose_index"][k]),
                    "row": k, "certified": bool(t.get("certified", [False] * (k + 1))[k])}
+            row.update(certificate_terms(t, k))
             row.update({key: _scalar(v) for key, v in info.items() if key not in row})
             rows.append(row)
     finally:

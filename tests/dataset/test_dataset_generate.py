@@ -86,7 +86,7 @@ def test_uncertified_records_keep_their_certificates(tmp_path: Path) -> None:
     generate("sugar_box", tmp_path / "d", cfg, workers=1, progress=False)
     rows = pq.read_table(list_shards(tmp_path / "d")[0]).to_pydict()
     assert len(rows["q"]) == 3
-    for k in range(3):
+    for k in range(3):  # the first shard (the evaluation pose's, if another, is the second)
         assert rows["certified"][k] == (rows["failed"][k] == "")
         assert np.isfinite(rows["capacity_kg"][k]) and np.isfinite(rows["push_capacity_kg"][k])
         assert rows["required_kg"][k] > load_sugar_mass()
@@ -94,6 +94,16 @@ def test_uncertified_records_keep_their_certificates(tmp_path: Path) -> None:
             assert rows["capacity_kg"][k] >= rows["required_kg"][k]
     for check, ok in verify_shard(rows, "sugar_box", cfg).items():
         assert ok.all(), f"{check} fails for rows {np.flatnonzero(~ok)}"
+    # validate carries each record's certificate beside its replayed outcome
+    from dexgrasp_dataset.run.validate import validate
+
+    table = validate(tmp_path / "d", tmp_path / "v.parquet", progress=False).to_pydict()
+    first = [i for i, p in enumerate(table["rest_pose_index"]) if p == rows["rest_pose_index"][0]]
+    assert [table["row"][i] for i in first] == [0, 1, 2]
+    assert [table["failed"][i] for i in first] == rows["failed"]
+    np.testing.assert_allclose([table["capacity_kg"][i] for i in first], rows["capacity_kg"])
+    np.testing.assert_allclose(table["support_gap_max"], np.nan)  # the true model: no cloud
+    assert all(isinstance(v, bool) for v in table["is_success"])
 
 
 def load_sugar_mass() -> float:

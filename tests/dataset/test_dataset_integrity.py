@@ -20,7 +20,7 @@ from dexgrasp_dataset.run.cli import main
 from dexgrasp_dataset.run.generation import generate
 
 GEN = ["generate", "--objects", "sugar_box", "--rest-poses", "2", "--points", "48",
-       "--max-grasps-per-pose", "12", "--seed", "3", "--no-certify", "--workers", "1",
+       "--max-grasps-per-pose", "12", "--seed", "3", "--no-certify", "--no-certificates", "--workers", "1",
        "--no-progress"]  # = TINY
 
 
