@@ -79,7 +79,9 @@ class BilevelPlanner:
             capacity reaches this (kg; None: the certificate's top payload level) ends the
             search; weaker certified plans are kept, and the strongest is returned once
             ``capacity_patience`` s have passed since the first (or the budget ends). With a
-            stated mass the first certified plan (it holds that mass) is returned.
+            stated mass the first certified plan (it holds that mass) is returned. 3 s was
+            chosen on the development set (docs/planners.md: 58/72 against 56/72 at 1 s, and
+            52 of 68 certified plans reaching the true mass against 42 of 67).
     """
 
     name = "bilevel"
@@ -90,7 +92,7 @@ class BilevelPlanner:
                  execute_rejected: bool = False, quick_sqp_iters: int = 0, quick_share: float = 0.5,
                  load_row: str = "off", probes: int = 0,
                  cvae_path: str | None = None, warm_up: bool = True,
-                 capacity_goal: float | None = None, capacity_patience: float = 1.0,
+                 capacity_goal: float | None = None, capacity_patience: float = 3.0,
                  refine: bool = True, **scene: Any) -> None:
         self.options = options or SceneOptions(**{"seeds": BILEVEL_SEEDS, **scene})
         self.budget = budget or LatentBudget()
