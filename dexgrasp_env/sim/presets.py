@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import mujoco
 
-from dexgrasp_env.errors import unknown_name
+from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.hand.layout import FINGER_JOINTS, TIP_GEOMS
 from dexgrasp_env.sim.mocap_root import weld_hand_root
 
@@ -89,13 +89,32 @@ def apply_physics_preset(spec: mujoco.MjSpec, name: str) -> None:
     opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     opt.impratio = 10.0
     opt.noslip_iterations = preset.noslip_iterations
-    hand = {id(g) for g in spec.body(HAND_ROOT).find_all(mujoco.mjtObj.mjOBJ_GEOM)}
+    hand = hand_body_names(spec)
     for geom in spec.geoms:
-        _set_contact(geom, preset, in_hand=id(geom) in hand, is_pad=geom.name in TIP_GEOMS)
+        _set_contact(geom, preset, in_hand=geom.parent.name in hand, is_pad=geom.name in TIP_GEOMS)
     _set_finger_servos(spec, preset)
     if preset.mocap_root:
         weld_hand_root(spec)
     spec.add_text(name=PRESET_TEXT, data=name)
+
+
+def hand_body_names(spec: mujoco.MjSpec) -> set[str]:
+    """Names of the hand root body and every body below it.
+
+    Membership is decided by name, because spec elements have no identity before compiling:
+    ``id()`` of the Python wrappers that ``find_all`` returns is reused once they are freed, and
+    a set of them once matched the wrong geoms (the dexgraspbench preset gave the floor and the
+    table the hand's stiff contact, and the thumb's distal link and pad MuJoCo's soft default).
+
+    Raises:
+        InvalidArgumentError: a body of the hand has no name (it could not be told apart).
+    """
+    bodies = spec.body(HAND_ROOT).find_all(mujoco.mjtObj.mjOBJ_BODY)
+    names = {HAND_ROOT, *(b.name for b in bodies)}
+    if "" in names:
+        raise InvalidArgumentError(f"every body of the hand under {HAND_ROOT!r} needs a name "
+                                   "(the physics preset finds the hand's geoms by body name)")
+    return names
 
 
 def _set_contact(geom: mujoco.MjsGeom, preset: _Preset, *, in_hand: bool, is_pad: bool) -> None:
@@ -146,5 +165,5 @@ def model_preset(model: mujoco.MjModel) -> str:
     return bytes(model.text_data[start:start + size]).rstrip(b"\x00").decode()
 
 
-__all__ = ["PHYSICS_PRESETS", "PRESET_TEXT", "apply_physics_preset", "model_preset",
-           "preset_finger_kp", "preset_friction"]
+__all__ = ["PHYSICS_PRESETS", "PRESET_TEXT", "apply_physics_preset", "hand_body_names",
+           "model_preset", "preset_finger_kp", "preset_friction"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+
 import mujoco
 import numpy as np
 import pytest
@@ -41,6 +43,39 @@ def test_presets_set_documented_options(make_physics):
     assert PHYSICS_PRESETS == ("default", "dexgraspbench")
     with pytest.raises(UnknownNameError, match="valid choices: default, dexgraspbench"):
         apply_physics_preset(hand_spec(), "soft")
+
+
+def _in_hand(m: mujoco.MjModel, geom: int) -> bool:
+    """Whether a compiled geom's body lies below the hand root (walking the compiled tree)."""
+    root = m.body("wrist_mount").id
+    body = int(m.geom_bodyid[geom])
+    while body > 0 and body != root:
+        body = int(m.body_parentid[body])
+    return body == root
+
+
+@pytest.mark.parametrize("physics, hand, other", [
+    ("default", ((0.005, 1.0), (0.95, 0.99, 0.001, 0.5, 2.0)),
+     ((0.005, 1.0), (0.95, 0.99, 0.001, 0.5, 2.0))),
+    ("dexgraspbench", ((0.005, 1.0), (0.5, 0.99, 1e-4, 0.5, 2.0)),
+     ((0.02, 1.0), (0.9, 0.95, 0.001, 0.5, 2.0))),
+])
+@pytest.mark.parametrize("name", ["tomato_soup_can", "sugar_box"])
+def test_every_hand_geom_gets_the_presets_hand_contact(make_physics, physics, hand, other, name):
+    """Before, hand geoms were recognised by id() of temporary spec wrappers, which Python reuses:
+    under dexgraspbench the floor and the table got the hand's stiff contact (solref 0.005) and
+    the thumb's distal link and pad (th_distal, th_tip) MuJoCo's soft default."""
+    _, phys = make_physics(name, physics)
+    m = phys.model
+    pads = {m.geom(f"{f}_tip").id for f in ("th", "ff", "mf", "rf")}
+    for g in range(m.ngeom):
+        if physics == "default" and g in pads:
+            want = ((-300.0, -400.0), (0.9, 0.95, 0.001, 0.5, 2.0))  # the compliant pads
+        else:
+            want = hand if _in_hand(m, g) else other
+        got = (*m.geom_solref[g], *m.geom_solimp[g])
+        assert got == pytest.approx((*want[0], *want[1])), (m.geom(g).name, got)
+    assert sum(_in_hand(m, g) for g in range(m.ngeom)) >= 21
 
 
 @pytest.mark.parametrize("name", ["sugar_box", "tomato_soup_can", "mustard_bottle"])
@@ -87,3 +122,4 @@ def test_contacts_and_penetration_accessors(make_physics):
         assert c.dist <= phys.model.geom_margin[c.geom1] + 1e-9
     with pytest.raises(UnknownNameError, match="valid choices"):
         phys.contacts_between("hand", "chair")
+
