@@ -116,16 +116,8 @@ def grasp_dict(kin, scene: HandObjectScene, rec: dict, obj_path: Path, floor_z: 
     ``floor_z`` (m) the object's lowest point at its rest pose, removed from every height.
     Returns the dict and its diagnostics."""
     lo, hi = kin.lower.numpy(), kin.upper.numpy()
-    q_grasp, gaps = surface_contact_q(kin, scene, rec["q"], rec["normals"])
-    q_squeeze, clipped = squeeze_q(kin, q_grasp, scaled_forces(rec["forces"], rec["normals"],
-                                                               squeeze_force), lo, hi, kp)
-    q_pre, own = record_pregrasp(rec), False
-    if q_pre is not None:
-        depth = approach_depth(scene, q_pre, q_grasp)
-        own = max(depth) <= PATH_CLEARANCE
-    if not own:
-        pre = pregrasp_q(scene, q_grasp, rec["normals"], lo, hi)
-        q_pre, depth = pre.q, (pre.object_depth, pre.table_depth)
+    q_pre, q_grasp, forces, diag = exported_q(kin, scene, rec, squeeze_force)
+    q_squeeze, clipped = squeeze_q(kin, q_grasp, forces, lo, hi, kp)
     pose = np.asarray(rec["rest_pose"], float).copy()
     pose[3:7] /= np.linalg.norm(pose[3:7])
     pose[2] -= floor_z
@@ -134,7 +126,27 @@ def grasp_dict(kin, scene: HandObjectScene, rec: dict, obj_path: Path, floor_z: 
         qpos = root_qpos(qq)
         qpos[2] -= floor_z
         grasp[key] = qpos
-    return grasp, {"gaps": gaps, "clipped": clipped, "pregrasp_depth": depth, "own_pregrasp": own}
+    return grasp, {**diag, "clipped": clipped}
+
+
+def exported_q(kin, scene: HandObjectScene, rec: dict, squeeze_force: float = SQUEEZE_FORCE
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
+    """What the export gives DexGraspBench for ``rec`` (see :func:`grasp_dict`), in our layout:
+    the pre-grasp and the contact pose ``q`` (22,) each, the squeeze forces (3, 3) N (the
+    record's, scaled to ``squeeze_force`` N mean normal force), and diagnostics (``gaps``,
+    ``pregrasp_depth``, ``own_pregrasp``). ``DexGrasp-v0`` under the ``dexgraspbench`` preset
+    turns the forces into the same squeeze target ``q + J^T f / kp``."""
+    lo, hi = kin.lower.numpy(), kin.upper.numpy()
+    q_grasp, gaps = surface_contact_q(kin, scene, rec["q"], rec["normals"])
+    forces = scaled_forces(rec["forces"], rec["normals"], squeeze_force)
+    q_pre, own = record_pregrasp(rec), False
+    if q_pre is not None:
+        depth = approach_depth(scene, q_pre, q_grasp)
+        own = max(depth) <= PATH_CLEARANCE
+    if not own:
+        pre = pregrasp_q(scene, q_grasp, rec["normals"], lo, hi)
+        q_pre, depth = pre.q, (pre.object_depth, pre.table_depth)
+    return q_pre, q_grasp, forces, {"gaps": gaps, "pregrasp_depth": depth, "own_pregrasp": own}
 
 
 def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path, *,
@@ -194,5 +206,6 @@ def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path, *,
     return summary
 
 
-__all__ = ["COLUMNS", "ExportSummary", "PATH_CLEARANCE", "SQUEEZE_FORCE", "export_dexgraspbench", "grasp_dict",
+__all__ = ["COLUMNS", "ExportSummary", "PATH_CLEARANCE", "SQUEEZE_FORCE", "export_dexgraspbench",
+           "exported_q", "grasp_dict",
            "grasp_file_name", "record_pregrasp"]

@@ -96,12 +96,14 @@ def object_problems(dataset_dir: str | Path) -> dict[str, str]:
     return out
 
 
-def replay_settings(dataset_dir: str | Path) -> dict[str, str]:
-    """The scene a dataset's records were generated in: ``{"hand": source, "physics": preset}``."""
+def replay_settings(dataset_dir: str | Path) -> dict[str, Any]:
+    """The scene a dataset's records were generated in: ``{"hand": source, "physics": preset,
+    "mesh_density": kg/m^3}``."""
     info = read_info(Path(dataset_dir))
     params = info["parameters"]
     return {"hand": str(params.get("hand", info.get("hand", {}).get("source", "builtin"))),
-            "physics": str(params.get("physics", "default"))}
+            "physics": str(params.get("physics", "default")),
+            "mesh_density": float(params.get("mesh_density", 500.0))}
 
 
 __all__ = ["ReplayObject", "mesh_file_sha256", "object_problems", "replay_objects",

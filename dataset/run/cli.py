@@ -78,6 +78,10 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")
     v.add_argument("--physics", default=None,
                    help="default or dexgraspbench; default: the dataset's own (meta/info.json)")
+    v.add_argument("--replay", choices=("record", "exported"), default=None,
+                   help="each record as stored, or as export-dexgraspbench writes it (contact "
+                        "pose, computed pre-grasp, 4 N squeeze); default: exported under "
+                        "--physics dexgraspbench (comparable with its evaluator), else record")
     v.add_argument("--workers", type=int, default=1)
     v.add_argument("--out", required=True, help="output Parquet file, one row per record")
     v.add_argument("--no-progress", action="store_true")
@@ -89,7 +93,7 @@ def _validate(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.run.validate import validate
 
     t = validate(a.dir, a.out, protocol=a.protocol, physics=a.physics, workers=a.workers,
-                 progress=not a.no_progress)
+                 progress=not a.no_progress, replay=a.replay)
     ok = t.column("is_success").to_pylist() if t.num_rows else []
     cert = t.column("certified").to_pylist() if t.num_rows else []
     div = sum(bool(d) for d in t.column("diverged").to_pylist()) if "diverged" in t.column_names else 0

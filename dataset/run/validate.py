@@ -2,7 +2,9 @@
 
 Each record runs as one episode: ``reset(options={"object_pose": rest_pose})`` places the object
 exactly where the record was planned, and ``step`` executes the record's ``q``, forces and (when the
-dataset stores one) its certified pre-grasp under the chosen protocol and physics preset. The
+dataset stores one) its certified pre-grasp under the chosen protocol and physics preset (under
+``physics="dexgraspbench"`` by default the grasp ``export-dexgraspbench`` writes for it instead,
+:mod:`~dexgrasp_dataset.run.replay_action`). The
 scene is the one the records were generated in, read from the dataset's metadata
 (:mod:`dexgrasp_dataset.io.models`): its hand, its physics preset (unless another is asked
 for), each object with the mass the generator simulated (a mesh file must still exist with the
@@ -28,6 +30,7 @@ from dexgrasp_dataset.io.manifest import require_intact
 from dexgrasp_dataset.io.models import ReplayObject, replay_objects, replay_settings
 from dexgrasp_dataset.io.shards import atomic_write_bytes, list_shards
 from dexgrasp_dataset.run.pool import make_pool
+from dexgrasp_dataset.run.replay_action import action_source
 from dexgrasp_env.errors import DatasetError, InvalidArgumentError
 
 
@@ -40,24 +43,25 @@ def _scalar(value: Any) -> Any:
 
 
 def replay_shard(shard: str, obj: ReplayObject, protocol: str, physics: str,
-                 hand: str = "builtin") -> list[dict[str, Any]]:
-    """Rows of :mod:`this module <dexgrasp_dataset.run.validate>` for one shard file of ``obj``."""
+                 hand: str = "builtin", replay: str = "record",
+                 scene: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """Rows of :mod:`this module <dexgrasp_dataset.run.validate>` for one shard file of ``obj``;
+    ``replay``: each record as stored or as exported
+    (:mod:`~dexgrasp_dataset.run.replay_action`; ``scene``: the dataset's hand, physics and mesh
+    density, for ``"exported"``)."""
     import gymnasium as gym
 
     import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
 
     t = pq.read_table(shard).to_pydict()
+    actions = action_source(replay, obj.spec, scene or {})
     env = gym.make("DexGrasp-v0", protocol=protocol, physics=physics, hand=hand,
                    point_cloud_mode="surface", n_points=64, **obj.env_kwargs())
     rows = []
     try:
         for k in range(len(t["q"])):
             env.reset(seed=k, options={"object_pose": np.asarray(t["rest_pose"][k], float)})
-            action = {"q": np.asarray(t["q"][k], np.float32),
-                      "contact_forces": np.asarray(t["forces"][k], np.float32).reshape(3, 3)}
-            if "pregrasp_q" in t and np.isfinite(t["pregrasp_q"][k]).all():
-                action["pregrasp_q"] = np.asarray(t["pregrasp_q"][k], np.float32)
-            info = env.step(action)[4]
+            info = env.step(actions(t, k))[4]
             row = {"object": t["object"][k], "rest_pose_index": int(t["rest_pose_index"][k]),
                    "row": k, "certified": bool(t.get("certified", [False] * (k + 1))[k])}
             row.update({key: _scalar(v) for key, v in info.items() if key not in row})
@@ -67,16 +71,21 @@ def replay_shard(shard: str, obj: ReplayObject, protocol: str, physics: str,
     return rows
 
 
-def _task(args: tuple[str, ReplayObject, str, str, str]) -> list[dict[str, Any]]:
+def _task(args: tuple) -> list[dict[str, Any]]:
     return replay_shard(*args)
 
 
 def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift",
-             physics: str | None = None, workers: int = 1, progress: bool = True) -> pa.Table:
+             physics: str | None = None, workers: int = 1, progress: bool = True,
+             replay: str | None = None) -> pa.Table:
     """Replay every record of ``dataset_dir``; writes and returns the table (see module docstring).
 
     Args:
         physics: the replay's physics preset; None = the dataset's own (``meta/info.json``).
+        replay: ``"record"`` (each record as stored) or ``"exported"`` (as
+            ``export-dexgraspbench`` writes it); None = ``"exported"`` under
+            ``physics="dexgraspbench"`` (so the verdicts compare with DexGraspBench's own on the
+            export), else ``"record"``.
 
     Raises:
         InvalidArgumentError: the folder holds no shards.
@@ -91,8 +100,10 @@ def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift"
     require_intact(root, shards)
     models = replay_objects(root)
     objects = {s: pq.read_table(s, columns=["object"]).column(0) for s in shards}
-    jobs = [(str(s), _model(models, col[0].as_py(), s), protocol, physics or scene["physics"],
-             scene["hand"]) for s, col in objects.items() if len(col)]  # a task may keep no record
+    physics = physics or scene["physics"]
+    replay = replay or ("exported" if physics == "dexgraspbench" else "record")
+    jobs = [(str(s), _model(models, col[0].as_py(), s), protocol, physics, scene["hand"], replay,
+             scene) for s, col in objects.items() if len(col)]  # a task may keep no record
     pool = make_pool("process", workers)
     rows: list[dict[str, Any]] = []
     try:

@@ -21,6 +21,8 @@ from conftest import TINY
 from dexgrasp_dataset.caches import cached_asset, cached_model
 from dexgrasp_dataset.io.export import export_dexgraspbench
 from dexgrasp_dataset.io.shards import list_shards
+from dexgrasp_env.execution.bench import planned_squeeze
+from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.grasp import signed_distance
 from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.hand.model import hand_spec
@@ -305,3 +307,30 @@ def test_cli_writes_the_same_files(tiny_dataset, computed_pregrasps, tmp_path: P
         assert Path(g["obj_path"]).parent == objects.resolve()
         for key in ("obj_pose", "pregrasp_qpos", "grasp_qpos", "squeeze_qpos"):
             np.testing.assert_array_equal(g[key], ref[key])
+
+
+def test_validate_under_dexgraspbench_replays_the_exported_grasp(tiny_dataset, computed_pregrasps):
+    """``validate --physics dexgraspbench`` replays each record as the export writes it, so its
+    verdicts compare with DexGraspBench's own on those files (before, it replayed the record's
+    own q with the pads sunk in, its own pre-grasp and forces: another grasp than the evaluator
+    judged; on 126 records of three objects its six_direction verdicts agreed with the
+    evaluator's fc on 107, replaying the exported grasps on 116)."""
+    from dexgrasp_dataset.io.dexgraspbench_hand import root_qpos
+    from dexgrasp_dataset.run.replay_action import ExportedActions
+
+    data, _ = tiny_dataset
+    actions = ExportedActions("sugar_box", "builtin", "default", 500.0, squeeze_force=FORCE)
+    phys = Physics(cached_model("sugar_box", 500.0, "builtin", "dexgraspbench"))
+    for shard in list_shards(data)[:2]:
+        cols = pq.read_table(shard).to_pydict()
+        for row in (0, len(cols["q"]) - 1):
+            name = f"sugar_box/sugar_box-{cols['rest_pose_index'][row]:02d}-{row:05d}.npy"
+            grasp, action = computed_pregrasps[name], actions(cols, row)
+            np.testing.assert_allclose(root_qpos(action["q"]), grasp["grasp_qpos"], atol=1e-6)
+            np.testing.assert_allclose(root_qpos(action["pregrasp_q"]), grasp["pregrasp_qpos"],
+                                       atol=1e-6)
+            phys.data.qpos[phys.index.object_qpos] = cols["rest_pose"][row]
+            phys.set_hand_q(action["q"].astype(float))
+            squeeze = planned_squeeze(phys, action["q"].astype(float), action["contact_forces"],
+                                      ExecutionConfig().for_preset("dexgraspbench"))[0]
+            np.testing.assert_allclose(root_qpos(squeeze), grasp["squeeze_qpos"], atol=1e-4)

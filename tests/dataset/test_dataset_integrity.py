@@ -171,9 +171,10 @@ def test_validate_replays_in_the_datasets_own_scene(copy, monkeypatch):
     monkeypatch.setattr(validate_module, "replay_shard", lambda *a: calls.append(a) or [])
     validate_module.validate(copy, copy.parent / "v.parquet", progress=False)
     assert len(calls) == 3
-    for shard, obj, protocol, physics, hand in calls:
+    for shard, obj, protocol, physics, hand, replay, scene in calls:
         assert (protocol, physics, hand) == ("lift", "dexgraspbench", "builtin")
         assert obj.env_kwargs() == {"object_name": "sugar_box", "object_mass": 0.3}
+        assert replay == "exported" and scene["mesh_density"] == 500.0
     calls.clear()
     validate_module.validate(copy, copy.parent / "v.parquet", physics="default", progress=False)
-    assert {c[3] for c in calls} == {"default"}  # asked for explicitly
+    assert {c[3] for c in calls} == {"default"} and {c[5] for c in calls} == {"record"}
