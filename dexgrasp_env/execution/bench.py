@@ -37,7 +37,8 @@ from dexgrasp_env.sim.physics import Physics
 @contextmanager
 def floating_object(physics: Physics, mass: float | None, table: bool) -> Iterator[float]:
     """Gravity off, the table's collisions off unless ``table``, the object's mass (kg) set to
-    ``mass`` (inertia scaled with it; None keeps it); yields the mass in effect. All restored on
+    ``mass`` (inertia scaled with it, and the model's derived constants recomputed, see
+    :func:`_refresh_constants`; None keeps it); yields the mass in effect. All restored on
     exit."""
     m, body, geom = physics.model, physics.index.object_body, physics.index.table_geom
     saved = (m.opt.gravity.copy(), m.geom_contype[geom], m.geom_conaffinity[geom],
@@ -48,12 +49,29 @@ def floating_object(physics: Physics, mass: float | None, table: bool) -> Iterat
         m.geom_contype[geom] = m.geom_conaffinity[geom] = 0
     m.body_mass[body] *= scale
     m.body_inertia[body] *= scale
+    if scale != 1.0:
+        _refresh_constants(physics)
     try:
         yield float(m.body_mass[body])
     finally:
         m.opt.gravity[:], m.geom_contype[geom], m.geom_conaffinity[geom] = saved[:3]
         m.body_mass[body], m.body_inertia[body] = saved[3], saved[4]
+        if scale != 1.0:
+            _refresh_constants(physics)
         physics.data.xfrc_applied[body] = 0.0
+
+
+def _refresh_constants(physics: Physics) -> None:
+    """Recompute the model's derived constants (``mj_setConst``: the bodies' and dofs' inverse
+    weights, from which MuJoCo scales every constraint's softness) after a mass change, keeping
+    the simulation state: a mass changed alone leaves the contacts as soft as for the old mass."""
+    m, d = physics.model, physics.data
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    state = np.empty(mujoco.mj_stateSize(m, spec))
+    mujoco.mj_getState(m, d, state, spec)
+    mujoco.mj_setConst(m, d)
+    mujoco.mj_setState(m, d, state, spec)
+    mujoco.mj_forward(m, d)
 
 
 def pregrasp_penetration(physics: Physics, pregrasp: np.ndarray, with_table: bool) -> float:

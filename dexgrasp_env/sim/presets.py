@@ -15,10 +15,10 @@ every other geom MuJoCo's defaults (solref 0.02 1, solimp 0.9 0.95 0.001 0.5 2);
 servos kp 5 N m / rad and finger joint damping 0.1 N m s / rad; the hand root welded to a mocap
 body as DexGraspBench's (solimp 0.9 0.95 0.001 0.5 2, solref 0.02 1; the wrist joints become a
 passive free root, :mod:`dexgrasp_env.sim.mocap_root`), so the hand follows its wrist targets
-through that soft weld, not through the stiff wrist servos. Kept from our hand: the +-0.7 N m
-finger force range and the finger armature 0.001 (docs/protocols.md: the armature accounts for
-the 6 fc records of 147 where we still disagree with its evaluator, yet our scene without it
-agreed on 10 tabletop and 10 fc records fewer).
+through that soft weld, not through the stiff wrist servos; finger armature 0, as its fingers
+(our hand's 0.001 made the fingers slower than its, so they did not strike the floating object
+where its fingers do: docs/certificate.md, "Agreement with DexGraspBench"). Kept from our hand:
+the +-0.7 N m finger force range (removing it changes no verdict).
 
 The preset's name is stored in the compiled model (custom text ``dexgrasp_physics``) and read
 back with :func:`model_preset`, so execution can follow the preset's protocol conventions.
@@ -60,6 +60,7 @@ class _Preset:
     finger_kp: float | None = None  # N m / rad; None = the hand model's
     finger_damping: float | None = None  # N m s / rad; None = the hand model's
     mocap_root: bool = False  # the hand root welded to a mocap body (else the wrist servos)
+    finger_armature: float | None = None  # kg m^2; None = the hand model's
 
 
 _PRESETS = {
@@ -67,7 +68,8 @@ _PRESETS = {
                        (STIFF_SOLREF, STIFF_SOLIMP)),
     "dexgraspbench": _Preset(0.004, (0.6, 0.02, 1e-4), 2, False,
                              (DGB_HAND_SOLREF, DGB_HAND_SOLIMP), (MUJOCO_SOLREF, MUJOCO_SOLIMP),
-                             finger_kp=5.0, finger_damping=0.1, mocap_root=True),
+                             finger_kp=5.0, finger_damping=0.1, mocap_root=True,
+                             finger_armature=0.0),
 }
 
 
@@ -135,6 +137,9 @@ def _set_finger_servos(spec: mujoco.MjSpec, preset: _Preset) -> None:
     if preset.finger_damping is not None:
         for joint in FINGER_JOINTS:
             spec.joint(joint).damping = [preset.finger_damping, 0.0, 0.0]
+    if preset.finger_armature is not None:  # set before compiling: mj_setConst's weights see it
+        for joint in FINGER_JOINTS:
+            spec.joint(joint).armature = preset.finger_armature
     if preset.finger_kp is not None:
         for act in spec.actuators:
             if act.target in FINGER_JOINTS:

@@ -26,7 +26,7 @@ from sim_support import place
 from dexgrasp_env.execution import ExecutionConfig, execute_plan
 from dexgrasp_env.execution.bench import floating_object, stage_targets
 from dexgrasp_env.execution.six_direction import DIRECTIONS
-from dexgrasp_env.hand.layout import WRIST_JOINTS
+from dexgrasp_env.hand.layout import OPEN_FINGERS, WRIST_JOINTS
 from dexgrasp_env.hand.pose import palm_rotation_from_q
 from dexgrasp_env.sim.mocap_root import ROOT_WELD, WELD_SOLIMP
 
@@ -113,6 +113,7 @@ def _palm_rise_after_step(phys, seconds: float) -> float:
     m = phys.model
     q = np.zeros(22)
     q[:6] = (0.2, 0.2, 0.4, 0.3, -0.4, 0.5)  # away from the object, an arbitrary orientation
+    q[6:] = OPEN_FINGERS  # inside the joint limits (thj0 = 0 is not: it would snap to 0.263)
     with floating_object(phys, 0.1, table=True):
         phys.set_hand_q(q)
         rotation = phys.data.xmat[m.body("palm").id].reshape(3, 3).copy()
@@ -122,7 +123,9 @@ def _palm_rise_after_step(phys, seconds: float) -> float:
         mujoco.mj_step(m, phys.data, nstep=round(seconds / m.opt.timestep))
         mujoco.mj_forward(m, phys.data)
         turned = phys.data.xmat[m.body("palm").id].reshape(3, 3) @ rotation.T
-        assert np.arccos(np.clip((np.trace(turned) - 1) / 2, -1, 1)) < 5e-3  # no turn (< 0.3 deg)
+        # the weld holds the orientation: the fingers' reaction (armature 0, as DexGraspBench's)
+        # turns the palm 0.4 deg at most
+        assert np.arccos(np.clip((np.trace(turned) - 1) / 2, -1, 1)) < 1e-2
     return float(phys.data.xpos[m.body("palm").id][2] - q[2])
 
 

@@ -123,3 +123,38 @@ def test_contacts_and_penetration_accessors(make_physics):
     with pytest.raises(UnknownNameError, match="valid choices"):
         phys.contacts_between("hand", "chair")
 
+
+def test_dexgraspbench_fingers_have_no_armature(make_physics):
+    """As DexGraspBench's fingers: our hand's 0.001 made them slower, so they did not strike a
+    floating object where its evaluator's fingers do (10 of 126 fc verdicts differed)."""
+    _, bench = make_physics("sugar_box", "dexgraspbench")
+    _, default = make_physics("sugar_box")
+    for phys, want in ((bench, 0.0), (default, 0.001)):
+        m = phys.model
+        dofs = [m.jnt_dofadr[m.joint(j).id] for j in JOINT_NAMES[6:]]
+        assert m.dof_armature[dofs] == pytest.approx([want] * 16)
+
+
+def test_a_floating_objects_new_mass_refreshes_the_constraint_weights(make_physics):
+    """MuJoCo scales every constraint's softness by the bodies' inverse weights computed when
+    the model was compiled (``body_invweight0``); a mass changed alone left a 0.1 kg pushed object
+    in contacts as soft as for its real 0.35 kg (the soup can's fc verdicts differed from
+    DexGraspBench's, which compiles its object at 0.1 kg). Inside ``floating_object`` they are
+    those of the new mass, and the old ones come back on exit, with the state untouched."""
+    from dexgrasp_env.execution.bench import floating_object
+
+    _, phys = make_physics("tomato_soup_can", "dexgraspbench")
+    m, d, body = phys.model, phys.data, phys.index.object_body
+    before = m.body_invweight0[body].copy()
+    qpos = d.qpos.copy()
+    fresh = copy.deepcopy(m)  # the same scene, its object made 0.1 kg and the constants recomputed
+    scale = 0.1 / fresh.body_mass[body]
+    fresh.body_mass[body] *= scale
+    fresh.body_inertia[body] *= scale
+    mujoco.mj_setConst(fresh, mujoco.MjData(fresh))
+    with floating_object(phys, 0.1, table=False) as mass:
+        assert mass == pytest.approx(0.1)
+        assert m.body_invweight0[body] == pytest.approx(fresh.body_invweight0[body])
+        assert not np.allclose(m.body_invweight0[body], before)
+        assert np.array_equal(d.qpos, qpos)
+    assert m.body_invweight0[body] == pytest.approx(before) and np.array_equal(d.qpos, qpos)

@@ -9,12 +9,12 @@ object are summed in the world frame and projected on the planned direction (the
 
 What is asserted, and why these numbers (measured 2026-12, gains 1.5 default / 1 dexgraspbench):
 - each face's total normal force (the thumb's; index + middle) within **10%** of the plan at
-  F = 4 and 8 N: 1.064 / 0.978 (default), 1.061 / 0.991 (dexgraspbench). These totals are what
-  the squeeze law sets; how the +x face's total splits between index and middle also depends on
-  friction at the pads, so each finger is held to 15% (worst: dexgraspbench, F = 4 N, index
-  1.119);
-- at F = 2 N the compliant pads' stiffening gives 1.22x (default) / 1.19x: the gain is
-  calibrated for 4-8 N, where the executor's grip puts real plans (it scales them up to the
+  F = 4 and 8 N: 1.064 / 0.978 (default), 1.093 / 1.022 (dexgraspbench, finger armature 0 as
+  DexGraspBench's). These totals are what the squeeze law sets; how the +x face's total splits
+  between index and middle also depends on friction at the pads, so each finger is held to 20%
+  (worst: dexgraspbench, F = 4 N, index 1.198 and middle 0.984; default at most 7.5%);
+- at F = 2 N the pads' stiffening gives 1.22x (default) / 1.21-1.24x (dexgraspbench): the gain
+  is calibrated for 4-8 N, where the executor's grip puts real plans (it scales them up to the
   actuators' range); that regime is asserted too, so a change of the pads shows here.
 Under ``default`` the force is not steady at that instant: the pads' damped contact (solref -300
 -400, a 1.3 s time constant) lets the fingers sink on, and 1 s later the same squeeze holds
@@ -41,7 +41,7 @@ from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.presets import model_preset
 
 TOLERANCE = 0.10  # each face's total normal force, F = 4-8 N
-FINGER_TOLERANCE = 0.15  # each finger's (the split of one face's total between two fingers)
+FINGER_TOLERANCE = 0.20  # each finger's (the split of one face's total between two fingers)
 GRIP_TOLERANCE = 0.20  # the grip-scaled squeeze's face totals, commanded at the force limit
 EXACT = ExecutionConfig(squeeze_torque_fraction=0.0)
 
@@ -104,7 +104,7 @@ def test_squeeze_delivers_the_planned_normal_forces(make_physics, box_pinch, pre
 
 @pytest.mark.parametrize("preset", ["default", "dexgraspbench"])
 def test_a_light_squeeze_is_over_delivered_as_measured(make_physics, box_pinch, preset):
-    """F = 2 N, below the calibrated range: the pads deliver 1.19-1.22x (module docstring)."""
+    """F = 2 N, below the calibrated range: the pads deliver 1.21-1.24x (module docstring)."""
     phys, q = _pinch(make_physics, box_pinch, preset)
     planned = np.array([[2.0, 0, 0], [-1.0, 0, 0], [-1.0, 0, 0]])
     _, faces = _normal_ratios(squeeze_and_measure(phys, q, planned, EXACT), planned)
