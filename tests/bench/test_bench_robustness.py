@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 
 import pytest
 from dexgrasp_agents import PLANNERS, make_planner, register_planner, run_benchmark
@@ -41,6 +42,34 @@ def test_a_planner_crash_fails_that_trial_only():
     assert result.crashed() == [first] and result.tally().crashed == 1
     with pytest.raises(InvalidArgumentError, match="runs in-process only"):
         run_benchmark(_Exploding(), "gelatin_box", workers=2, progress=False)
+
+
+class _Missing:
+    """Plans the hardcoded tripod with the wrist 15 cm higher: the hand closes on air."""
+
+    name = "missing"
+
+    def __init__(self) -> None:
+        self.inner = HardcodedPlanner()
+
+    def plan(self, observation, rng):
+        plan = self.inner.plan(observation, rng)
+        q = plan.q.copy()
+        q[2] += 0.15
+        return replace(plan, q=q, pregrasp=None)
+
+
+def test_a_trial_counts_the_episodes_verdict():
+    """An executed plan that does not lift is a failed trial, one that lifts a success. Before
+    this test, a worker that marked every executed trial a success passed the whole suite."""
+    kwargs = dict(trials=1, render=False, progress=False, point_cloud="surface", n_points=256)
+    missed = run_benchmark(_Missing(), "sugar_box", **kwargs)
+    (trial,) = missed.trials
+    assert trial.error is None and not trial.crashed and trial.info["is_success"] is False
+    assert not trial.success and missed.tally().successes == 0 and missed.tally().trials == 1
+    held = run_benchmark(HardcodedPlanner(), "sugar_box", **kwargs)
+    assert held.trials[0].info["is_success"] is True and held.trials[0].success
+    assert held.tally().successes == 1
 
 
 def test_register_planner_by_name_and_its_errors():
