@@ -32,6 +32,24 @@ def test_hardcoded_tripod_lifts_the_sugar_box(env):
     assert env.physics.object_pose()[0][2] > info["initial_object_pose"][2] + 0.1
 
 
+def test_an_object_that_slips_in_the_hand_is_not_lifted():
+    """At 1 kg the sugar box slides 7 cm down through the tripod but stays held, off the table:
+    only the rule that the object rises with the wrist (``lift_ratio``) fails it. Measured
+    2026-12: object 0.141 m up against the wrist's 0.208 m, all three pads in contact; at its
+    real mass the same tripod lifts it (test above). Before, dropping that term passed every
+    test (docs/testing.md)."""
+    env = DexGraspEnv(object_name="sugar_box", n_points=1024, object_mass=1.0)
+    try:
+        obs, _ = env.reset(seed=0)
+        _, reward, _, _, info = env.step(_hardcoded_action(obs))
+        assert all(info["finger_contact"][f] for f in ("th", "ff", "mf"))
+        assert not env.physics.object_table_contact() and info["lift_height"] > 0.05
+        assert info["lift_height"] < 0.8 * info["wrist_rise"]
+        assert not info["is_success"] and reward == 0.0
+    finally:
+        env.close()
+
+
 def test_missed_grasp_lifts_nothing(env):
     obs, _ = env.reset(seed=0)
     action = _hardcoded_action(obs)
