@@ -8,7 +8,8 @@
 Generates a certified dataset (unless ``--data``), then replays every record at its own rest pose
 with ``dexgrasp_dataset.run.validate`` under: ``lift`` (default physics), ``six_direction``
 (default physics, real mass), and DexGraspBench's two tests mirrored (``six_direction`` and
-``tabletop`` with ``physics="dexgraspbench"``). Prints, per object and overall, the success rate
+``tabletop`` with ``physics="dexgraspbench"``, each record as ``export-dexgraspbench`` writes
+it; ``benchmarks/bench_dexgraspbench.py`` compares those with its evaluator's result files). Prints, per object and overall, the success rate
 of certified records and the number that diverged; the generation's certificate pass rate, the
 checks that rejected candidates, records per minute and the slowest task; the normal forces and
 pad depths of the records. With ``--dexgraspbench`` (the per-grasp CSV of DexGraspBench's own
