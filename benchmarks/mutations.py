@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -129,6 +130,7 @@ def run(name: str, keep: bool, all_failures: bool, tests: list[str] | None) -> i
         if not keep:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(copy)],
                            check=False)
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def main() -> None:
