@@ -15,10 +15,10 @@ every other geom MuJoCo's defaults (solref 0.02 1, solimp 0.9 0.95 0.001 0.5 2);
 servos kp 5 N m / rad and finger joint damping 0.1 N m s / rad; the hand root welded to a mocap
 body as DexGraspBench's (solimp 0.9 0.95 0.001 0.5 2, solref 0.02 1; the wrist joints become a
 passive free root, :mod:`dexgrasp_env.sim.mocap_root`), so the hand follows its wrist targets
-through that soft weld, not through the stiff wrist servos. Kept from our hand: the +-0.7 N m
-finger force range and the finger armature 0.001 (docs/protocols.md: the armature accounts for
-the 6 fc records of 147 where we still disagree with its evaluator, yet our scene without it
-agreed on 10 tabletop and 10 fc records fewer).
+through that soft weld, not through the stiff wrist servos; finger armature 0, as its fingers
+(our hand's 0.001 made the fingers slower than its, so they did not strike the floating object
+where its fingers do: docs/certificate.md, "Agreement with DexGraspBench"). Kept from our hand:
+the +-0.7 N m finger force range (removing it changes no verdict).
 
 The preset's name is stored in the compiled model (custom text ``dexgrasp_physics``) and read
 back with :func:`model_preset`, so execution can follow the preset's protocol conventions.
@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import mujoco
 
-from dexgrasp_env.errors import unknown_name
+from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.hand.layout import FINGER_JOINTS, TIP_GEOMS
 from dexgrasp_env.sim.mocap_root import weld_hand_root
 
@@ -60,6 +60,7 @@ class _Preset:
     finger_kp: float | None = None  # N m / rad; None = the hand model's
     finger_damping: float | None = None  # N m s / rad; None = the hand model's
     mocap_root: bool = False  # the hand root welded to a mocap body (else the wrist servos)
+    finger_armature: float | None = None  # kg m^2; None = the hand model's
 
 
 _PRESETS = {
@@ -67,7 +68,8 @@ _PRESETS = {
                        (STIFF_SOLREF, STIFF_SOLIMP)),
     "dexgraspbench": _Preset(0.004, (0.6, 0.02, 1e-4), 2, False,
                              (DGB_HAND_SOLREF, DGB_HAND_SOLIMP), (MUJOCO_SOLREF, MUJOCO_SOLIMP),
-                             finger_kp=5.0, finger_damping=0.1, mocap_root=True),
+                             finger_kp=5.0, finger_damping=0.1, mocap_root=True,
+                             finger_armature=0.0),
 }
 
 
@@ -89,13 +91,32 @@ def apply_physics_preset(spec: mujoco.MjSpec, name: str) -> None:
     opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     opt.impratio = 10.0
     opt.noslip_iterations = preset.noslip_iterations
-    hand = {id(g) for g in spec.body(HAND_ROOT).find_all(mujoco.mjtObj.mjOBJ_GEOM)}
+    hand = hand_body_names(spec)
     for geom in spec.geoms:
-        _set_contact(geom, preset, in_hand=id(geom) in hand, is_pad=geom.name in TIP_GEOMS)
+        _set_contact(geom, preset, in_hand=geom.parent.name in hand, is_pad=geom.name in TIP_GEOMS)
     _set_finger_servos(spec, preset)
     if preset.mocap_root:
         weld_hand_root(spec)
     spec.add_text(name=PRESET_TEXT, data=name)
+
+
+def hand_body_names(spec: mujoco.MjSpec) -> set[str]:
+    """Names of the hand root body and every body below it.
+
+    Membership is decided by name, because spec elements have no identity before compiling:
+    ``id()`` of the Python wrappers that ``find_all`` returns is reused once they are freed, and
+    a set of them once matched the wrong geoms (the dexgraspbench preset gave the floor and the
+    table the hand's stiff contact, and the thumb's distal link and pad MuJoCo's soft default).
+
+    Raises:
+        InvalidArgumentError: a body of the hand has no name (it could not be told apart).
+    """
+    bodies = spec.body(HAND_ROOT).find_all(mujoco.mjtObj.mjOBJ_BODY)
+    names = {HAND_ROOT, *(b.name for b in bodies)}
+    if "" in names:
+        raise InvalidArgumentError(f"every body of the hand under {HAND_ROOT!r} needs a name "
+                                   "(the physics preset finds the hand's geoms by body name)")
+    return names
 
 
 def _set_contact(geom: mujoco.MjsGeom, preset: _Preset, *, in_hand: bool, is_pad: bool) -> None:
@@ -116,6 +137,9 @@ def _set_finger_servos(spec: mujoco.MjSpec, preset: _Preset) -> None:
     if preset.finger_damping is not None:
         for joint in FINGER_JOINTS:
             spec.joint(joint).damping = [preset.finger_damping, 0.0, 0.0]
+    if preset.finger_armature is not None:  # set before compiling: mj_setConst's weights see it
+        for joint in FINGER_JOINTS:
+            spec.joint(joint).armature = preset.finger_armature
     if preset.finger_kp is not None:
         for act in spec.actuators:
             if act.target in FINGER_JOINTS:
@@ -146,5 +170,5 @@ def model_preset(model: mujoco.MjModel) -> str:
     return bytes(model.text_data[start:start + size]).rstrip(b"\x00").decode()
 
 
-__all__ = ["PHYSICS_PRESETS", "PRESET_TEXT", "apply_physics_preset", "model_preset",
-           "preset_finger_kp", "preset_friction"]
+__all__ = ["PHYSICS_PRESETS", "PRESET_TEXT", "apply_physics_preset", "hand_body_names",
+           "model_preset", "preset_finger_kp", "preset_friction"]
