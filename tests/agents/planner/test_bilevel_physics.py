@@ -65,6 +65,23 @@ def test_with_the_mass_unknown_the_plan_states_its_capacity_and_it_holds(unseen_
         "a plan certified to hold more than the object's mass dropped it", cert)
 
 
+@pytest.mark.parametrize("name, seed", [("tomato_soup_can", 0), ("dev_cup_00", 1)])
+def test_certified_plans_lift_catalog_objects(name, seed):
+    """Two more objects (an evaluation can, a development cup), the mass stated: the certified
+    plan, executed on the real object, lifts it with thumb, index and middle still on it."""
+    env = gym.make("DexGrasp-v0", object_name=name)
+    try:
+        obs, _ = env.reset(seed=seed)
+        obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
+        plan = BilevelPlanner(budget=LatentBudget(8, 32, 40.0), warm_up=False).plan(
+            obs, np.random.default_rng(seed))
+        assert plan.certificate.certified
+        info = env.step(plan.action())[4]
+    finally:
+        env.close()
+    assert info["is_success"] and all(info["finger_contact"].values()), info["lift_height"]
+
+
 def test_the_refinement_moves_the_seed_and_saves_latents():
     """On a development vase (seed 1, its mass stated) the refinement turns an IK seed the
     certificate rejects into a certified plan that lifts, within 8 latents (measured: 3, q moved
