@@ -68,6 +68,13 @@ class SolverError(DexGraspError, RuntimeError):
     exit_code = EXIT_FAILED
 
 
+class WorkerError(DexGraspError, RuntimeError):
+    """A worker process died while running a task (killed, out of memory, a crash in native
+    code, or a script without a ``__main__`` guard whose spawned workers cannot start)."""
+
+    exit_code = EXIT_FAILED
+
+
 class InfeasibleError(DexGraspError, RuntimeError):
     """A planner or solver found no solution satisfying the constraints.
 
@@ -102,5 +109,6 @@ __all__ = [
     "SimulationError",
     "SolverError",
     "UnknownNameError",
+    "WorkerError",
     "unknown_name",
 ]

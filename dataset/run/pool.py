@@ -1,4 +1,4 @@
-"""Worker pools: ``multiprocessing`` with the ``spawn`` context, or Ray's drop-in ``Pool``.
+"""Worker pools: spawned processes (``concurrent.futures``), or Ray's drop-in ``Pool``.
 
 Spawned workers start clean (a parent holding an EGL renderer makes forked workers hang) and are
 pinned to one BLAS/torch/numba thread each, so ``N`` workers use ``N`` cores and results do not
@@ -13,7 +13,7 @@ import os
 import sys
 from typing import Any
 
-from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.errors import InvalidArgumentError, WorkerError
 
 BACKENDS = ("process", "ray")
 _THREAD_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
@@ -67,6 +67,50 @@ class InProcessPool:
         """Nothing to wait for (tasks ran synchronously)."""
 
 
+class ProcessPool:
+    """``workers`` spawned processes (``concurrent.futures``), each started by
+    :func:`init_worker`. Unlike ``multiprocessing.Pool``, which replaces a dead worker and waits
+    forever for the task it held, a worker that dies (killed, out of memory, a segfault, a script
+    whose spawned workers cannot import it) ends the run with a :class:`WorkerError`."""
+
+    def __init__(self, workers: int) -> None:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        self._executor = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=init_worker)
+
+    def imap_unordered(self, func: Any, jobs: Any) -> Any:
+        """Apply ``func`` to every job on the workers; results as they finish. A task's own
+        exception is raised as it is; a dead worker raises :class:`WorkerError`."""
+        from concurrent.futures import as_completed
+        from concurrent.futures.process import BrokenProcessPool
+
+        futures = [self._executor.submit(func, job) for job in jobs]
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        except BrokenProcessPool as err:
+            raise WorkerError(f"a worker process died while running {getattr(func, '__name__', func)} "
+                              f"(killed, out of memory, a crash in native code, or a script without "
+                              f"an 'if __name__ == \"__main__\":' guard); finished tasks are kept, "
+                              f"rerun to resume") from err
+        finally:
+            for future in futures:
+                future.cancel()
+
+    def terminate(self) -> None:
+        """Cancel the tasks not started and stop waiting for the workers."""
+        self._executor.shutdown(wait=False, cancel_futures=True)
+
+    def close(self) -> None:
+        """No more tasks (the executor takes none after :meth:`imap_unordered`)."""
+
+    def join(self) -> None:
+        """Wait for the workers to exit."""
+        self._executor.shutdown(wait=True, cancel_futures=True)
+
+
 def make_pool(backend: str, workers: int) -> Any:
     """A pool with ``imap_unordered`` / ``close`` / ``join`` running :func:`init_worker` first.
 
@@ -81,9 +125,7 @@ def make_pool(backend: str, workers: int) -> Any:
     if backend == "process" and workers == 1:
         return InProcessPool()
     if backend == "process":
-        import multiprocessing
-
-        return multiprocessing.get_context("spawn").Pool(workers, initializer=init_worker)
+        return ProcessPool(workers)
     if backend == "ray":
         return ray_pool(workers)
     raise InvalidArgumentError(f"unknown backend {backend!r}; valid choices: {', '.join(BACKENDS)}")
@@ -138,4 +180,4 @@ def ray_pool(workers: int) -> _RayPool:
     return _RayPool(RayPool(processes=workers, initializer=init_worker), started)
 
 
-__all__ = ["BACKENDS", "init_worker", "make_pool", "ray_pool"]
+__all__ = ["BACKENDS", "ProcessPool", "init_worker", "make_pool", "ray_pool"]
