@@ -259,6 +259,8 @@ class BilevelPlanner:
                 out.reasons["refine:solver_error"] += len(ks)
                 return False, left
         for k, res in zip(ks, results):
+            if self._out_of_time(clock, out):  # each certificate simulates: check between seeds
+                break
             out.refined += 1
             if not res.success and not final:
                 left.append((k, res))
