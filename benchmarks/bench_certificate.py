@@ -79,10 +79,10 @@ def _outcomes(env_lift, env_six, pose: np.ndarray, action: dict, seed: int) -> d
 
 
 def _dataset_rows(t: dict, envs, k: int) -> dict:
+    from dexgrasp_dataset.run.replay_action import record_action
+
     pose = np.asarray(t["rest_pose"][k], float)
-    action = {"q": np.asarray(t["q"][k], np.float32),
-              "contact_forces": np.asarray(t["forces"][k], np.float32).reshape(3, 3),
-              "pregrasp_q": np.asarray(t["pregrasp_q"][k], np.float32)}
+    action = record_action(t, k)  # the record as stored, as `validate` replays it
     row = {**_row_key(t, k), "mode": "dataset", "certified": bool(t["certified"][k]),
            "failed": t["failed"][k], **{n: float(t[n][k]) for n in TERMS},
            "support_max": float("nan")}

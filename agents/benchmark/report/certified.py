@@ -25,6 +25,13 @@ def _median(values: list[float], scale: float = 1.0, digits: int = 2) -> str:
     return f"{np.median(v) * scale:.{digits}f}" if len(v) else "-"
 
 
+def _largest(values) -> float:
+    """The largest finite value (NaN when none: Python's ``max`` would depend on NaN's place)."""
+    v = np.asarray([x for x in (values or []) if x is not None], float)
+    v = v[np.isfinite(v)]
+    return float(v.max()) if len(v) else float("nan")
+
+
 def _fingers(trial) -> int:
     return sum(bool(v) for v in (trial.info or {}).get("finger_contact", {}).values())
 
@@ -42,11 +49,11 @@ def certified_table(result: BenchmarkResult) -> Table:
         caps = [t.certificate.get("capacity_kg") for t in trials]
         masses = [(t.info or {}).get("true_mass") for t in trials]
         enough = [c is not None and m is not None and c >= m for c, m in zip(caps, masses)]
-        far = [max((t.info or {}).get("contact_true_distance") or [np.nan]) for t in trials]
+        far = [_largest((t.info or {}).get("contact_true_distance")) for t in trials]
         rows.append([p, len(trials), frac(sum(t.success for t in trials), len(trials)),
                      frac(sum(_fingers(t) == 3 for t in trials), len(trials)), _median(caps),
                      frac(sum(enough), len(trials)), _median(far, 1000.0, 1),
-                     _median([np.nanmax(far)] if far else [], 1000.0, 1)])
+                     _median([_largest(far)], 1000.0, 1)])
     mass = result.settings.get("object_mass", "assumed")
     note = ("Certified: every check of the plan's certificate held on the planner's model; "
             f"object mass {mass} ('assumed': none stated, the planner certifies the payload it "
