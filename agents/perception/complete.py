@@ -16,6 +16,12 @@ by ``gap`` when it is simulated, and every pad planned on it misses.
   ellipsoid gets its round underside back and rests on a line or a point, as the object does.
   A flat support face there would make the model stand steady where the object rolls.
 
+Each rule is a guess about what the cameras did not see; :func:`underside_completions` returns
+both, the one the gap suggests first, and the model keeps the first under which it rests on the
+table as the object was seen resting (:mod:`dexgrasp_agents.perception.rest`): a mirrored
+underside can be narrower than the real one (a pear's round bottom is wider than its top), and a
+model that rolls over in simulation makes every grasp formed on it fail.
+
 Only the model is completed; the support check (``Certifier``'s ``support``) keeps judging pads
 against the observed points, so no plan rests a pad on completed surface.
 """
@@ -33,25 +39,37 @@ BASE_BAND = 0.015
 """m: the height of the lowest band of points whose projection makes a vertical-sided base."""
 
 
-def complete_underside(points: np.ndarray, table_height: float = 0.0,
-                       vertical_gap: float = VERTICAL_GAP, base_band: float = BASE_BAND) -> np.ndarray:
-    """The points (M, 3) world (m) that close the unseen underside of the object cloud
-    ``points`` (N, 3) resting on the table ``z = table_height`` (module docstring); empty
-    (0, 3) when the cloud already reaches the table."""
+COMPLETIONS = ("vertical", "mirror")
+"""The underside completion rules (module docstring)."""
+
+
+def underside_completions(points: np.ndarray, table_height: float = 0.0,
+                          vertical_gap: float = VERTICAL_GAP,
+                          base_band: float = BASE_BAND) -> list[tuple[str, np.ndarray]]:
+    """The candidate completions of the unseen underside of the object cloud ``points`` (N, 3)
+    world (m) resting on the table ``z = table_height``: ``(rule, points (M, 3))`` per rule of
+    :data:`COMPLETIONS`, the one the gap suggests first; empty when the cloud reaches the table."""
     p = np.asarray(points, float)
     if p.ndim != 2 or p.shape[1] != 3 or not len(p):
         raise InvalidArgumentError(f"points must be a non-empty (N, 3) cloud in m, got shape {p.shape}")
     z = p[:, 2] - float(table_height)
     gap, top = float(z.min()), float(z.max())
     if gap <= 1e-6:
-        return np.zeros((0, 3))
-    if gap <= vertical_gap:
-        low = p[z <= gap + base_band].copy()
-        low[:, 2] = float(table_height)
-        return low
+        return []
+    low = p[z <= gap + base_band].copy()
+    low[:, 2] = float(table_height)
     band = p[z >= top - gap].copy()
     band[:, 2] = float(table_height) + (top - (band[:, 2] - float(table_height)))
-    return band
+    both = [("vertical", low), ("mirror", band)]
+    return both if gap <= vertical_gap else both[::-1]
 
 
-__all__ = ["VERTICAL_GAP", "complete_underside"]
+def complete_underside(points: np.ndarray, table_height: float = 0.0,
+                       vertical_gap: float = VERTICAL_GAP, base_band: float = BASE_BAND) -> np.ndarray:
+    """The points (M, 3) world (m) of the completion the gap suggests (the first of
+    :func:`underside_completions`); empty (0, 3) when the cloud already reaches the table."""
+    candidates = underside_completions(points, table_height, vertical_gap, base_band)
+    return candidates[0][1] if candidates else np.zeros((0, 3))
+
+
+__all__ = ["BASE_BAND", "COMPLETIONS", "VERTICAL_GAP", "complete_underside", "underside_completions"]

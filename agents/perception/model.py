@@ -24,7 +24,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
-from dexgrasp_agents.perception.complete import complete_underside
+from dexgrasp_agents.perception.complete import underside_completions
+from dexgrasp_agents.perception.rest import RestMotion, rest_motion
 from dexgrasp_env.grasp.mesh_distance import MeshDistance
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.objects import ObjectAsset, load_object
@@ -53,6 +54,8 @@ class ObjectModel:
         pose: (7,) world pose of ``asset``: position (m) + quaternion (w, x, y, z).
         cloud: (M, 3) the points it was built from (world, m; empty for the privileged model).
         mass_source: one of :data:`MASS_SOURCES`.
+        completion: how the unseen underside was completed: ``"none"`` or a rule of
+            :data:`~dexgrasp_agents.perception.complete.COMPLETIONS`.
     """
 
     mesh: trimesh.Trimesh
@@ -61,6 +64,7 @@ class ObjectModel:
     pose: np.ndarray
     cloud: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     mass_source: str = "unknown"
+    completion: str = "none"
 
     @property
     def stated_mass(self) -> float | None:
@@ -82,7 +86,10 @@ class ObjectModel:
 def convex_hull_model(cloud: np.ndarray, *, mass: float | None = None, name: str = "observed",
                       table_height: float | None = 0.0) -> ObjectModel:
     """The convex hull model of a segmented object cloud (M, 3) world (m), its unseen underside
-    completed down to the table (:func:`~dexgrasp_agents.perception.complete.complete_underside`).
+    completed down to the table: by the first rule of
+    :func:`~dexgrasp_agents.perception.complete.underside_completions` under which the model
+    rests where it was seen (:func:`~dexgrasp_agents.perception.rest.rest_motion`), else by the
+    one under which it moves least.
 
     Args:
         mass: the stated mass (kg); None = unknown.
@@ -95,19 +102,34 @@ def convex_hull_model(cloud: np.ndarray, *, mass: float | None = None, name: str
     p = np.asarray(cloud, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or len(p) < 4:
         raise InvalidArgumentError(f"cloud must be (M >= 4, 3) in m, got shape {p.shape}")
-    filled = p if table_height is None else np.vstack([p, complete_underside(p, table_height)])
+    candidates = [] if table_height is None else underside_completions(p, table_height)
+    if not candidates:
+        return _hull_model(p, p, mass, name, "none")
+    best: tuple[ObjectModel, RestMotion] | None = None
+    for rule, extra in candidates:
+        model = _hull_model(np.vstack([p, extra]), p, mass, name, rule)
+        motion = rest_motion(model.asset, model.pose)
+        if motion.rests:
+            return model
+        if best is None or best[1].worse_than(motion):
+            best = (model, motion)
+    return best[0]
+
+
+def _hull_model(filled: np.ndarray, cloud: np.ndarray, mass: float | None, name: str,
+                completion: str) -> ObjectModel:
     with np.errstate(invalid="ignore", divide="ignore"):  # a flat hull has no centre of mass
         try:
             hull = trimesh.convex.convex_hull(filled)
         except Exception as err:  # noqa: BLE001 - qhull errors on flat or degenerate clouds
-            raise InvalidArgumentError(f"the cloud of {len(p)} points spans no volume ({err})") from err
+            raise InvalidArgumentError(f"the cloud of {len(cloud)} points spans no volume ({err})") from err
         flat = not hull.is_watertight or not hull.volume > 1e-9
     if flat:
-        raise InvalidArgumentError(f"the convex hull of {len(p)} points has no volume "
+        raise InvalidArgumentError(f"the convex hull of {len(cloud)} points has no volume "
                                    f"({hull.volume:.3g} m^3)")
     if mass is None:
-        return _model(hull, "convex_hull", NOMINAL_MASS, name, p, "unknown")
-    return _model(hull, "convex_hull", mass, name, p, "stated")
+        return _model(hull, "convex_hull", NOMINAL_MASS, name, cloud, "unknown", completion)
+    return _model(hull, "convex_hull", mass, name, cloud, "stated", completion)
 
 
 def privileged_model(name: str, object_pose: np.ndarray) -> ObjectModel:
@@ -130,7 +152,7 @@ def _transform(pose: np.ndarray) -> np.ndarray:
 
 
 def _model(mesh: trimesh.Trimesh, source: str, mass: float, name: str,
-           cloud: np.ndarray, mass_source: str) -> ObjectModel:
+           cloud: np.ndarray, mass_source: str, completion: str = "none") -> ObjectModel:
     check_positive("mass", mass)
     geometry = {"mesh": mesh, "sdf_mesh": mesh, "parts": [np.asarray(mesh.vertices)],
                 "sdf_source": source}
@@ -138,7 +160,8 @@ def _model(mesh: trimesh.Trimesh, source: str, mass: float, name: str,
                      meta={"name": name, "sets": (), "kind": "mesh"})
     com = np.asarray(mesh.center_mass, dtype=float)
     return ObjectModel(mesh=mesh, source=source, asset=asset,
-                       pose=np.r_[com, 1.0, 0.0, 0.0, 0.0], cloud=cloud, mass_source=mass_source)
+                       pose=np.r_[com, 1.0, 0.0, 0.0, 0.0], cloud=cloud, mass_source=mass_source,
+                       completion=completion)
 
 
 def build_model(source: str, cloud: np.ndarray, *, object_name: str | None = None,
