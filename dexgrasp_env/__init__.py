@@ -2,7 +2,8 @@
 
 Importing this package registers the Gymnasium environment ``DexGrasp-v0``
 (``gym.make("DexGrasp-v0", object_name="sugar_box")``; see :class:`dexgrasp_env.env.DexGraspEnv`).
-``DexGraspEnv``, ``list_objects`` and ``load_object`` are imported on first use, so that
+``DexGraspEnv``, ``list_objects``, ``load_object``, ``list_hands`` and ``get_hand`` (the registered
+hands, ``gym.make("DexGrasp-v0", hand="leap")``) are imported on first use, so that
 ``import dexgrasp_env`` stays light.
 """
 
@@ -35,6 +36,8 @@ register(id="DexGrasp-v0", entry_point="dexgrasp_env.env:DexGraspEnv")
 
 _LAZY = {
     "DexGraspEnv": ("dexgrasp_env.env", "DexGraspEnv"),
+    "get_hand": ("dexgrasp_env.hand", "get_hand"),
+    "list_hands": ("dexgrasp_env.hand", "list_hands"),
     "list_objects": ("dexgrasp_env.objects", "list_objects"),
     "load_object": ("dexgrasp_env.objects", "load_object"),
 }
@@ -49,4 +52,5 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'dexgrasp_env' has no attribute {name!r}")
 
 
-__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "list_objects", "load_object"]
+__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "get_hand", "list_hands",
+           "list_objects", "load_object"]

@@ -7,7 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.layout import GRASP_FINGERS, NQ
+from dexgrasp_env.hand.layout import GRASP_FINGERS
+from dexgrasp_env.hand.spec import N_WRIST
 
 
 def _array(name: str, value: object, shape: tuple[int, ...]) -> np.ndarray:
@@ -96,16 +97,18 @@ class GraspPlan:
     """A fully specified three-finger grasp.
 
     Attributes:
-        q: (22,) hand configuration (design convention, see :mod:`dexgrasp_env.hand.layout`).
+        q: (nq,) hand configuration in its hand's layout (the 6 wrist entries first; nq = 22
+            for the Allegro and the LEAP hand, :class:`~dexgrasp_env.hand.HandSpec`).
         contacts: (3, 3) planned contact points on the object surface, world frame (m), ordered
             (thumb, index, middle); all NaN when unknown (a partly non-finite array is refused).
         normals: (3, 3) outward unit surface normals at the contacts, world frame (same rule).
         forces: (3, 3) planned forces the hand applies to the object (N), world frame; zeros ask
             the executor for its default squeeze.
-        fingers: which hand finger takes each contact (default ``("th", "ff", "mf")``).
+        fingers: which hand finger takes each contact (default ``("th", "ff", "mf")``, the
+            grasping fingers' names of every shipped hand).
         certificate: constraint satisfaction of the plan.
         planner: name of the planner that produced it.
-        pregrasp: (22,) where the executor starts (see :mod:`dexgrasp_env.hand.approach`); None
+        pregrasp: (nq,) where the executor starts (see :mod:`dexgrasp_env.hand.approach`); None
             = the executor's default (wrist backed off along the palm normal, hand open).
         metadata: free-form facts about how the plan was made (JSON-ready values).
     """
@@ -121,9 +124,13 @@ class GraspPlan:
     metadata: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "q", _array("q", self.q, (NQ,)))
+        q = np.asarray(self.q)
+        if q.ndim != 1 or q.shape[0] <= N_WRIST:
+            raise InvalidArgumentError(f"q must have shape (nq,) with nq > {N_WRIST} (wrist, then "
+                                       f"fingers), got {q.shape}")
+        object.__setattr__(self, "q", _array("q", self.q, q.shape))
         if self.pregrasp is not None:
-            object.__setattr__(self, "pregrasp", _array("pregrasp", self.pregrasp, (NQ,)))
+            object.__setattr__(self, "pregrasp", _array("pregrasp", self.pregrasp, q.shape))
         for name in ("contacts", "normals"):
             arr = np.array(getattr(self, name), dtype=np.float64)
             if arr.shape != (3, 3):
@@ -140,8 +147,8 @@ class GraspPlan:
             )
 
     def action(self) -> dict[str, np.ndarray]:
-        """The env action: ``{"q": (22,) float32, "contact_forces": (3, 3) float32}``, plus
-        ``"pregrasp_q"`` (22,) float32 when the plan carries its pre-grasp.
+        """The env action: ``{"q": (nq,) float32, "contact_forces": (3, 3) float32}``, plus
+        ``"pregrasp_q"`` (nq,) float32 when the plan carries its pre-grasp.
 
         ``contact_forces`` rows are reordered to the env's fixed (thumb, index, middle) order.
         """

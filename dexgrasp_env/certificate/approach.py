@@ -55,7 +55,7 @@ def choose_pregrasp(probe: SceneProbe, q: np.ndarray, normals: np.ndarray,
     for preshape in config.preshapes:
         for direction in approach_directions(q, normals):
             for backoff in config.backoffs:
-                pre = pregrasp_configuration(q, backoff, preshape, direction)
+                pre = pregrasp_configuration(q, backoff, preshape, direction, probe.hand)
                 margin = path_clearance(probe, pre, q, config, stop_early=True)
                 if margin >= 0:
                     return pre, margin

@@ -38,8 +38,7 @@ from dexgrasp_env.execution.divergence import Diverged, clear_warnings
 from dexgrasp_env.execution.lift import run_lift
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.execution.six_direction import DIRECTIONS, push
-from dexgrasp_env.hand import joint_limits
-from dexgrasp_env.hand.layout import GRASP_FINGERS
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, joint_limits, resolve_hand
 from dexgrasp_env.hand.park import park_q
 from dexgrasp_env.objects import ObjectAsset
 from dexgrasp_env.sim.physics import Physics
@@ -101,15 +100,16 @@ class CapacityProbe:
         object_pose: (7,) position (m) + quaternion (w, x, y, z) of the model, world frame.
         formation_mass: the model's mass (kg) while the grasp is formed.
         execution: the executor's settings (``DexGrasp-v0``'s default).
-        hand: hand source. settle_time: seconds the model rests before each grasp (as the env's
+        hand: the hand (a registered name or a spec). settle_time: seconds the model rests before each grasp (as the env's
             reset lets it).
     """
 
     def __init__(self, asset: ObjectAsset, object_pose: np.ndarray, *, formation_mass: float = 0.1,
-                 execution: ExecutionConfig = ExecutionConfig(), hand: str = "builtin",
+                 execution: ExecutionConfig = ExecutionConfig(), hand: str | HandSpec = DEFAULT_HAND,
                  settle_time: float = 0.5) -> None:
-        self.model = build_scene(replace(asset, mass=float(formation_mass)), SceneConfig(hand=hand))
-        self.physics = Physics(self.model)
+        self.hand = resolve_hand(hand)
+        self.model = build_scene(replace(asset, mass=float(formation_mass)), SceneConfig(hand=self.hand))
+        self.physics = Physics(self.model, hand=self.hand)
         self.config = execution.for_preset("default")
         self.pose = np.asarray(object_pose, float)
         body = self.physics.index.object_body
@@ -122,7 +122,7 @@ class CapacityProbe:
         """The state with the hand parked and the model at rest at its pose."""
         ph = self.physics
         mujoco.mj_resetData(self.model, ph.data)
-        ph.set_hand_q(park_q(joint_limits(self.model)))
+        ph.set_hand_q(park_q(joint_limits(self.model, self.hand), self.hand))
         ph.set_object_pose(self.pose[:3], self.pose[3:])
         mujoco.mj_step(self.model, ph.data, nstep=max(0, round(settle_time / self.model.opt.timestep)))
         return self._save()
@@ -207,7 +207,7 @@ class CapacityProbe:
         def watch() -> None:
             lag = (float(ph.hand_q()[2]) - wrist0) - (float(ph.object_pose()[0][2]) - float(start[2]))
             touching = ph.finger_object_contacts()
-            if lag > allowed or not any(touching[f] for f in GRASP_FINGERS):
+            if lag > allowed or not any(touching[f] for f in self.hand.grasp_fingers):
                 raise _Lost
 
         return watch

@@ -42,8 +42,8 @@ from dexgrasp_env.certificate.loads import LoadModel
 from dexgrasp_env.certificate.probe import ProbeResult, SceneProbe
 from dexgrasp_env.certificate.support import support_gaps
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, resolve_hand
 from dexgrasp_env.hand.approach import pregrasp_configuration
-from dexgrasp_env.hand.layout import FINGER_SLICES, GRASP_FINGERS
 from dexgrasp_env.objects import ObjectAsset
 from dexgrasp_env.plan import Certificate, GraspPlan
 
@@ -56,31 +56,34 @@ class Certifier:
     Args:
         asset: the object model (collision parts, centre of mass at its origin).
         object_pose: (7,) position (m) + quaternion (w, x, y, z), world frame.
-        config: the thresholds.
+        config: the thresholds; None: :meth:`CertificateConfig.for_hand` of ``hand`` (a given
+            config is used as it is).
         mass: a stated payload (kg; e.g. the task states it, or the dataset knows the true mass):
             certified plans hold ``payload_margin x mass``. None: the mass is unknown, and a
             certificate states the capacity it found (certified from the lightest payload level).
         cloud: (N, 3) observed points (world, m) the model was built from: the ``support``
             check's evidence. None: the model is the object itself (no support check).
-        hand: hand source of the probe scenes.
+        hand: the hand (a registered name or a spec) of the probe scenes.
     """
 
     def __init__(self, asset: ObjectAsset, object_pose: np.ndarray,
-                 config: CertificateConfig = CertificateConfig(), *, mass: float | None = None,
-                 cloud: np.ndarray | None = None, hand: str = "builtin",
+                 config: CertificateConfig | None = None, *, mass: float | None = None,
+                 cloud: np.ndarray | None = None, hand: str | HandSpec = DEFAULT_HAND,
                  probe: SceneProbe | None = None) -> None:
         if mass is not None and not (np.isfinite(mass) and mass > 0):
             raise InvalidArgumentError(f"mass must be a finite payload > 0 kg or None (unknown), got {mass!r}")
-        self.asset, self.config, self.hand = asset, config, hand
+        self.hand = resolve_hand(hand)
+        config = config if config is not None else CertificateConfig.for_hand(self.hand)
+        self.asset, self.config = asset, config
         self.pose = np.asarray(object_pose, float)
         self.mass = None if mass is None else float(mass)
-        self.probe = probe or SceneProbe(asset, hand)
+        self.probe = probe or SceneProbe(asset, self.hand)
         self.probe.set_object_pose(self.pose)
         self.length = float(np.linalg.norm(asset.extents)) / 2.0
         ranges = self.probe.model.jnt_range[self.probe.physics.index.hand_joints]
         self.lower, self.upper = ranges[:, 0], ranges[:, 1]
         limits = self.probe.torque_limits() * config.torque_margin
-        self._cols = [np.arange(22)[FINGER_SLICES[f]] for f in GRASP_FINGERS]
+        self._cols = [self.hand.finger_columns(f) for f in self.hand.grasp_fingers]
         self._tau = [limits[c] for c in self._cols]
         self.loads = LoadModel(self.probe, self.pose, config, self.length, self._cols, self._tau)
         pts = None if cloud is None else np.asarray(cloud, float).reshape(-1, 3)
@@ -117,8 +120,8 @@ class Certifier:
         pre = None
         if np.isfinite(frame).all():
             pre, _ = choose_pregrasp(self.probe, plan.q, frame, self.config)
-        pre = pre if pre is not None else pregrasp_configuration(plan.q, self.config.backoffs[0])
-        order = [GRASP_FINGERS.index(f) for f in plan.fingers]
+        pre = pre if pre is not None else self._pregrasp(plan.q, self.config.backoffs[0])
+        order = [self.hand.grasp_fingers.index(f) for f in plan.fingers]
         draft = replace(plan, forces=forces[order], pregrasp=np.clip(pre, self.lower, self.upper))
         return replace(draft, certificate=self.certify(draft, probe, simulate=simulate,
                                                        exhaustive=exhaustive))
@@ -140,14 +143,14 @@ class Certifier:
         support = self._support_gaps(points, normals)
         if self._support is not None and not np.all(support <= self.config.support_gap):
             checked.append("support")  # NaN (a pad without contact) fails too
-        order = [plan.fingers.index(f) for f in GRASP_FINGERS]
+        order = [plan.fingers.index(f) for f in self.hand.grasp_fingers]
         forces = np.asarray(plan.forces, float)[order]
         terms = force_terms(points, normals, forces, checked, self.config.closure_margin * self.config.mu,
                             self.length)
         load = self.load(plan.q, points, normals, forces) if np.isfinite(points).all() else None
         if load is not None and not load.feasible:
             checked.append("load")
-        pre = plan.pregrasp if plan.pregrasp is not None else pregrasp_configuration(plan.q, 0.1)
+        pre = plan.pregrasp if plan.pregrasp is not None else self._pregrasp(plan.q, 0.1)
         approach = path_clearance(self.probe, pre, plan.q, self.config)
         if approach < 0:
             checked.append("approach")
@@ -188,8 +191,8 @@ class Certifier:
         above = [float(m) for m in self.config.payload_levels if m > than + 1e-9]
         if not above:
             return None
-        order = [plan.fingers.index(f) for f in GRASP_FINGERS]
-        pre = plan.pregrasp if plan.pregrasp is not None else pregrasp_configuration(plan.q, 0.1)
+        order = [plan.fingers.index(f) for f in self.hand.grasp_fingers]
+        pre = plan.pregrasp if plan.pregrasp is not None else self._pregrasp(plan.q, 0.1)
         held = self.capacity_probe().lift(plan.q, np.asarray(plan.forces, float)[order], pre,
                                           [above[0]], above[0])
         return above[0] if held.kg >= above[0] else None
@@ -213,7 +216,7 @@ class Certifier:
             return None, None
         ladder = sorted({*cfg.payload_levels, need} | ({start} if start is not None else set()))
         first = start if start is not None else need if self.mass is not None else ladder[-1]
-        pre = plan.pregrasp if plan.pregrasp is not None else pregrasp_configuration(plan.q, 0.1)
+        pre = plan.pregrasp if plan.pregrasp is not None else self._pregrasp(plan.q, 0.1)
         out: dict[str, Capacity] = {}
         for protocol in cfg.capacity:
             run = getattr(self.capacity_probe(), protocol)
@@ -225,11 +228,14 @@ class Certifier:
         return out.get("lift"), out.get("six_direction")
 
     # --- pieces -------------------------------------------------------------------------------
+    def _pregrasp(self, q: np.ndarray, backoff: float) -> np.ndarray:
+        return pregrasp_configuration(q, backoff, hand=self.hand)
+
     def _pad_frames(self, probe: ProbeResult) -> tuple[np.ndarray, np.ndarray]:
         return (np.stack([p.point for p in probe.pads]), np.stack([p.normal for p in probe.pads]))
 
     def _offsets(self, plan: GraspPlan, probe: ProbeResult) -> list[float]:
-        planned = np.asarray(plan.contacts, float)[[plan.fingers.index(f) for f in GRASP_FINGERS]]
+        planned = np.asarray(plan.contacts, float)[[plan.fingers.index(f) for f in self.hand.grasp_fingers]]
         return [float(np.linalg.norm(p.point - c)) for p, c in zip(probe.pads, planned)]
 
     def _support_gaps(self, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
@@ -256,7 +262,7 @@ class Certifier:
 
     @property
     def finger_columns(self) -> tuple[np.ndarray, ...]:
-        """Per grasping finger (th, ff, mf), the indices of its joints in the 22-vector q."""
+        """Per grasping finger (th, ff, mf), the indices of its joints in q (nq,)."""
         return tuple(c.copy() for c in self._cols)
 
     @property

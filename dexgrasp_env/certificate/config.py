@@ -7,11 +7,12 @@ constant comes from"); none was chosen on the evaluation objects.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 from dexgrasp_env.certificate.capacity import CAPACITY_PROTOCOLS
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.hand import HandSpec, resolve_hand
 from dexgrasp_env.hand.layout import PAD_BAND
 from dexgrasp_env.sim.presets import preset_friction
 from dexgrasp_env.validation import check_positive
@@ -37,6 +38,9 @@ DEFAULT_PAYLOADS = (0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0)
 class CertificateConfig:
     """Thresholds of :class:`dexgrasp_env.certificate.Certifier` (SI units).
 
+    The defaults are the Allegro hand's; :meth:`for_hand` gives another hand's ``pad_depth``
+    (its pad band) and ``f_min`` / ``f_max`` (the squeeze its servos deliver).
+
     Attributes:
         default_friction, dexgraspbench_friction: the tangential friction of the simulators'
             elliptic cones (default: what the ``default`` and ``dexgraspbench`` physics presets
@@ -46,11 +50,12 @@ class CertificateConfig:
         closure_margin: the ``wrench`` screen asks the three contacts to be force-closed (exact
             test) at ``closure_margin x mu``; a cheap, permissive screen in front of the
             simulated capacity, which decides.
-        f_min, f_max: normal force bounds (N) of the commanded squeeze.
+        f_min, f_max: normal force bounds (N) of the commanded squeeze (the hand's
+            :attr:`~dexgrasp_env.hand.HandSpec.squeeze_force`).
         torque_margin: fraction of each finger actuator's force range that the squeeze QP's
             joint torques ``J^T f`` may use (the executor scales the squeeze up to the range).
         pad_depth: accepted penetration [min, max] (m, positive inside) of each grasping pad geom
-            into the object: the compliant pad band.
+            into the object: the compliant pad band (the hand's ``pad_band``, negated).
         max_pad_offset: largest distance (m) from a pad geom's deepest point to its planned
             contact point.
         clearance: smallest distance (m) every other hand geom keeps from the object and the
@@ -132,6 +137,16 @@ class CertificateConfig:
                                        f"order, got {self.payload_levels}")
         if not self.backoffs or not self.preshapes:
             raise InvalidArgumentError("backoffs and preshapes must each list at least one candidate")
+
+    @classmethod
+    def for_hand(cls, hand: str | HandSpec | None, base: CertificateConfig | None = None,
+                 **overrides: Any) -> CertificateConfig:
+        """``base`` (default: the defaults) with ``hand``'s pad band and squeeze force bounds,
+        then ``overrides``; for the Allegro hand the defaults themselves."""
+        spec = resolve_hand(hand)
+        lo, hi = spec.pad_band
+        fields = {"pad_depth": (-hi, -lo), "f_min": spec.squeeze_force[0], "f_max": spec.squeeze_force[1]}
+        return replace(base or cls(), **{**fields, **overrides})
 
     def pyramid_mu(self, friction: float) -> float:
         """The pyramid coefficient used inside an elliptic cone of ``friction``."""

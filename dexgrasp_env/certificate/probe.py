@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from dexgrasp_env.hand.layout import GRASP_FINGERS, TIP_GEOMS
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, resolve_hand
 from dexgrasp_env.objects import ObjectAsset
 from dexgrasp_env.sim.physics import Physics
 from dexgrasp_env.sim.scene import SceneConfig, build_scene
@@ -63,23 +63,26 @@ class SceneProbe:
 
     Args:
         asset: the object model (its convex collision parts are what MuJoCo collides).
-        hand: hand source; reach: the collision margin (m) of the hand geoms in the probe.
+        hand: the hand (a registered name or a spec); reach: the collision margin (m) of the hand
+            geoms in the probe.
     """
 
-    def __init__(self, asset: ObjectAsset, hand: str = "builtin", reach: float = 0.01) -> None:
-        self.model = build_scene(asset, SceneConfig(hand=hand))
+    def __init__(self, asset: ObjectAsset, hand: str | HandSpec = DEFAULT_HAND, reach: float = 0.01) -> None:
+        self.hand = resolve_hand(hand)
+        self.model = build_scene(asset, SceneConfig(hand=self.hand))
         self.reach = float(reach)
-        self.physics = Physics(self.model)
+        self.physics = Physics(self.model, hand=self.hand)
         self.data = self.physics.data
         masks = self.physics.index.masks
         self.model.geom_margin[masks["hand"]] = self.reach
         self._hand, self._obj, self._table = masks["hand"], masks["object"], masks["table"]
-        pad_ids = [self.model.geom(f"{f}_tip").id for f in GRASP_FINGERS]
+        h = self.hand
+        pad_ids = [self.model.geom(h.tip_geoms[i]).id for i in h.grasp_finger_index]
         self._pad_ids = np.array(pad_ids)
         self._grasp_pad = np.zeros(self.model.ngeom, bool)
         self._grasp_pad[self._pad_ids] = True
         self._tip_bodies = self.model.geom_bodyid[self._pad_ids]
-        self._all_tips = np.array([self.model.geom(g).id for g in TIP_GEOMS])
+        self._all_tips = np.array([self.model.geom(g).id for g in h.tip_geoms])
 
     def set_object_pose(self, pose: np.ndarray) -> None:
         """Place the object: ``pose`` (7,) position (m) + quaternion (w, x, y, z), world."""

@@ -10,7 +10,7 @@ from dexgrasp_env.env.placement import DEFAULT_XY_RANGE, DEFAULT_YAW_RANGE
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.validation import check_positive
 from dexgrasp_env.execution import PROTOCOLS, ExecutionConfig
-from dexgrasp_env.hand import HAND_SOURCES
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, resolve_hand
 from dexgrasp_env.sim.presets import PHYSICS_PRESETS
 
 POINT_CLOUD_MODES = ("cameras", "surface")
@@ -22,7 +22,8 @@ class EnvConfig:
 
     Attributes:
         protocol: evaluation protocol, one of :data:`dexgrasp_env.execution.PROTOCOLS`.
-        hand, physics: hand source and physics preset of the scene.
+        hand: a registered hand name (``dexgrasp_env.list_hands()``) or a
+            :class:`~dexgrasp_env.hand.HandSpec`; physics: the scene's physics preset.
         n_points: points per observed cloud; point_cloud_mode: ``"cameras"`` or ``"surface"``.
         point_noise: std (m) of Gaussian noise on every observed point.
         object_path: a mesh file to use instead of a catalog object (needs ``object_mass``).
@@ -35,7 +36,7 @@ class EnvConfig:
     """
 
     protocol: str = "lift"
-    hand: str = "builtin"
+    hand: str | HandSpec = DEFAULT_HAND
     physics: str = "default"
     n_points: int = 1024
     point_cloud_mode: str = "cameras"
@@ -53,12 +54,12 @@ class EnvConfig:
     def __post_init__(self) -> None:
         for name, value, choices in (
             ("protocol", self.protocol, PROTOCOLS),
-            ("hand source", self.hand, HAND_SOURCES),
             ("physics preset", self.physics, PHYSICS_PRESETS),
             ("point cloud mode", self.point_cloud_mode, POINT_CLOUD_MODES),
         ):
             if value not in choices:
                 raise unknown_name(name, value, choices)
+        resolve_hand(self.hand)  # an unknown hand fails here, naming the registered ones
         check_positive("n_points", self.n_points, integer=True)
         for name in ("point_noise", "yaw_range", "xy_range", "settle_time"):
             check_positive(name, getattr(self, name), allow_zero=True)

@@ -20,7 +20,7 @@ from dexgrasp_env.env.observation import observe, reset_info
 from dexgrasp_env.env.spaces import action_space, observation_space, parse_action
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.execution import ExecutionConfig, execute_plan
-from dexgrasp_env.hand import joint_limits
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, joint_limits, resolve_hand
 from dexgrasp_env.sim.perception import DepthCameraRig
 from dexgrasp_env.sim.physics import Physics
 
@@ -28,8 +28,8 @@ from dexgrasp_env.sim.physics import Physics
 class DexGraspEnv(gym.Env):
     """One grasp trial per episode: the paper's evaluation (Sec. 4, supplement "Scene observation").
 
-    **Episode.** ``reset`` builds (or reuses) the scene of table + Allegro hand + object, places
-    the object in its base orientation (the catalog evaluation pose ``eval_quat``, or with
+    **Episode.** ``reset`` builds (or reuses) the scene of table + hand (``hand=``, default
+    ``"allegro"``; ``dexgrasp_env.list_hands()``) + object, places the object in its base orientation (the catalog evaluation pose ``eval_quat``, or with
     ``options={"rest_pose": k}`` pose k of :func:`dexgrasp_env.objects.rest_poses`, the list the
     dataset uses, cached per object; the evaluation pose is index
     :func:`~dexgrasp_env.objects.eval_rest_index`), turned by a seeded yaw ``U(-30, 30) deg``
@@ -51,7 +51,8 @@ class DexGraspEnv(gym.Env):
     point_cloud    (N, 3)     object points, world frame (m), clipped to x, y in [-1, 1],
                               z in [-0.1, 1]; fused from the 4 depth cameras (``"cameras"``)
                               or sampled on the mesh (``"surface"``); + N(0, point_noise^2)
-    hand_q         (22,)      hand joint vector (m, rad), design ``q`` layout, joint limits
+    hand_q         (nq,)      hand joint vector (m, rad), the hand's ``q`` layout (22 for the
+                              Allegro and the LEAP hand), joint limits
     ============== ========== ===================================================================
 
     **Action** (``Dict``, float32; e.g. ``GraspPlan.action()``):
@@ -59,12 +60,12 @@ class DexGraspEnv(gym.Env):
     ============== ========== ===================================================================
     key            shape      meaning
     ============== ========== ===================================================================
-    q              (22,)      planned hand configuration (m, rad); the Box is the joint limits,
+    q              (nq,)      planned hand configuration (m, rad); the Box is the joint limits,
                               but values outside are accepted, clipped by execution and reported
                               in ``info["clipped_joints"]``
     contact_forces (3, 3)     planned forces on the object (N, world), rows thumb, index, middle;
                               components clipped to [-50, 50] (``info["forces_clipped"]``)
-    pregrasp_q     (22,)      optional: where the hand starts (m, rad; the plan's certified
+    pregrasp_q     (nq,)      optional: where the hand starts (m, rad; the plan's certified
                               pre-grasp, ``GraspPlan.pregrasp``); the Box is the joint limits,
                               values outside are clipped. Left out: the default pre-grasp (wrist
                               backed off 0.1 m along the palm normal, fingers open);
@@ -107,7 +108,7 @@ class DexGraspEnv(gym.Env):
         protocol: str = "lift",
         render_mode: str | None = None,
         *,
-        hand: str = "builtin",
+        hand: str | HandSpec = DEFAULT_HAND,
         physics: str = "default",
         n_points: int = 1024,
         point_cloud_mode: str = "cameras",
@@ -168,9 +169,10 @@ class DexGraspEnv(gym.Env):
         self.close()
         self.model = build_scene(self.asset, config)
         self.data = mujoco.MjData(self.model)
-        self.physics = Physics(self.model, self.data)
-        limits = joint_limits(self.model)
-        self._park = park_q(limits)
+        self.hand = resolve_hand(cfg.hand)
+        self.physics = Physics(self.model, self.data, self.hand)
+        limits = joint_limits(self.model, self.hand)
+        self._park = park_q(limits, self.hand)
         self.observation_space = observation_space(int(cfg.n_points), limits)
         self.action_space = action_space(limits)
         self._hand_limits = limits
@@ -209,7 +211,7 @@ class DexGraspEnv(gym.Env):
             raise InvalidArgumentError(
                 "call reset() before step() (once per episode: step() ends it)"
             )
-        q, forces, forces_clipped, pregrasp = parse_action(action)
+        q, forces, forces_clipped, pregrasp = parse_action(action, self.hand.nq)
         initial_pose = np.concatenate(self.physics.object_pose())
         self.frames = []
         callback = self._record_frame if self.config.record_video else None

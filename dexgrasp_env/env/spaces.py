@@ -8,7 +8,6 @@ import numpy as np
 from gymnasium import spaces
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.layout import NQ
 
 WORKSPACE_LOW = np.array([-1.0, -1.0, -0.1])
 """Lower corner (m, world) of the box every observed point is clipped into (table is |x|,|y| < 0.4)."""
@@ -18,7 +17,7 @@ MAX_CONTACT_FORCE = 50.0
 
 
 def observation_space(n_points: int, limits: np.ndarray) -> spaces.Dict:
-    """``{"point_cloud": (n_points, 3) world m, "hand_q": (22,) joint values}``, float32."""
+    """``{"point_cloud": (n_points, 3) world m, "hand_q": (nq,) joint values}``, float32."""
     low = np.broadcast_to(WORKSPACE_LOW, (n_points, 3)).astype(np.float32)
     high = np.broadcast_to(WORKSPACE_HIGH, (n_points, 3)).astype(np.float32)
     return spaces.Dict(
@@ -34,7 +33,7 @@ def observation_space(n_points: int, limits: np.ndarray) -> spaces.Dict:
 
 
 def action_space(limits: np.ndarray) -> spaces.Dict:
-    """``{"q": (22,) and "pregrasp_q": (22,) within the joint limits, "contact_forces": (3, 3)
+    """``{"q": (nq,) and "pregrasp_q": (nq,) within the joint limits, "contact_forces": (3, 3)
     N in [-50, 50]}``, float32. ``pregrasp_q`` may be left out of an action (the default
     pre-grasp is used)."""
     def joints() -> spaces.Box:
@@ -57,8 +56,8 @@ def _field(
 ) -> np.ndarray:
     if key not in action:
         raise InvalidArgumentError(
-            f"action is missing {key!r}; expected keys 'q' (22,), 'contact_forces' (3, 3) "
-            f"and optionally 'pregrasp_q' (22,)"
+            f"action is missing {key!r}; expected keys 'q' (nq,), 'contact_forces' (3, 3) "
+            f"and optionally 'pregrasp_q' (nq,)"
         )
     arr = np.array(action[key], dtype=np.float64)
     if arr.shape != shape:
@@ -72,9 +71,9 @@ def _field(
     return arr
 
 
-def parse_action(action: object) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray | None]:
-    """Validate an env action; returns ``q`` (22,), forces (3, 3) N, whether forces were
-    clipped, and ``pregrasp_q`` (22,) or None when the action has no such key.
+def parse_action(action: object, nq: int) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray | None]:
+    """Validate an env action of a hand with ``nq`` joints; returns ``q`` (nq,), forces (3, 3) N,
+    whether forces were clipped, and ``pregrasp_q`` (nq,) or None when the action has no such key.
 
     Values outside the joint limits are accepted here for ``q`` and ``pregrasp_q`` (execution
     clips them); the contact forces are clipped to +-``MAX_CONTACT_FORCE`` per component.
@@ -86,9 +85,9 @@ def parse_action(action: object) -> tuple[np.ndarray, np.ndarray, bool, np.ndarr
         raise InvalidArgumentError(
             f"action must be a dict with 'q' and 'contact_forces', got {type(action).__name__}"
         )
-    q = _field(action, "q", (NQ,))
+    q = _field(action, "q", (nq,))
     forces = _field(action, "contact_forces", (3, 3))
-    pregrasp = _field(action, "pregrasp_q", (NQ,)) if "pregrasp_q" in action else None
+    pregrasp = _field(action, "pregrasp_q", (nq,)) if "pregrasp_q" in action else None
     clipped = np.clip(forces, -MAX_CONTACT_FORCE, MAX_CONTACT_FORCE)
     return q, clipped, bool(np.any(clipped != forces)), pregrasp
 

@@ -17,7 +17,6 @@ from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, grip_scale, squeeze_targets
 from dexgrasp_env.hand.approach import approach_path, pregrasp_configuration
-from dexgrasp_env.hand.layout import JOINT_NAMES
 from dexgrasp_env.sim.physics import Physics, validate_q
 
 
@@ -36,41 +35,41 @@ class GraspRecord:
 
 
 def clip_to_limits(physics: Physics, q: np.ndarray) -> tuple[np.ndarray, list[str]]:
-    """``q`` (22,) clipped to the model's joint ranges, and the names of the clipped joints."""
+    """``q`` (nq,) clipped to the model's joint ranges, and the names of the clipped joints."""
     ranges = physics.model.jnt_range[physics.index.hand_joints]
     clipped = np.clip(q, ranges[:, 0], ranges[:, 1])
-    names = [JOINT_NAMES[i] for i in np.flatnonzero(np.abs(clipped - q) > 1e-12)]
+    names = [physics.hand.joint_names[i] for i in np.flatnonzero(np.abs(clipped - q) > 1e-12)]
     return clipped, names
 
 
-def pregrasp_q(q: np.ndarray, backoff: float) -> np.ndarray:
+def pregrasp_q(q: np.ndarray, backoff: float, hand=None) -> np.ndarray:
     """Open hand backed off by ``backoff`` m against the approach direction (palm normal, the
-    palm frame's +x axis in the world): ``pregrasp_configuration(q, backoff)``."""
-    return pregrasp_configuration(q, backoff)
+    palm frame's +x axis in the world): ``pregrasp_configuration(q, backoff, hand=hand)``."""
+    return pregrasp_configuration(q, backoff, hand=hand)
 
 
 def start_configuration(physics: Physics, q: np.ndarray, pregrasp: np.ndarray | None,
                         config: ExecutionConfig, record: GraspRecord) -> np.ndarray:
-    """The pre-grasp (22,) the execution starts from, clipped to the joint limits: the plan's
+    """The pre-grasp (nq,) the execution starts from, clipped to the joint limits: the plan's
     ``pregrasp`` when given (``record.pregrasp_source = "plan"``), else the default of ``q``.
 
     Raises:
-        InvalidArgumentError: ``pregrasp`` is not a finite (22,) array.
+        InvalidArgumentError: ``pregrasp`` is not a finite (nq,) array.
     """
     if pregrasp is None:
         record.pregrasp_source = "default"
-        pre = pregrasp_configuration(q, config.pregrasp_backoff)
+        pre = pregrasp_configuration(q, config.pregrasp_backoff, hand=physics.hand)
     else:
         record.pregrasp_source = "plan"
-        pre = validate_q(pregrasp)
+        pre = validate_q(pregrasp, physics.hand)
     return clip_to_limits(physics, pre)[0]
 
 
 def form_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray, config: ExecutionConfig,
                runner: PhaseRunner, record: GraspRecord,
                pregrasp: np.ndarray | None = None) -> np.ndarray:
-    """Run approach, close, squeeze and settle from the pre-grasp (the plan's ``pregrasp`` (22,)
-    or the default, see the module docstring); returns the final actuator targets (22,)."""
+    """Run approach, close, squeeze and settle from the pre-grasp (the plan's ``pregrasp`` (nq,)
+    or the default, see the module docstring); returns the final actuator targets (nq,)."""
     q, record.clipped_joints = clip_to_limits(physics, q)
     record.planned_penetration = static_penetration(physics, q)
     pre = start_configuration(physics, q, pregrasp, config, record)

@@ -14,7 +14,6 @@ from dexgrasp_env.execution.lift import run_lift
 from dexgrasp_env.execution.phases import FrameCallback, PhaseRunner
 from dexgrasp_env.execution.six_direction import run_six_direction
 from dexgrasp_env.execution.tabletop import run_tabletop
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics, validate_q
 from dexgrasp_env.sim.presets import model_preset
 
@@ -43,11 +42,11 @@ def _run(physics: Physics, protocol: str, q: np.ndarray, forces: np.ndarray,
     return run(physics, q, forces, pregrasp, config, runner, record, preset)
 
 
-def _diverged_info(error: Diverged) -> dict:
+def _diverged_info(error: Diverged, grasp_fingers: tuple[str, ...]) -> dict:
     """The outcome terms of a diverged episode: a failure, never a measurement."""
     return {"is_success": False, "lift_height": float("nan"),
             "object_displacement": float("nan"),
-            "finger_contact": {f: False for f in GRASP_FINGERS},
+            "finger_contact": {f: False for f in grasp_fingers},
             "diverged_phase": error.phase}
 
 
@@ -62,7 +61,7 @@ def execute_plan(physics: Physics, q: np.ndarray, contact_forces: np.ndarray, *,
             preset (read from the model) fills the ``None`` fields of ``config``
             (:meth:`ExecutionConfig.for_preset`) and, for six_direction and tabletop, decides
             how the grasp is formed (docs/protocols.md).
-        q: (22,) planned hand configuration (m, rad); targets outside the joint limits are
+        q: (nq,) planned hand configuration (the scene's hand, ``physics.hand``) (m, rad); targets outside the joint limits are
             clipped and their names reported in ``info["clipped_joints"]``.
         contact_forces: (3, 3) forces (N, world) the hand applies to the object at (thumb,
             index, middle); all zeros = default squeeze (each pad towards the pads' centroid
@@ -71,7 +70,7 @@ def execute_plan(physics: Physics, q: np.ndarray, contact_forces: np.ndarray, *,
             ``"tabletop"`` (DexGraspBench's fc and tabletop tests).
         frame_callback: called as ``frame_callback(physics, phase)`` about every
             ``callback_every`` sim steps (e.g. to record video frames).
-        pregrasp: (22,) where the hand starts (the plan's pre-grasp); None = the default
+        pregrasp: (nq,) where the hand starts (the plan's pre-grasp); None = the default
             ``pregrasp_configuration(q, config.pregrasp_backoff)``.
 
     Returns:
@@ -88,14 +87,14 @@ def execute_plan(physics: Physics, q: np.ndarray, contact_forces: np.ndarray, *,
         rotation, push_mass, pregrasp_penetration, pregrasp_rejected.
 
     Raises:
-        InvalidArgumentError: q or pregrasp is not a finite (22,) array or contact_forces not
+        InvalidArgumentError: q or pregrasp is not a finite (nq,) array or contact_forces not
             finite (3, 3).
         UnknownNameError: protocol is not one of :data:`PROTOCOLS`.
     """
     if protocol not in PROTOCOLS:
         raise unknown_name("protocol", protocol, PROTOCOLS)
-    q, forces = validate_q(q), _validate_forces(contact_forces)
-    pregrasp = None if pregrasp is None else validate_q(pregrasp)
+    q, forces = validate_q(q, physics.hand), _validate_forces(contact_forces)
+    pregrasp = None if pregrasp is None else validate_q(pregrasp, physics.hand)
     preset = model_preset(physics.model)
     config = config.for_preset(preset)
     wall = time.perf_counter()
@@ -106,7 +105,7 @@ def execute_plan(physics: Physics, q: np.ndarray, contact_forces: np.ndarray, *,
         info = _run(physics, protocol, q, forces, pregrasp, config, runner, record)
         info.update(diverged=False, warnings=[])
     except Diverged as error:
-        info = _diverged_info(error)
+        info = _diverged_info(error, physics.hand.grasp_fingers)
         info.update(diverged=True, warnings=list(error.warnings))
     info.update(max_penetration=record.max_penetration,
                 planned_penetration=record.planned_penetration,

@@ -10,7 +10,6 @@ import numpy as np
 
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics
 
 MIN_RISE = 0.05
@@ -20,7 +19,7 @@ MIN_RISE = 0.05
 def run_lift(physics: Physics, targets: np.ndarray, config: ExecutionConfig,
              runner: PhaseRunner, object_start: np.ndarray,
              monitor: Callable[[], None] | None = None) -> dict:
-    """Lift and hold from the formed grasp; ``targets`` (22,) are the squeezed actuator targets,
+    """Lift and hold from the formed grasp; ``targets`` (nq,) are the squeezed actuator targets,
     ``object_start`` (3,) the object position before execution (m); ``monitor`` is called after
     every control period of the lift and the hold (it may raise to abandon the episode).
     Returns the info terms."""
@@ -37,7 +36,7 @@ def run_lift(physics: Physics, targets: np.ndarray, config: ExecutionConfig,
     rise = float(obj_end[2] - object_start[2])
     slip = (obj_end - obj_before_lift) - np.array([0.0, 0.0, wrist_rise])
     contacts = physics.finger_object_contacts()
-    finger_contact = {f: contacts[f] for f in GRASP_FINGERS}
+    finger_contact = {f: contacts[f] for f in physics.hand.grasp_fingers}
     success = (wrist_rise > 0 and rise >= config.lift_ratio * wrist_rise
                and not physics.object_table_contact() and all(finger_contact.values()))
     return {"is_success": bool(success), "lift_height": rise, "wrist_rise": wrist_rise,

@@ -25,7 +25,6 @@ from dexgrasp_env.execution.bench import (
 )
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics
 
 DIRECTIONS = {"-x": (-1, 0, 0), "+x": (1, 0, 0), "-y": (0, -1, 0), "+y": (0, 1, 0),
@@ -85,7 +84,7 @@ def run_six_direction(physics: Physics, q: np.ndarray, forces: np.ndarray,
     return {"is_success": bool(success), "lift_height": 0.0, "push_mass": mass,
             "object_displacement": max((r["displacement"] for r in results.values()),
                                        default=0.0),
-            "finger_contact": {f: contacts[f] for f in GRASP_FINGERS}, "directions": results,
+            "finger_contact": {f: contacts[f] for f in physics.hand.grasp_fingers}, "directions": results,
             "pregrasp_penetration": depth, "pregrasp_rejected": bool(rejected)}
 
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics
 
 
@@ -33,20 +32,21 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 def squeeze_targets(physics: Physics, targets: np.ndarray, forces: np.ndarray,
                     gain_kp: float) -> np.ndarray:
-    """Finger targets (22,) after the squeeze, from the pad Jacobians at the current state.
+    """Finger targets (nq,) after the squeeze, from the pad Jacobians at the current state.
 
     Args:
-        targets: (22,) current actuator targets (the planned q).
+        targets: (nq,) current actuator targets (the planned q).
         forces: (3, 3) forces (N, world) the hand applies on the object at (th, ff, mf).
         gain_kp: k x kp (unitless); each joint's k is ``gain_kp`` divided by its servo's kp
             (read from the model), so ``gain_kp = 1`` would produce f against a rigid contact.
     """
-    jac = physics.pad_jacobians()  # (4, 3, 22)
+    hand = physics.hand
+    jac = physics.pad_jacobians()  # (n_fingers, 3, nq)
     kp = physics.servo_gains()
     out = np.array(targets, float)
-    for row, finger in enumerate(GRASP_FINGERS):
-        cols = FINGER_SLICES[finger]
-        out[cols] += gain_kp / kp[cols] * (jac[FINGERS.index(finger)][:, cols].T @ forces[row])
+    for row, finger in enumerate(hand.grasp_fingers):
+        cols = hand.finger_slices[finger]
+        out[cols] += gain_kp / kp[cols] * (jac[hand.fingers.index(finger)][:, cols].T @ forces[row])
     return out
 
 
@@ -70,8 +70,8 @@ def grip_scale(physics: Physics, forces: np.ndarray, fraction: float) -> float:
     limited = physics.model.actuator_forcelimited[act].astype(bool)
     limit = np.where(limited, np.abs(physics.model.actuator_forcerange[act]).min(axis=1), np.inf)
     scale = np.inf
-    for row, finger in enumerate(GRASP_FINGERS):
-        cols = FINGER_SLICES[finger]
+    for row, finger in enumerate(physics.hand.grasp_fingers):
+        cols = physics.hand.finger_slices[finger]
         tau = np.abs(jac[row][:, cols].T @ forces[row])
         with np.errstate(divide="ignore"):
             scale = min(scale, float(np.min(np.where(tau > 1e-12, fraction * limit[cols] / tau, np.inf))))
@@ -79,7 +79,7 @@ def grip_scale(physics: Physics, forces: np.ndarray, fraction: float) -> float:
 
 
 def contact_jacobians(physics: Physics) -> np.ndarray:
-    """(3, 3, 22) positional Jacobians (th, ff, mf) of the point where each grasp pad's tip geom
+    """(3, 3, nq) positional Jacobians (th, ff, mf) of the point where each grasp pad's tip geom
     touches the object most deeply, w.r.t. ``q``; the pad site's where it has no contact."""
     model, data = physics.model, physics.data
     sites = physics.pad_jacobians()
@@ -88,11 +88,12 @@ def contact_jacobians(physics: Physics) -> np.ndarray:
     full = np.zeros((3, model.nv))
     n = data.ncon
     g1, g2, dist = data.contact.geom1[:n], data.contact.geom2[:n], data.contact.dist[:n]
-    for row, finger in enumerate(GRASP_FINGERS):
-        tip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{finger}_tip")
+    hand = physics.hand
+    for row, finger in enumerate(hand.grasp_fingers):
+        tip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, hand.tip_geoms[hand.fingers.index(finger)])
         rows = np.flatnonzero(((g1 == tip) & obj[g2]) | ((g2 == tip) & obj[g1]))
         if len(rows) == 0:
-            out[row] = sites[FINGERS.index(finger)]
+            out[row] = sites[hand.fingers.index(finger)]
             continue
         point = data.contact.pos[rows[np.argmin(dist[rows])]]
         mujoco.mj_jac(model, data, full, None, np.asarray(point, float), int(model.geom_bodyid[tip]))
@@ -103,7 +104,7 @@ def contact_jacobians(physics: Physics) -> np.ndarray:
 def grasp_pads(physics: Physics) -> np.ndarray:
     """World positions (3, 3) of the grasp fingers' pad sites, order (th, ff, mf)."""
     tips = physics.fingertip_positions()
-    return tips[[FINGERS.index(f) for f in GRASP_FINGERS]]
+    return tips[list(physics.hand.grasp_finger_index)]
 
 
 __all__ = ["contact_jacobians", "default_forces", "grasp_pads", "grip_scale", "squeeze_targets"]

@@ -27,7 +27,6 @@ from dexgrasp_env.execution.bench import (
 )
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.phases import PhaseRunner
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics
 
 
@@ -60,7 +59,7 @@ def run_tabletop(physics: Physics, q: np.ndarray, forces: np.ndarray,
     rise = float(physics.object_pose()[0][2] - pos0[2])
     return {"is_success": bool(success), "lift_height": rise, "push_mass": mass,
             "object_displacement": moved, "rotation": turned,
-            "finger_contact": {f: contacts[f] for f in GRASP_FINGERS},
+            "finger_contact": {f: contacts[f] for f in physics.hand.grasp_fingers},
             "pregrasp_penetration": depth, "pregrasp_rejected": bool(rejected)}
 
 

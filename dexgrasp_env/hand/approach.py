@@ -10,7 +10,8 @@ space (the executor ramps its servo targets linearly along them):
 
 A pre-grasp backs the wrist off by ``backoff`` m against an approach direction (the hand moves
 along ``+direction`` into the grasp) and opens the fingers by the fraction ``preshape`` of the way
-from ``q`` to :data:`~dexgrasp_env.hand.layout.OPEN_FINGERS` (1 = fully open, 0 = already closed).
+from ``q`` to the hand's open pose :attr:`~dexgrasp_env.hand.HandSpec.open_fingers` (1 = fully
+open, 0 = already closed).
 """
 
 from __future__ import annotations
@@ -18,8 +19,9 @@ from __future__ import annotations
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.layout import NQ, OPEN_FINGERS
 from dexgrasp_env.hand.pose import palm_rotation_from_q
+from dexgrasp_env.hand.catalog import resolve_hand
+from dexgrasp_env.hand.spec import N_WRIST, HandSpec
 
 
 def palm_normal(q: np.ndarray) -> np.ndarray:
@@ -28,8 +30,9 @@ def palm_normal(q: np.ndarray) -> np.ndarray:
 
 
 def pregrasp_configuration(q: np.ndarray, backoff: float, preshape: float = 1.0,
-                           direction: np.ndarray | None = None) -> np.ndarray:
-    """(22,) pre-grasp of the grasp ``q`` (22,).
+                           direction: np.ndarray | None = None,
+                           hand: str | HandSpec | None = None) -> np.ndarray:
+    """(nq,) pre-grasp of the grasp ``q`` (nq,) of ``hand`` (None: the default hand).
 
     Args:
         q: the grasp configuration (m, rad).
@@ -37,14 +40,16 @@ def pregrasp_configuration(q: np.ndarray, backoff: float, preshape: float = 1.0,
         preshape: fraction in [0, 1] of the way from ``q``'s fingers to the open hand.
         direction: (3,) approach direction in the world (normalised here); None = the palm
             normal at ``q`` (the hand moves palm-first into the grasp).
+        hand: whose open pose the fingers open towards.
 
     Raises:
         InvalidArgumentError: a bad shape, a negative backoff, preshape outside [0, 1], or a
             zero direction.
     """
+    spec = resolve_hand(hand)
     q = np.asarray(q, float)
-    if q.shape != (NQ,) or not np.all(np.isfinite(q)):
-        raise InvalidArgumentError(f"q must be a finite ({NQ},) array, got shape {q.shape}")
+    if q.shape != (spec.nq,) or not np.all(np.isfinite(q)):
+        raise InvalidArgumentError(f"q must be a finite ({spec.nq},) array, got shape {q.shape}")
     if not (np.isfinite(backoff) and backoff >= 0):
         raise InvalidArgumentError(f"backoff must be finite and >= 0 m, got {backoff!r}")
     if not 0.0 <= preshape <= 1.0:
@@ -55,18 +60,20 @@ def pregrasp_configuration(q: np.ndarray, backoff: float, preshape: float = 1.0,
         raise InvalidArgumentError(f"direction must be a non-zero finite (3,) vector, got {d.tolist()}")
     pre = q.copy()
     pre[0:3] -= backoff * d / norm
-    pre[6:] = OPEN_FINGERS if preshape == 1.0 else q[6:] + preshape * (OPEN_FINGERS - q[6:])
+    opened = spec.open_q_fingers()
+    fingers = q[N_WRIST:]
+    pre[N_WRIST:] = opened if preshape == 1.0 else fingers + preshape * (opened - fingers)
     return pre
 
 
 def approach_path(pregrasp: np.ndarray, q: np.ndarray, n_approach: int = 20,
                   n_close: int = 20) -> np.ndarray:
-    """(n_approach + n_close + 1, 22) configurations from ``pregrasp`` to ``q`` along the two
+    """(n_approach + n_close + 1, nq) configurations from ``pregrasp`` to ``q`` along the two
     segments of the module docstring, both end points included (row 0 is the pre-grasp, the
     last row ``q``)."""
     pre, q = np.asarray(pregrasp, float), np.asarray(q, float)
     mid = pre.copy()
-    mid[:6] = q[:6]
+    mid[:N_WRIST] = q[:N_WRIST]
     s1 = np.linspace(0.0, 1.0, int(n_approach) + 1)[:, None]
     s2 = np.linspace(0.0, 1.0, int(n_close) + 1)[1:, None]
     return np.concatenate([pre + s1 * (mid - pre), mid + s2 * (q - mid)])

@@ -1,6 +1,12 @@
-"""The hand configuration layout shared by every part of the project.
+"""The Allegro hand's configuration layout: the values of its :class:`~dexgrasp_env.hand.HandSpec`.
 
-``q`` has 22 entries and is exactly the joint vector of the hand model (built-in or menagerie):
+Code reads a hand's layout from its spec (:func:`dexgrasp_env.hand.get_hand`); these constants are
+the Allegro spec's values (:mod:`dexgrasp_env.hand.allegro` builds it from them), kept for the
+Allegro-only tools and for backward compatibility. The LEAP hand shares the names and the order
+(22 joints, pads ``ff_pad`` ... ``th_pad``) but not the joint roles, poses or pad band.
+
+For the Allegro ``q`` has 22 entries and is exactly the joint vector of the hand model (built-in
+or menagerie):
 
 ===========  ==============================================================  =====
 index        joints                                                          unit

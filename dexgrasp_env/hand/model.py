@@ -1,9 +1,9 @@
-"""Where the hand model comes from: the built-in MJCF in ``assets/`` (default) or MuJoCo Menagerie.
+"""Where a hand's MuJoCo model comes from, by hand: its registered :class:`HandSpec`.
 
-The built-in model (``assets/hand/allegro_right.xml``) already carries the 6-DoF wrist, so its joint
-vector is the design's 22-entry ``q``. Both the simulator (:mod:`dexgrasp_env.sim.scene`) and the
-kinematics (:mod:`dexgrasp_env.kinematics`) read the same file, so FK agrees with MuJoCo by
-construction.
+The built-in Allegro model (``assets/hand/allegro_right.xml``) and every hand folder carry the
+6-DoF wrist, so a model's joint vector is the hand's ``q``. The simulator
+(:mod:`dexgrasp_env.sim.scene`) and the kinematics (:mod:`dexgrasp_env.kinematics`) read the same
+MJCF, so FK agrees with MuJoCo by construction.
 """
 
 from __future__ import annotations
@@ -11,37 +11,33 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from dexgrasp_env.errors import unknown_name
-from dexgrasp_env.hand.builtin import builtin_hand_spec, builtin_hand_xml_path
-from dexgrasp_env.hand.layout import JOINT_NAMES, NQ
-from dexgrasp_env.hand.menagerie import menagerie_hand_spec
-
-HAND_SOURCES = ("builtin", "menagerie")
+from dexgrasp_env.hand.builtin import builtin_hand_xml_path
+from dexgrasp_env.hand.catalog import resolve_hand
+from dexgrasp_env.hand.spec import HandSpec
 
 
-def hand_spec(source: str = "builtin") -> mujoco.MjSpec:
-    """A fresh, editable ``MjSpec`` of the hand on its wrist (root body ``wrist_mount``).
+def hand_mjspec(hand: str | HandSpec | None = None) -> mujoco.MjSpec:
+    """A fresh, editable ``MjSpec`` of ``hand`` (a registered name, alias or spec; None: the
+    default hand) on its wrist (root body ``wrist_mount``).
 
-    Args:
-        source: ``"builtin"`` (the project's MJCF) or ``"menagerie"`` (the official
-            ``wonik_allegro`` model, needs the optional ``mujoco-menagerie`` package and network
-            on first use; see :mod:`dexgrasp_env.hand.menagerie`).
+    Raises:
+        UnknownNameError: an unknown hand name (lists the registered ones).
+        AssetError: an optional model (``menagerie``) that cannot be fetched.
     """
-    if source == "builtin":
-        return builtin_hand_spec()
-    if source == "menagerie":
-        return menagerie_hand_spec()
-    raise unknown_name("hand source", source, HAND_SOURCES)
+    return resolve_hand(hand).mjspec()
 
 
-def joint_limits(model: mujoco.MjModel | None = None) -> np.ndarray:
-    """Joint limits (22, 2) [lower, upper] in ``q`` order (m for slides, rad for hinges)."""
+def joint_limits(model: mujoco.MjModel | None = None,
+                 hand: str | HandSpec | None = None) -> np.ndarray:
+    """Joint limits (nq, 2) [lower, upper] of ``hand``'s joints in ``q`` order (m for slides,
+    rad for hinges), read from ``model`` (default: the hand's own model)."""
+    spec = resolve_hand(hand)
     if model is None:
-        model = hand_spec("builtin").compile()
-    limits = np.empty((NQ, 2))
-    for i, name in enumerate(JOINT_NAMES):
+        model = spec.mjspec().compile()
+    limits = np.empty((spec.nq, 2))
+    for i, name in enumerate(spec.joint_names):
         limits[i] = model.joint(name).range
     return limits
 
 
-__all__ = ["HAND_SOURCES", "builtin_hand_xml_path", "hand_spec", "joint_limits"]
+__all__ = ["builtin_hand_xml_path", "hand_mjspec", "joint_limits"]

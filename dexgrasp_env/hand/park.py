@@ -4,17 +4,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from dexgrasp_env.hand.layout import FINGER_SLICES, OPEN_FINGERS, WRIST_POS
+from dexgrasp_env.hand.catalog import resolve_hand
+from dexgrasp_env.hand.spec import N_WRIST, HandSpec
 
 PARK_WRIST = np.array([0.0, 0.0, 0.6])
-"""Wrist position (m, world) of the parked hand: 0.6 m above the table centre, top-down, open."""
+"""The default parked wrist position (m, world): 0.6 m above the table centre, top-down, open
+(each hand's :attr:`HandSpec.park_wrist`)."""
 
 
-def park_q(limits: np.ndarray) -> np.ndarray:
-    """(22,) parked hand configuration, clipped into ``limits`` (22, 2)."""
+def park_q(limits: np.ndarray, hand: str | HandSpec | None = None) -> np.ndarray:
+    """(nq,) ``hand``'s parked configuration (its ``park_wrist`` and ``park_fingers``), clipped
+    into ``limits`` (nq, 2)."""
+    spec = resolve_hand(hand)
     q = np.zeros(len(limits))
-    q[WRIST_POS] = PARK_WRIST
-    q[FINGER_SLICES["ff"].start :] = OPEN_FINGERS
+    q[0:3] = spec.park_wrist
+    q[N_WRIST:] = spec.park_fingers
     return np.clip(q, limits[:, 0], limits[:, 1])
 
 

@@ -18,11 +18,12 @@ import numpy as np
 import pytorch_kinematics as pk
 import torch
 
-from dexgrasp_env.errors import AssetError, DexGraspError, unknown_name
-from dexgrasp_env.hand import HAND_SOURCES, JOINT_NAMES, builtin_hand_xml_path, hand_spec
+from dexgrasp_env.errors import AssetError, DexGraspError
+from dexgrasp_env.hand import HandSpec, resolve_hand
 
 ROOT_BODY = "wrist_mount"
-"""The chain's root: the fixed body carrying the 6-DoF wrist (world frame, no joint of its own)."""
+"""The default chain root (a hand's :attr:`HandSpec.root_body`): the fixed body carrying the
+6-DoF wrist (world frame, no joint of its own)."""
 
 
 def _ensure_pk_joint_type_map() -> None:
@@ -33,55 +34,54 @@ def _ensure_pk_joint_type_map() -> None:
     pk.mjcf.JOINT_TYPE_MAP = {int(k): v for k, v in table.items()}
 
 
-def _hand_xml(source: str) -> tuple[str, dict[str, bytes] | None]:
-    """MJCF text (and its in-memory assets) of the hand on its wrist for ``source``."""
-    if source == "builtin":
-        return builtin_hand_xml_path().read_text(), None
-    if source != "menagerie":
-        raise unknown_name("hand source", source, HAND_SOURCES)
+def _hand_xml(hand: HandSpec) -> tuple[str, dict[str, bytes] | None]:
+    """MJCF text (and its in-memory assets) of the hand on its wrist."""
     try:
-        spec = hand_spec("menagerie")
-        spec.compile()
-        return spec.to_xml(), dict(spec.assets) or None
-    except (ImportError, DexGraspError, ValueError, OSError) as exc:  # optional, downloads at run time
+        return hand.mjcf_xml()
+    except (ImportError, DexGraspError, ValueError, OSError) as exc:  # e.g. menagerie, downloaded
         raise AssetError(
-            f"hand source 'menagerie' is unavailable ({type(exc).__name__}: {exc}); install the "
-            "optional extra (pip install 'dexgrasp[menagerie]') with network access on first use, "
-            "or use source='builtin'"
+            f"hand source {hand.name!r} is unavailable ({type(exc).__name__}: {exc}); for "
+            "'menagerie' install the optional extra (pip install 'dexgrasp[menagerie]') with "
+            "network access on first use, or use source='allegro' (alias 'builtin')"
         ) from exc
 
 
-def _check_model(model: mujoco.MjModel, source: str) -> None:
+def _check_model(model: mujoco.MjModel, hand: HandSpec) -> None:
     """Reject models that pytorch-kinematics would mis-read (see module docstring)."""
+    source, root = hand.name, hand.root_body
     names = tuple(model.joint(i).name for i in range(model.njnt))
-    if names != JOINT_NAMES:
-        raise AssetError(f"hand source {source!r} has joints {names}; expected {JOINT_NAMES}")
+    if names != hand.joint_names:
+        raise AssetError(f"hand source {source!r} has joints {names}; expected {hand.joint_names}")
     offset = np.abs(model.jnt_pos).max(axis=1)
     if np.any(offset > 0.0):
         bad = [names[i] for i in np.flatnonzero(offset > 0.0)]
         raise AssetError(f"joints {bad} of hand source {source!r} have a pos offset; expected 0")
-    if model.body(ROOT_BODY).jntnum[0] != 0 or np.any(model.body_jntnum > 1):
-        raise AssetError(f"hand source {source!r}: root {ROOT_BODY!r} must have no joint and "
+    if model.body(root).jntnum[0] != 0 or np.any(model.body_jntnum > 1):
+        raise AssetError(f"hand source {source!r}: root {root!r} must have no joint and "
                          "every other body at most one")
 
 
 def build_hand_chain(
-    source: str = "builtin", *, dtype: torch.dtype = torch.float64, device: str | torch.device = "cpu"
+    source: str | HandSpec | None = None, *, dtype: torch.dtype = torch.float64,
+    device: str | torch.device = "cpu"
 ) -> tuple[pk.Chain, mujoco.MjModel]:
-    """The hand as a ``pk.Chain`` rooted at ``wrist_mount`` (world frame), joints in ``q`` order,
-    and the compiled ``MjModel`` it was read from (for body and site names).
+    """The hand ``source`` (a registered name or a spec; None: the default hand) as a
+    ``pk.Chain`` rooted at its ``root_body`` (world frame), joints in ``q`` order, and the
+    compiled ``MjModel`` it was read from (for body and site names).
 
     Frames are the MJCF bodies from the root down plus their sites (``ff_pad`` ... ``th_pad``,
-    ``palm_center``). Raises :class:`AssetError` if the model cannot be read faithfully.
+    ``palm_center``). Raises :class:`AssetError` if the model cannot be read faithfully,
+    :class:`~dexgrasp_env.errors.UnknownNameError` for an unknown hand.
     """
-    xml, assets = _hand_xml(source)
+    hand = resolve_hand(source)
+    xml, assets = _hand_xml(hand)
     model = mujoco.MjModel.from_xml_string(xml, assets) if assets else mujoco.MjModel.from_xml_string(xml)
-    _check_model(model, source)
+    _check_model(model, hand)
     _ensure_pk_joint_type_map()
-    chain = pk.build_chain_from_mjcf(xml, body=ROOT_BODY, assets=assets).to(dtype=dtype, device=device)
+    chain = pk.build_chain_from_mjcf(xml, body=hand.root_body, assets=assets).to(dtype=dtype, device=device)
     got = tuple(chain.get_joint_parameter_names())
-    if got != JOINT_NAMES:
-        raise AssetError(f"pytorch-kinematics read joints {got}; expected {JOINT_NAMES}")
+    if got != hand.joint_names:
+        raise AssetError(f"pytorch-kinematics read joints {got}; expected {hand.joint_names}")
     return chain, model
 
 

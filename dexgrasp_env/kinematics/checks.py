@@ -8,7 +8,7 @@ import numpy as np
 import torch
 
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
-from dexgrasp_env.hand import FINGERS, NQ
+from dexgrasp_env.hand import FINGERS, NQ, HandSpec
 
 
 def as_batch(x: torch.Tensor | np.ndarray, shape: tuple[int, ...], name: str,
@@ -28,24 +28,27 @@ def as_batch(x: torch.Tensor | np.ndarray, shape: tuple[int, ...], name: str,
     return t
 
 
-def as_q(q: torch.Tensor | np.ndarray, dtype: torch.dtype, device: torch.device) -> torch.Tensor:
-    """Hand configuration(s) as a finite (B, 22) tensor."""
-    return as_batch(q, (NQ,), "q", dtype, device)
+def as_q(q: torch.Tensor | np.ndarray, dtype: torch.dtype, device: torch.device,
+         nq: int = NQ) -> torch.Tensor:
+    """Hand configuration(s) as a finite (B, nq) tensor."""
+    return as_batch(q, (nq,), "q", dtype, device)
 
 
-def finger_indices(fingers: Sequence[str]) -> list[int]:
-    """Indices into FINGERS (ff, mf, rf, th) of ``fingers``: non-empty, known, no repeats."""
+def finger_indices(fingers: Sequence[str], hand: HandSpec | None = None) -> list[int]:
+    """Indices into the hand's fingers (default: the Allegro's ff, mf, rf, th) of ``fingers``:
+    non-empty, known, no repeats."""
+    known = hand.fingers if hand is not None else FINGERS
     if isinstance(fingers, str):
         raise InvalidArgumentError(f"fingers must be a sequence of finger names, got the string {fingers!r}")
     names = list(fingers)
     if not names:
-        raise InvalidArgumentError(f"fingers must name at least one of {', '.join(FINGERS)}, got []")
+        raise InvalidArgumentError(f"fingers must name at least one of {', '.join(known)}, got []")
     for f in names:
-        if f not in FINGERS:
-            raise unknown_name("finger", f, FINGERS)
+        if f not in known:
+            raise unknown_name("finger", f, known)
     if len(set(names)) != len(names):
         raise InvalidArgumentError(f"fingers must not repeat, got {names}")
-    return [FINGERS.index(f) for f in names]
+    return [known.index(f) for f in names]
 
 
 __all__ = ["as_batch", "as_q", "finger_indices"]

@@ -1,4 +1,4 @@
-"""``HandKinematics``: batched FK, pad Jacobians and IK of the Allegro hand on its 6-DoF wrist."""
+"""``HandKinematics``: batched FK, pad Jacobians and IK of a hand (:class:`HandSpec`) on its 6-DoF wrist."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import pytorch_kinematics as pk
 import torch
 
 from dexgrasp_env.errors import AssetError, unknown_name
-from dexgrasp_env.hand import JOINT_NAMES, PAD_SITES, TIP_GEOMS
-from dexgrasp_env.kinematics.chain import ROOT_BODY, build_hand_chain
+from dexgrasp_env.hand import HandSpec, resolve_hand
+from dexgrasp_env.kinematics.chain import build_hand_chain
 from dexgrasp_env.kinematics.checks import as_q
 from dexgrasp_env.kinematics.ik import IKResult, solve_ik
 from dexgrasp_env.kinematics.tree import FrameTree
@@ -21,39 +21,48 @@ class HandKinematics:
 
     Built from the MJCF by pytorch-kinematics (joint axes, frame offsets, limits), then evaluated by
     :class:`FrameTree`, a batched torch FK over that chain's data (tested against pytorch-kinematics
-    and MuJoCo). ``q`` is (B, 22) or (22,) in :data:`dexgrasp_env.hand.JOINT_NAMES` order; outputs
-    are always batched. Everything is differentiable in ``q`` (autograd).
+    and MuJoCo). ``q`` is (B, nq) or (nq,) in the hand's ``joint_names`` order (nq = 22 for the
+    Allegro and the LEAP hand); outputs are always batched; pads are in the hand's finger order.
+    Everything is differentiable in ``q`` (autograd).
 
     Args:
         dtype: torch dtype of all outputs (float64 recommended for tests and IK).
         device: torch device.
-        source: hand model, ``"builtin"`` or ``"menagerie"`` (optional; raises
-            :class:`~dexgrasp_env.errors.AssetError` when it cannot be fetched).
+        source: the hand: a registered name (``"allegro"`` (default, alias ``"builtin"``),
+            ``"leap"``, the optional ``"menagerie"``, which raises
+            :class:`~dexgrasp_env.errors.AssetError` when it cannot be fetched) or a
+            :class:`HandSpec`. ``hand`` is the same argument by its other name.
+
+    Attributes:
+        hand: the :class:`HandSpec`; source: its registered name.
     """
 
     def __init__(self, *, dtype: torch.dtype = torch.float64, device: str | torch.device = "cpu",
-                 source: str = "builtin") -> None:
-        self.dtype, self.device, self.source = dtype, torch.device(device), source
+                 source: str | HandSpec | None = None, hand: str | HandSpec | None = None) -> None:
+        self.hand: HandSpec = resolve_hand(hand if hand is not None else source)
+        self.dtype, self.device, self.source = dtype, torch.device(device), self.hand.name
         self.chain: pk.Chain
-        self.chain, model = build_hand_chain(source, dtype=dtype, device=self.device)
+        self.chain, model = build_hand_chain(self.hand, dtype=dtype, device=self.device)
         self.joint_names: tuple[str, ...] = tuple(self.chain.get_joint_parameter_names())
-        if self.joint_names != JOINT_NAMES:
-            raise AssetError(f"chain joints {self.joint_names} differ from JOINT_NAMES {JOINT_NAMES}")
-        self.tree = FrameTree.from_chain(self.chain, ROOT_BODY)
+        if self.joint_names != self.hand.joint_names:
+            raise AssetError(f"chain joints {self.joint_names} differ from the hand's {self.hand.joint_names}")
+        self.tree = FrameTree.from_chain(self.chain, self.hand.root_body)
         low, high = self.chain.get_joint_limits()
-        self.lower = torch.tensor(low, dtype=dtype, device=self.device)  # (22,) m or rad
-        self.upper = torch.tensor(high, dtype=dtype, device=self.device)  # (22,)
+        self.lower = torch.tensor(low, dtype=dtype, device=self.device)  # (nq,) m or rad
+        self.upper = torch.tensor(high, dtype=dtype, device=self.device)  # (nq,)
         self.body_names: tuple[str, ...] = tuple(
             model.body(i).name for i in range(model.nbody) if model.body(i).name in self.tree.names)
         self._bodies = torch.tensor([self.tree.index(b) for b in self.body_names], device=self.device)
-        self._pads = torch.tensor([self.tree.index(s) for s in PAD_SITES], device=self.device)
-        self._pad_dir_local = torch.tensor(_pad_directions(model), dtype=dtype, device=self.device)[..., None]
+        self._pads = torch.tensor([self.tree.index(s) for s in self.hand.pad_sites], device=self.device)
+        self._pad_dir_local = torch.tensor(_pad_directions(model, self.hand), dtype=dtype,
+                                           device=self.device)[..., None]
 
     def _q(self, q: torch.Tensor | np.ndarray) -> torch.Tensor:
-        return as_q(q, self.dtype, self.device)
+        return as_q(q, self.dtype, self.device, self.hand.nq)
 
     def fingertips(self, q: torch.Tensor | np.ndarray) -> torch.Tensor:
-        """World positions (B, 4, 3) (m) of the pad sites ff_pad, mf_pad, rf_pad, th_pad."""
+        """World positions (B, F, 3) (m) of the pad sites, the hand's finger order (Allegro and
+        LEAP: ff_pad, mf_pad, rf_pad, th_pad)."""
         world = self.tree.forward(self._q(q))
         return world[self._pads, :, :3, 3].transpose(0, 1)
 
@@ -123,13 +132,13 @@ class HandKinematics:
                         normal_weight=normal_weight)
 
 
-def _pad_directions(model) -> np.ndarray:
-    """(4, 3) unit pad normals in each pad site's frame: from the tip capsule's hemisphere
+def _pad_directions(model, hand: HandSpec) -> np.ndarray:
+    """(F, 3) unit pad normals in each pad site's frame: from the tip capsule's hemisphere
     centre (the capsule end nearest the site) through the site."""
     import mujoco
 
     out = []
-    for site_name, geom_name in zip(PAD_SITES, TIP_GEOMS):
+    for site_name, geom_name in zip(hand.pad_sites, hand.tip_geoms):
         site, geom = model.site(site_name), model.geom(geom_name)
         if model.site_bodyid[site.id] != model.geom_bodyid[geom.id]:
             raise AssetError(f"pad site {site_name!r} and geom {geom_name!r} are on different bodies")

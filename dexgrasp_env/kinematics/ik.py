@@ -19,7 +19,6 @@ import numpy as np
 import torch
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand import FINGER_SLICES, FINGERS, RING_CLEAR
 from dexgrasp_env.kinematics.checks import as_batch, as_q, finger_indices
 from dexgrasp_env.validation import check_positive
 from dexgrasp_env.kinematics.lm import LAM_MIN, SCALE, LMProblem, iterate
@@ -46,25 +45,28 @@ class IKResult:
 
 def _initial(kin: KinematicModel, targets: torch.Tensor, fingers: list[int],
              q0: torch.Tensor | np.ndarray | None) -> torch.Tensor:
-    """q0 (B, 22) clamped into the limits, ring at RING_CLEAR unless it is a target finger."""
+    """q0 (B, nq) clamped into the limits, idle fingers at their clear pose unless targeted."""
     batch = targets.shape[0]
     if q0 is None:
         q = default_q0(kin, targets, fingers)
     else:
-        q = as_q(q0, kin.dtype, kin.device).detach()
+        q = as_q(q0, kin.dtype, kin.device, kin.hand.nq).detach()
         if q.shape[0] not in (1, batch):
             raise InvalidArgumentError(f"q0 has batch {q.shape[0]}, expected 1 or {batch} (targets)")
         q = kin.clamp(q.expand(batch, -1)).clone()
-    if FINGERS.index("rf") not in fingers:
-        q[:, FINGER_SLICES["rf"]] = torch.as_tensor(RING_CLEAR, dtype=q.dtype, device=q.device)
+    hand = kin.hand
+    for finger, pose in hand.idle.items():
+        if hand.fingers.index(finger) not in fingers:
+            q[:, hand.finger_slices[finger]] = torch.as_tensor(pose, dtype=q.dtype, device=q.device)
     return q
 
 
-def _free_mask(fingers: list[int], fixed_wrist: bool, device: torch.device) -> torch.Tensor:
-    free = torch.zeros(22, dtype=torch.bool, device=device)
+def _free_mask(kin: KinematicModel, fingers: list[int], fixed_wrist: bool) -> torch.Tensor:
+    hand = kin.hand
+    free = torch.zeros(hand.nq, dtype=torch.bool, device=kin.device)
     free[:6] = not fixed_wrist
     for f in fingers:
-        free[FINGER_SLICES[FINGERS[f]]] = True
+        free[hand.finger_slices[hand.fingers[f]]] = True
     return free
 
 
@@ -77,11 +79,11 @@ def solve_ik(kin: KinematicModel, targets: torch.Tensor | np.ndarray, fingers: S
     Args:
         kin: the hand.
         targets: (B, k, 3) or (k, 3) world positions (m) for the pads of ``fingers``.
-        fingers: k distinct names among ``ff, mf, rf, th``, in the order of ``targets``.
-        q0: (B, 22), (1, 22) or (22,) initial guesses, clamped into the limits; default
+        fingers: k distinct names among the hand's fingers, in the order of ``targets``.
+        q0: (B, nq), (1, nq) or (nq,) initial guesses, clamped into the limits; default
             :func:`dexgrasp_env.kinematics.seed.default_q0` (mid-range fingers, wrist fitted to the
-            targets). Fingers not in ``fingers`` stay at q0; the ring finger is set to and held at
-            ``RING_CLEAR`` unless ``"rf"`` is requested.
+            targets). Fingers not in ``fingers`` stay at q0; the idle fingers (the ring) are set to and
+            held at their clear pose unless requested.
         max_iters: iteration limit (>= 1). tol: convergence radius (m) per pad.
         damping: initial LM damping, in the mm^2 units of ``J^T J`` (floored at 1e-6).
         fixed_wrist: hold the 6 wrist entries at q0, move only the fingers.
@@ -93,7 +95,7 @@ def solve_ik(kin: KinematicModel, targets: torch.Tensor | np.ndarray, fingers: S
             position residuals only.
         normal_weight: weight of that residual relative to the position residual.
     """
-    idx = finger_indices(fingers)
+    idx = finger_indices(fingers, kin.hand)
     t = as_batch(targets, (len(idx), 3), "targets", kin.dtype, kin.device).detach()
     if int(max_iters) < 1:
         raise InvalidArgumentError(f"max_iters must be >= 1, got {max_iters!r}")
@@ -104,7 +106,7 @@ def solve_ik(kin: KinematicModel, targets: torch.Tensor | np.ndarray, fingers: S
     n = None if normals is None else as_batch(normals, (len(idx), 3), "normals", kin.dtype, kin.device)
     if n is not None and n.shape[0] != t.shape[0]:
         raise InvalidArgumentError(f"normals have batch {n.shape[0]}, expected {t.shape[0]} (targets)")
-    prob = LMProblem(kin, t, idx, q.clone(), _free_mask(idx, fixed_wrist, kin.device), w,
+    prob = LMProblem(kin, t, idx, q.clone(), _free_mask(kin, idx, fixed_wrist), w,
                      normals=n, normal_weight=check_positive("normal_weight", normal_weight, allow_zero=True))
     with torch.no_grad():
         q, r, it = iterate(prob, q, lam0, int(max_iters), tol)

@@ -11,19 +11,23 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 import torch
 
+from dexgrasp_env.hand import HandSpec
+
 
 @runtime_checkable
 class KinematicModel(Protocol):
     """Batched, differentiable kinematics of the hand on its 6-DoF wrist (world frame, SI units).
 
-    ``q`` is (B, 22) or (22,) in the design layout; outputs are batched. Pads are ordered
-    ff, mf, rf, th.
+    ``q`` is (B, nq) or (nq,) in the hand's layout; outputs are batched. Pads are in the hand's
+    finger order (Allegro and LEAP: ff, mf, rf, th).
 
     Attributes:
+        hand: the :class:`HandSpec` (finger slices, idle fingers' pose).
         dtype, device: of every tensor returned.
-        lower, upper: (22,) joint limits (m for the wrist slides, rad for the hinges).
+        lower, upper: (nq,) joint limits (m for the wrist slides, rad for the hinges).
     """
 
+    hand: HandSpec
     dtype: torch.dtype
     device: torch.device
     lower: torch.Tensor

@@ -1,6 +1,7 @@
 """The default IK initial guess: a mid-range hand whose wrist is fitted to the targets.
 
-Fingers start at the middle of their joint ranges (the ring finger at ``RING_CLEAR``). The wrist
+Fingers start at the middle of their joint ranges (the idle fingers, the Allegro's and the LEAP's
+ring, at their clear pose :attr:`~dexgrasp_env.hand.HandSpec.idle_fingers`). The wrist
 pose is the rigid motion that best maps those fingers' pad positions onto the targets (Kabsch, least
 squares) when there are at least three targets; with one or two targets the palm stays top-down
 (yaw = pitch = roll = 0) and only the wrist position is fitted (pad centroid onto target centroid).
@@ -12,22 +13,25 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from dexgrasp_env.hand import FINGER_SLICES, RING_CLEAR, WRIST_POS, WRIST_ROT
+from dexgrasp_env.hand import WRIST_POS, WRIST_ROT
 from dexgrasp_env.hand.pose import wrist_angles
 from dexgrasp_env.rotations import kabsch
 from dexgrasp_env.kinematics.protocol import KinematicModel
 
 
 def mid_range_q(kin: KinematicModel) -> torch.Tensor:
-    """(22,) fingers at mid-range, ring at RING_CLEAR, wrist at the origin with zero angles."""
+    """(nq,) fingers at mid-range, idle fingers at their clear pose, wrist at the origin with
+    zero angles."""
     q = 0.5 * (kin.lower + kin.upper)
     q[:6] = 0.0
-    q[FINGER_SLICES["rf"]] = torch.as_tensor(RING_CLEAR, dtype=q.dtype, device=q.device)
+    for finger, pose in kin.hand.idle.items():
+        q[kin.hand.finger_slices[finger]] = torch.as_tensor(pose, dtype=q.dtype, device=q.device)
     return q
 
 
 def default_q0(kin: KinematicModel, targets: torch.Tensor, fingers: list[int]) -> torch.Tensor:
-    """Initial guesses (B, 22) for pads ``fingers`` (indices into FINGERS) at ``targets`` (B, k, 3) m."""
+    """Initial guesses (B, nq) for pads ``fingers`` (indices into the hand's fingers) at
+    ``targets`` (B, k, 3) m."""
     q = mid_range_q(kin)
     local = kin.fingertips(q)[0, fingers]  # (k, 3) pads with the wrist at the origin, zero angles
     batch = targets.shape[0]

@@ -34,16 +34,16 @@ _IDENTITY_WELD = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
 MuJoCo's trailing flag (0)."""
 
 
-def weld_hand_root(spec: mujoco.MjSpec) -> None:
+def weld_hand_root(spec: mujoco.MjSpec, wrist_joints: tuple[str, ...] = WRIST_JOINTS) -> None:
     """Add ``hand_mocap`` and the weld of the palm to it, and make the wrist joints a passive
-    free root (see the module docstring). ``spec`` must hold the hand (joints ``WRIST_JOINTS``,
-    body ``palm``) and its wrist actuators."""
+    free root (see the module docstring). ``spec`` must hold the hand (the six
+    ``wrist_joints``, body ``palm``) and its wrist actuators."""
     spec.worldbody.add_body(name=HAND_MOCAP, mocap=True)
     spec.add_equality(name=ROOT_WELD, type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
                       name1=HAND_MOCAP, name2=PALM_BODY, data=_IDENTITY_WELD,
                       solref=list(WELD_SOLREF), solimp=list(WELD_SOLIMP))
-    wrist = set(WRIST_JOINTS)
-    for name in WRIST_JOINTS:
+    wrist = set(wrist_joints)
+    for name in wrist_joints:
         joint = spec.joint(name)
         joint.damping = [0.0, 0.0, 0.0]
         joint.armature = 0.0

@@ -1,8 +1,9 @@
 """Named accessors over a scene's ``MjModel`` / ``MjData``: the one view of the simulation that
 the env, the dataset tools and the benchmark share (as dm_control's per-domain ``Physics``).
 
-Frames: world (z up, table top at z = 0). Hand configurations ``q`` are (22,) in the design's
-layout (:mod:`dexgrasp_env.hand.layout`). Geom sets are resolved once, at construction, by name:
+Frames: world (z up, table top at z = 0). Hand configurations ``q`` are (nq,) in the scene's
+hand's layout (:attr:`Physics.hand`, a :class:`~dexgrasp_env.hand.HandSpec`; 22 for the Allegro
+and the LEAP hand). Geom sets are resolved once, at construction, by name:
 the hand is every geom under body ``wrist_mount``, the object every colliding geom of body
 ``object``, the table the geom ``table``.
 """
@@ -15,7 +16,7 @@ import mujoco
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.layout import FINGERS, JOINT_NAMES, NQ, PAD_SITES
+from dexgrasp_env.hand import HandSpec, resolve_hand
 from dexgrasp_env.hand.pose import palm_pose_from_q
 from dexgrasp_env.sim.index import SceneIndex
 from dexgrasp_env.sim.mocap_root import hand_mocap_index
@@ -33,33 +34,39 @@ class Contact(NamedTuple):
 
 
 class Physics:
-    """Named views of a dexgrasp scene; ``model`` and ``data`` stay public for MuJoCo calls."""
+    """Named views of a dexgrasp scene; ``model`` and ``data`` stay public for MuJoCo calls.
+
+    ``hand``: the scene's :class:`HandSpec` (default: the one the model names, see
+    :func:`dexgrasp_env.sim.index.model_hand`).
+    """
 
     GROUPS = ("hand", "object", "table", "pads")
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData | None = None) -> None:
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData | None = None,
+                 hand: HandSpec | None = None) -> None:
         self.model = model
         self.data = mujoco.MjData(model) if data is None else data
-        self.index = SceneIndex(model)
+        self.index = SceneIndex(model, hand)
+        self.hand: HandSpec = self.index.hand
         self.hand_mocap = hand_mocap_index(model)
         """Index of the mocap body the palm is welded to (``dexgraspbench`` preset), else -1."""
 
     # --- hand -------------------------------------------------------------------------------
     def hand_q(self) -> np.ndarray:
-        """Current hand configuration (22,) (m, rad)."""
+        """Current hand configuration (nq,) (m, rad)."""
         return self.data.qpos[self.index.hand_qpos].copy()
 
     def set_hand_q(self, q: np.ndarray) -> None:
-        """Teleport the hand to ``q`` (22,): qpos and actuator targets (and a welded root's
+        """Teleport the hand to ``q`` (nq,): qpos and actuator targets (and a welded root's
         mocap body), zero hand velocity."""
-        q = validate_q(q)
+        q = validate_q(q, self.hand)
         self.data.qpos[self.index.hand_qpos] = q
         self.data.qvel[self.index.hand_dof] = 0.0
         self.set_hand_ctrl(q)
         mujoco.mj_forward(self.model, self.data)
 
     def set_hand_ctrl(self, targets: np.ndarray) -> None:
-        """Actuator targets (22,) in ``q`` order (m, rad); with a welded root
+        """Actuator targets (nq,) in ``q`` order (m, rad); with a welded root
         (:mod:`dexgrasp_env.sim.mocap_root`) the mocap body moves to the palm pose of the
         wrist targets."""
         self.data.ctrl[self.index.hand_act] = targets
@@ -69,22 +76,22 @@ class Physics:
             self.data.mocap_quat[self.hand_mocap] = quat
 
     def hand_ctrl(self) -> np.ndarray:
-        """Current actuator targets (22,) in ``q`` order."""
+        """Current actuator targets (nq,) in ``q`` order."""
         return self.data.ctrl[self.index.hand_act].copy()
 
     def servo_gains(self) -> np.ndarray:
-        """Position-servo stiffness kp (22,) of the hand actuators in ``q`` order (N/m for the
+        """Position-servo stiffness kp (nq,) of the hand actuators in ``q`` order (N/m for the
         wrist slides, N m / rad for the hinges), read from the compiled model."""
         return self.model.actuator_gainprm[self.index.hand_act, 0].copy()
 
     def fingertip_positions(self) -> np.ndarray:
-        """World positions (4, 3) of the pad sites, order ff, mf, rf, th (m)."""
+        """World positions (n_fingers, 3) of the pad sites in the hand's finger order (m)."""
         return self.data.site_xpos[self.index.pad_sites].copy()
 
     def pad_jacobians(self) -> np.ndarray:
-        """Positional Jacobians (4, 3, 22) of the pad sites w.r.t. ``q`` (order ff, mf, rf, th)."""
+        """Positional Jacobians (n_fingers, 3, nq) of the pad sites w.r.t. ``q`` (finger order)."""
         jac = np.zeros((3, self.model.nv))
-        out = np.empty((len(PAD_SITES), 3, NQ))
+        out = np.empty((len(self.index.pad_sites), 3, len(self.index.hand_dof)))
         for i, site in enumerate(self.index.pad_sites):
             mujoco.mj_jacSite(self.model, self.data, jac, None, int(site))
             out[i] = jac[:, self.index.hand_dof]
@@ -130,9 +137,10 @@ class Physics:
         return bool(np.any(self._pairs(mask_a, mask_b)[2]))
 
     def finger_object_contacts(self) -> dict[str, bool]:
-        """For each finger (ff, mf, rf, th): does its tip or distal geom touch the object?"""
+        """For each finger (the hand's order): does one of its contact geoms (tip, distal) touch
+        the object?"""
         obj = self.index.masks["object"]
-        return {f: self._touching(self.index.finger_masks[f], obj) for f in FINGERS}
+        return {f: self._touching(mask, obj) for f, mask in self.index.finger_masks.items()}
 
     def hand_object_penetration(self) -> float:
         """Largest penetration depth (m, >= 0) over current hand-object contacts."""
@@ -158,13 +166,15 @@ class Physics:
         return self._touching(self.index.masks["object"], self.index.masks["table"])
 
 
-def validate_q(q: np.ndarray) -> np.ndarray:
-    """``q`` as a float64 (22,) array; raises InvalidArgumentError naming bad shape or entries."""
+def validate_q(q: np.ndarray, hand: HandSpec | None = None) -> np.ndarray:
+    """``q`` as a float64 (nq,) array of ``hand`` (default: the default hand); raises
+    InvalidArgumentError naming bad shape or entries."""
+    names = resolve_hand(hand).joint_names
     arr = np.asarray(q, dtype=float)
-    if arr.shape != (NQ,):
-        raise InvalidArgumentError(f"q must have shape ({NQ},) (joints {JOINT_NAMES[0]}.."
-                                   f"{JOINT_NAMES[-1]}), got shape {arr.shape}")
-    bad = [JOINT_NAMES[i] for i in np.flatnonzero(~np.isfinite(arr))]
+    if arr.shape != (len(names),):
+        raise InvalidArgumentError(f"q must have shape ({len(names)},) (joints {names[0]}.."
+                                   f"{names[-1]}), got shape {arr.shape}")
+    bad = [names[i] for i in np.flatnonzero(~np.isfinite(arr))]
     if bad:
         raise InvalidArgumentError(f"q must be finite; non-finite (NaN/inf) entries: {bad}")
     return arr.copy()

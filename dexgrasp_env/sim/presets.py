@@ -31,7 +31,8 @@ from dataclasses import dataclass
 import mujoco
 
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
-from dexgrasp_env.hand.layout import FINGER_JOINTS, TIP_GEOMS
+from dexgrasp_env.hand import HandSpec, resolve_hand
+from dexgrasp_env.hand.spec import N_WRIST
 from dexgrasp_env.sim.mocap_root import weld_hand_root
 
 PHYSICS_PRESETS = ("default", "dexgraspbench")
@@ -73,9 +74,10 @@ _PRESETS = {
 }
 
 
-def apply_physics_preset(spec: mujoco.MjSpec, name: str) -> None:
+def apply_physics_preset(spec: mujoco.MjSpec, name: str, hand: str | HandSpec | None = None) -> None:
     """Set the options, every geom's contact parameters and the finger servos of ``spec`` for
-    preset ``name`` (see the module docstring), and record ``name`` in the model.
+    preset ``name`` (see the module docstring), and record ``name`` in the model. ``hand``
+    (default: the default hand) names the pad geoms and the finger joints.
 
     Must be called after the hand, arena and object are in the spec (it visits all geoms).
 
@@ -91,12 +93,14 @@ def apply_physics_preset(spec: mujoco.MjSpec, name: str) -> None:
     opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     opt.impratio = 10.0
     opt.noslip_iterations = preset.noslip_iterations
-    hand = hand_body_names(spec)
+    hand_spec = resolve_hand(hand)
+    bodies = hand_body_names(spec)
+    pads = set(hand_spec.tip_geoms)
     for geom in spec.geoms:
-        _set_contact(geom, preset, in_hand=geom.parent.name in hand, is_pad=geom.name in TIP_GEOMS)
-    _set_finger_servos(spec, preset)
+        _set_contact(geom, preset, in_hand=geom.parent.name in bodies, is_pad=geom.name in pads)
+    _set_finger_servos(spec, preset, hand_spec.joint_names[N_WRIST:])
     if preset.mocap_root:
-        weld_hand_root(spec)
+        weld_hand_root(spec, hand_spec.wrist_joints)
     spec.add_text(name=PRESET_TEXT, data=name)
 
 
@@ -133,16 +137,16 @@ def _set_contact(geom: mujoco.MjsGeom, preset: _Preset, *, in_hand: bool, is_pad
     geom.priority = 1 if compliant else 0
 
 
-def _set_finger_servos(spec: mujoco.MjSpec, preset: _Preset) -> None:
+def _set_finger_servos(spec: mujoco.MjSpec, preset: _Preset, finger_joints: tuple[str, ...]) -> None:
     if preset.finger_damping is not None:
-        for joint in FINGER_JOINTS:
+        for joint in finger_joints:
             spec.joint(joint).damping = [preset.finger_damping, 0.0, 0.0]
     if preset.finger_armature is not None:  # set before compiling: mj_setConst's weights see it
-        for joint in FINGER_JOINTS:
+        for joint in finger_joints:
             spec.joint(joint).armature = preset.finger_armature
     if preset.finger_kp is not None:
         for act in spec.actuators:
-            if act.target in FINGER_JOINTS:
+            if act.target in finger_joints:
                 act.gainprm[0] = preset.finger_kp
                 act.biasprm[1] = -preset.finger_kp
 

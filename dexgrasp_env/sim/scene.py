@@ -8,8 +8,10 @@ memory (trimesh arrays, no temporary files) and is what the object catalog alrea
 dm_control remains the better tool for its interactive viewer and for composing many prop copies
 with namespaces (e.g. a clutter scene); neither is needed here.
 
-The hand spec is the root of the scene (a copy, so names are unchanged by construction); the arena
-and the object are added to its world body, then a physics preset sets options and contacts.
+The hand's ``MjSpec`` is the root of the scene (a copy, so names are unchanged by construction);
+the arena and the object are added to its world body, then a physics preset sets options and
+contacts. The model names its hand in the custom text :data:`~dexgrasp_env.sim.index.HAND_TAG`, so
+that :class:`~dexgrasp_env.sim.physics.Physics` finds the hand's :class:`HandSpec` from the model.
 """
 
 from __future__ import annotations
@@ -21,7 +23,8 @@ import mujoco
 
 from dexgrasp_env.sim.arena import add_arena
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand import hand_spec
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, resolve_hand
+from dexgrasp_env.sim.index import HAND_TAG
 from dexgrasp_env.sim.presets import apply_physics_preset
 
 if TYPE_CHECKING:
@@ -35,18 +38,19 @@ class SceneConfig:
     """How to build a scene.
 
     Attributes:
-        hand: hand source, see :data:`dexgrasp_env.hand.HAND_SOURCES`.
+        hand: a registered hand name (:func:`dexgrasp_env.list_hands`) or a :class:`HandSpec`.
         physics: physics preset, see :data:`dexgrasp_env.sim.presets.PHYSICS_PRESETS`.
         camera_size: (width, height) px of the depth cameras.
         render_size: (width, height) px of human-facing renders.
     """
 
-    hand: str = "builtin"
+    hand: str | HandSpec = DEFAULT_HAND
     physics: str = "default"
     camera_size: tuple[int, int] = (320, 240)
     render_size: tuple[int, int] = (640, 480)
 
     def __post_init__(self) -> None:
+        resolve_hand(self.hand)  # an unknown name fails here, naming the registered hands
         for field_name in ("camera_size", "render_size"):
             size = getattr(self, field_name)
             if len(size) != 2 or min(int(s) for s in size) <= 0:
@@ -57,14 +61,16 @@ def build_scene_spec(asset: ObjectAsset, config: SceneConfig = SceneConfig()) ->
     """The scene as an editable ``MjSpec`` (see :func:`build_scene`)."""
     from dexgrasp_env.objects.mjcf import add_object
 
-    spec = hand_spec(config.hand)
+    hand = resolve_hand(config.hand)
+    spec = hand.mjspec()
+    spec.add_text(name=HAND_TAG, data=hand.name)
     spec.modelname = f"dexgrasp_{asset.name}"
     offscreen = (max(config.camera_size[0], config.render_size[0]),
                  max(config.camera_size[1], config.render_size[1]))
     add_arena(spec, offscreen)
     add_object(spec, asset, name=OBJECT_NAME)
     _hide_object_collision(spec)
-    apply_physics_preset(spec, config.physics)
+    apply_physics_preset(spec, config.physics, hand)
     return spec
 
 

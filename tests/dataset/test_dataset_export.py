@@ -25,7 +25,7 @@ from dexgrasp_env.execution.bench import planned_squeeze
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.grasp import signed_distance
 from dexgrasp_env.hand.layout import GRASP_FINGERS
-from dexgrasp_env.hand.model import hand_spec
+from dexgrasp_env.hand.model import hand_mjspec
 from dexgrasp_env.hand.pose import palm_rotation_from_q, q_wrist_from_palm_pose
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_env.rotations import mat_to_quat, quat_to_mat
@@ -68,7 +68,7 @@ class MenagerieChain:
     MJCF's palm-to-site and palm-to-geom transforms for the finger joints (16,)."""
 
     def __init__(self) -> None:
-        self.model = hand_spec("builtin").compile()
+        self.model = hand_mjspec("builtin").compile()
         self.data = mujoco.MjData(self.model)
         r = np.zeros(9)
         mujoco.mju_quat2Mat(r, np.array([0.0, 1.0, 0.0, 1.0]) / np.sqrt(2.0))

@@ -140,7 +140,7 @@ def test_bad_pregrasp_q_names_the_key(env):
 
 def test_unknown_hand_and_physics_preset():
     with pytest.raises(
-        UnknownNameError, match=r"hand source 'shadow'.*builtin, menagerie"
+        UnknownNameError, match=r"hand 'shadow'.*allegro, builtin, .*menagerie"
     ):
         DexGraspEnv(hand="shadow")
     with pytest.raises(

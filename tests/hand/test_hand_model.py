@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from dexgrasp_env.errors import AssetError, DexGraspError
-from dexgrasp_env.hand import JOINT_NAMES, NQ, PAD_SITES, hand_spec, joint_limits
+from dexgrasp_env.hand import JOINT_NAMES, NQ, PAD_SITES, hand_mjspec, joint_limits
 from dexgrasp_env.hand.menagerie import mount_on_wrist
 from dexgrasp_env.hand.pose import (
     palm_pose_from_q,
@@ -21,7 +21,7 @@ from dexgrasp_env.rotations import quat_to_mat
 
 
 def test_joint_vector_is_q() -> None:
-    model = hand_spec().compile()
+    model = hand_mjspec().compile()
     assert model.nq == NQ == 22
     assert tuple(model.joint(i).name for i in range(model.njnt)) == JOINT_NAMES
     assert tuple(model.actuator(i).name for i in range(model.nu)) == JOINT_NAMES
@@ -30,7 +30,7 @@ def test_joint_vector_is_q() -> None:
 
 
 def test_pose_conversion_matches_mujoco() -> None:
-    model = hand_spec().compile()
+    model = hand_mjspec().compile()
     data = mujoco.MjData(model)
     limits = joint_limits(model)
     rng = np.random.default_rng(0)
@@ -53,12 +53,12 @@ def test_top_down_at_zero() -> None:
 
 def test_unknown_source_lists_choices() -> None:
     with pytest.raises(DexGraspError, match="builtin, menagerie"):
-        hand_spec("shadow")
+        hand_mjspec("shadow")
 
 
 def _fake_menagerie_hand() -> mujoco.MjSpec:
     """A menagerie-shaped spec (palm at world, own actuators) made from the built-in palm."""
-    builtin = hand_spec()
+    builtin = hand_mjspec()
     hand = mujoco.MjSpec()
     frame = hand.worldbody.add_frame()
     frame.attach_body(builtin.body("palm"), "", "")
@@ -74,7 +74,7 @@ def _fake_menagerie_hand() -> mujoco.MjSpec:
 @pytest.mark.filterwarnings("ignore:Attaching a spec with an empty prefix")
 def test_mount_on_wrist_gives_the_same_kinematics() -> None:
     model = mount_on_wrist(_fake_menagerie_hand()).compile()
-    ref = hand_spec().compile()
+    ref = hand_mjspec().compile()
     assert tuple(model.joint(i).name for i in range(model.njnt)) == JOINT_NAMES
     assert tuple(model.actuator(i).name for i in range(model.nu)) == JOINT_NAMES
     d, dref = mujoco.MjData(model), mujoco.MjData(ref)
@@ -96,4 +96,4 @@ def test_menagerie_offline_is_a_clear_error(monkeypatch: pytest.MonkeyPatch) -> 
     fake = types.SimpleNamespace(MenagerieError=MenagerieError, get=get)
     monkeypatch.setitem(sys.modules, "mujoco_menagerie", fake)
     with pytest.raises(AssetError, match="hand='builtin'"):
-        hand_spec("menagerie")
+        hand_mjspec("menagerie")

@@ -44,16 +44,16 @@ def test_bad_ik_arguments(kin):
 
 
 def test_unknown_source():
-    with pytest.raises(UnknownNameError, match=r"unknown hand source 'shadow'; valid choices: builtin, menagerie"):
+    with pytest.raises(UnknownNameError, match=r"unknown hand 'shadow'; valid choices: allegro, builtin, .*menagerie"):
         HandKinematics(source="shadow")
 
 
 def test_unavailable_menagerie_is_a_clear_asset_error(monkeypatch):
     """The optional model downloads at run time; simulate its absence instead of using the network."""
 
-    def missing(source):
+    def missing():
         raise ImportError("No module named 'mujoco_menagerie'")
 
-    monkeypatch.setattr("dexgrasp_env.kinematics.chain.hand_spec", missing)
-    with pytest.raises(AssetError, match=r"hand source 'menagerie' is unavailable \(ImportError: .*source='builtin'"):
+    monkeypatch.setattr("dexgrasp_env.hand.menagerie.menagerie_hand_spec", missing)
+    with pytest.raises(AssetError, match=r"hand source 'menagerie' is unavailable \(ImportError: .*source='allegro'"):
         HandKinematics(source="menagerie")

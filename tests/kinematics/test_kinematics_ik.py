@@ -87,10 +87,10 @@ def test_pad_normals_match_mujoco_capsule_geometry():
     """Pad normals point from the tip capsule's hemisphere centre through the pad site."""
     import mujoco
 
-    from dexgrasp_env.hand import PAD_SITES, TIP_GEOMS, hand_spec, joint_limits
+    from dexgrasp_env.hand import PAD_SITES, TIP_GEOMS, hand_mjspec, joint_limits
 
     kin = HandKinematics()
-    model = hand_spec().compile()
+    model = hand_mjspec().compile()
     data = mujoco.MjData(model)
     rng = np.random.default_rng(3)
     for _ in range(10):

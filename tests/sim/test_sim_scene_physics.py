@@ -10,7 +10,7 @@ import pytest
 
 from dexgrasp_env.sim.arena import DEPTH_CAMERAS
 from dexgrasp_env.errors import UnknownNameError
-from dexgrasp_env.hand import hand_spec
+from dexgrasp_env.hand import hand_mjspec
 from dexgrasp_env.hand.layout import JOINT_NAMES, PAD_SITES
 from dexgrasp_env.sim.presets import PHYSICS_PRESETS, apply_physics_preset
 
@@ -18,7 +18,7 @@ from dexgrasp_env.sim.presets import PHYSICS_PRESETS, apply_physics_preset
 def test_scene_keeps_hand_names_and_has_cameras(make_physics):
     _, phys = make_physics("sugar_box")
     m = phys.model
-    hand = hand_spec().compile()
+    hand = hand_mjspec().compile()
     for name in JOINT_NAMES:
         assert m.joint(name).name == name and m.actuator(name).name == name
     assert [m.body(i).name for i in range(hand.nbody)] == [hand.body(i).name
@@ -42,7 +42,7 @@ def test_presets_set_documented_options(make_physics):
     assert default.model.geom("ff_tip").solref == pytest.approx([-300, -400])
     assert PHYSICS_PRESETS == ("default", "dexgraspbench")
     with pytest.raises(UnknownNameError, match="valid choices: default, dexgraspbench"):
-        apply_physics_preset(hand_spec(), "soft")
+        apply_physics_preset(hand_mjspec(), "soft")
 
 
 def _in_hand(m: mujoco.MjModel, geom: int) -> bool:
