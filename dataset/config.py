@@ -2,20 +2,22 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from typing import Any
 
 from dexgrasp_env.certificate import CertificateConfig
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.layout import PAD_BAND
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, hand_name, resolve_hand
 
 
-def dataset_certificate() -> CertificateConfig:
+def dataset_certificate(hand: str | HandSpec | None = None) -> CertificateConfig:
     """The certificate dataset records must pass: the record's true mass held, with the payload
     margin, through the simulated ``lift`` and the ``six_direction`` pushes (a record is replayed
     under every protocol, so it must hold under each); force closure gates too (the pushes come
-    from every direction: docs/certificate.md)."""
-    return CertificateConfig(capacity=("lift", "six_direction"), gates=("limits", "support", "wrench"))
+    from every direction: docs/certificate.md). ``hand`` (default: the default hand) gives the
+    pad band and the squeeze force bounds (:meth:`CertificateConfig.for_hand`)."""
+    return CertificateConfig.for_hand(hand, capacity=("lift", "six_direction"),
+                                      gates=("limits", "support", "wrench"))
 
 
 @dataclass(frozen=True)
@@ -29,10 +31,12 @@ class GenerateConfig:
         table_tol: a point with world z <= this (m) touches the table and is removed.
         mu: friction coefficient of the wrench-closure test and force QP.
         f_min: minimum normal force (N).
-        pad_depth: IK target depth of the pad site below the contact, along -normal (m); 4 mm
-            keeps the pad capsule itself (deeper than its site when tilted) in the band.
-        pad_band: accepted pad signed distance [d_min, d_max] (m, negative inside).
-        ik_tol: accepted distance from each pad to its target (m).
+        pad_depth: IK target depth of the pad site below the contact, along -normal (m); None:
+            the hand's (Allegro 4 mm: keeps the pad capsule itself, deeper than its site when
+            tilted, in the band).
+        pad_band: accepted pad signed distance [d_min, d_max] (m, negative inside); None: the
+            hand's.
+        ik_tol: accepted distance from each pad to its target (m); None: the hand's (1 mm).
         ik_iters: Levenberg-Marquardt iterations of the batched IK.
         normal_weight: weight of the IK's soft pad-normal residual that turns each pad against
             its contact normal (see ``HandKinematics.solve_ik``); 0 = positions only. With 1.0
@@ -44,10 +48,12 @@ class GenerateConfig:
         batch: finger assignments per IK batch.
         max_grasps_per_pose: cap on records per rest pose (seeded subsample); None = all.
         seed: run seed; each task's streams derive from (seed, object, pose).
-        hand: hand model source; physics: scene physics preset.
+        hand: the hand, a registered name (``dexgrasp_env.list_hands()``; stored as its
+            registered name, so ``"builtin"`` becomes ``"allegro"``); physics: scene physics preset.
         mesh_density: density (kg/m^3) given to objects loaded from mesh paths.
         min_finger_gap, max_finger_gap: index-middle contact distance bounds (m) of the
-            candidate pruning; max_thumb_reach: thumb-finger contact distance bound (m);
+            candidate pruning; max_thumb_reach: thumb-finger contact distance bound (m) (None:
+            the hand's reach numbers);
             min_contact_height: contacts at most this high above the table (m) are pruned
             (see :mod:`dexgrasp_dataset.pipeline.candidates`).
         seed_swing_deg: swings (deg) of each fitted wrist seed about the thumb-to-fingers
@@ -76,7 +82,7 @@ class GenerateConfig:
             ``certify`` False) stores the bare kinematic records with their internal-force QP
             forces, without simulating anything.
         certificate: the certificate's thresholds (also accepted as a dict, as stored in
-            ``meta/info.json``); default :func:`dataset_certificate`.
+            ``meta/info.json``); default :func:`dataset_certificate` of the hand.
         camera_clouds: fused 4-camera clouds rendered per (object, rest pose) the way
             DexGrasp-v0 observes, under seeded yaws and shifts (``clouds-<object>-<pose>.parquet``,
             :mod:`dexgrasp_dataset.run.camera_clouds`); 0 = none. They do not change the grasp
@@ -90,9 +96,9 @@ class GenerateConfig:
     table_tol: float = 0.003
     mu: float = 0.5
     f_min: float = 1.0
-    pad_depth: float = 0.004
-    pad_band: tuple[float, float] = PAD_BAND
-    ik_tol: float = 1e-3
+    pad_depth: float | None = None
+    pad_band: tuple[float, float] | None = None
+    ik_tol: float | None = None
     ik_iters: int = 20
     normal_weight: float = 1.0
     seeds_per_grasp: int = 4
@@ -100,12 +106,12 @@ class GenerateConfig:
     batch: int = 1024
     max_grasps_per_pose: int | None = None
     seed: int = 0
-    hand: str = "builtin"
+    hand: str = DEFAULT_HAND
     physics: str = "default"
     mesh_density: float = 500.0
     min_finger_gap: float = 0.015
-    max_finger_gap: float = 0.24
-    max_thumb_reach: float = 0.32
+    max_finger_gap: float | None = None
+    max_thumb_reach: float | None = None
     min_contact_height: float = 0.008
     seed_swing_deg: tuple[float, ...] = (0.0, -25.0, 25.0)
     seed_curl: tuple[float, ...] = (1.0, 0.7, 1.25)
@@ -121,10 +127,11 @@ class GenerateConfig:
     max_candidates: int | None = None
     certify: bool = True
     certificates: bool = True
-    certificate: CertificateConfig = field(default_factory=lambda: dataset_certificate())
+    certificate: CertificateConfig | None = None
     camera_clouds: int = 0
 
     def __post_init__(self) -> None:
+        self._hand_defaults()
         if isinstance(self.certificate, dict):
             fields = {k: tuple(v) if isinstance(v, list) else v for k, v in self.certificate.items()}
             object.__setattr__(self, "certificate", CertificateConfig(**fields))
@@ -160,6 +167,22 @@ class GenerateConfig:
         if self.max_grasps_per_pose is not None and self.max_grasps_per_pose < 1:
             raise InvalidArgumentError(
                 f"max_grasps_per_pose must be >= 1 or None, got {self.max_grasps_per_pose}")
+
+    def _hand_defaults(self) -> None:
+        """Fill the hand-dependent fields left None from the hand's spec."""
+        hand = resolve_hand(self.hand)
+        defaults = {"hand": hand_name(self.hand), "pad_depth": hand.pad_depth, "pad_band": hand.pad_band,
+                    "ik_tol": hand.ik_tol, "max_finger_gap": hand.max_finger_gap,
+                    "max_thumb_reach": hand.max_thumb_reach, "certificate": dataset_certificate(hand)}
+        for name, value in defaults.items():
+            if name == "hand" or getattr(self, name) is None:
+                object.__setattr__(self, name, value)
+        object.__setattr__(self, "pad_band", tuple(float(x) for x in self.pad_band))
+
+    @property
+    def hand_spec(self) -> HandSpec:
+        """The :class:`HandSpec` of :attr:`hand`."""
+        return resolve_hand(self.hand)
 
     def parameters(self) -> dict[str, Any]:
         """JSON-ready dict of every parameter of the grasp records (what meta/info.json stores

@@ -54,6 +54,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="assumed (the planner is told no mass: it certifies a payload capacity, "
                         "kg, and prefers the grasp with the larger one; the paper's setting) or known (each observation states the simulator's mass as "
                         "'object_mass', kg, as a task giving its payload would)")
+    p.add_argument("--hand", default="allegro",
+                   help="the hand (dexgrasp_env.list_hands(): allegro, leap, ...) of the scene "
+                        "and the planners; default allegro")
     p.add_argument("--no-render", action="store_true", help="skip the rendered images")
     p.add_argument("--video", action="store_true",
                    help="also record each planner's first trial per object as a short video")
@@ -78,7 +81,7 @@ def _run(args: argparse.Namespace) -> int:
         backend=args.backend, point_cloud=args.point_cloud, point_noise=args.point_noise,
         n_points=args.n_points, rejected_trials=args.rejected_trials,
         export_dir=args.export_dexgraspbench, default_density=args.default_density,
-        object_mass=args.object_mass,
+        object_mass=args.object_mass, hand=args.hand,
         render=not args.no_render, video=args.video, progress=not args.quiet)
     print(format_report(result))
     if result.out_dir is not None:

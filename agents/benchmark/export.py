@@ -25,6 +25,7 @@ from dexgrasp_agents.benchmark.object_spec import ObjectSpec
 from dexgrasp_agents.benchmark.results import TrialResult
 from dexgrasp_agents.benchmark.schedule import TrialKey
 from dexgrasp_agents.benchmark.store import safe
+from dexgrasp_env.hand import DEFAULT_HAND
 from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX, GRASP_FINGERS
 from dexgrasp_env.rotations import quat_to_mat
 
@@ -98,7 +99,7 @@ def export_trial(export_dir: Path, spec: ObjectSpec, key: TrialKey, result: Tria
     try:
         pose = np.asarray(result.info["initial_object_pose"], float)
         q, normals, forces, _ = _plan_arrays(spec, result.plan, pose)
-        hand = settings.get("hand", "builtin")
+        hand = settings.get("hand", DEFAULT_HAND)
         scene = HandObjectScene(_model(spec, hand, settings["physics"]), pose)
         rec = {"q": q, "rest_pose": pose, "normals": normals, "forces": forces}
         grasp, _ = grasp_dict(cached_kinematics(hand), scene, rec,

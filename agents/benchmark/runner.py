@@ -21,6 +21,7 @@ from dexgrasp_agents.benchmark.schedule import TrialKey, parse_trials, trial_key
 from dexgrasp_agents.benchmark.store import load_trial, write_json_atomic
 from dexgrasp_agents.benchmark.worker import Job, release, run_job
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+from dexgrasp_env.hand import DEFAULT_HAND, hand_name
 
 PROTOCOLS = ("lift", "six_direction", "tabletop")
 PHYSICS = ("default", "dexgraspbench")
@@ -36,7 +37,7 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
                   point_cloud: str = "cameras", point_noise: float = 0.0, n_points: int = 1024,
                   rejected_trials: int = 0, export_dir: str | Path | None = None,
                   default_density: float | None = None, object_mass: str = "assumed",
-                  render: bool = True,
+                  hand: str = DEFAULT_HAND, render: bool = True,
                   video: bool = False, progress: bool = True,
                   report: bool = True) -> BenchmarkResult:
     """Run every trial of every planner on every object; write the report with ``out_dir``.
@@ -61,12 +62,15 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
         object_mass: ``"assumed"`` (default, the paper's setting: the planner knows no mass and
             assumes one) or ``"known"``: each observation also carries ``"object_mass"``, the
             simulator's mass (kg), as a task stating its payload would; the report says which.
+        hand: the hand of the scene and of the planners (a registered name,
+            ``dexgrasp_env.list_hands()``); labelled planners get ``hand=`` when it is not the
+            default hand (a user factory must accept it then).
         render: render each (planner, object)'s first trial and every success on the diversity
             object (needs ``out_dir``); video: also record each (planner, object)'s first
             trial as a video next to its image (slower: every trial renders frames).
 
     Raises:
-        UnknownNameError: an unknown planner, protocol, physics, point cloud or object.
+        UnknownNameError: an unknown planner, protocol, physics, point cloud, hand or object.
         InvalidArgumentError: a bad count, or planner objects with ``workers > 1``.
     """
     _check_choice("protocol", protocol, PROTOCOLS)
@@ -86,6 +90,7 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
     specs = resolve_object_specs(objects, default_density=default_density)
     settings = dict(protocol=protocol, physics=physics, seed=int(seed), point_cloud=point_cloud,
                     point_noise=float(point_noise), n_points=int(n_points), object_mass=object_mass,
+                    hand=hand_name(hand),
                     render=bool(render and out_dir is not None), render_all=[DIVERSITY_OBJECT],
                     video=bool(video and render and out_dir is not None),
                     export_dir=str(Path(export_dir).resolve()) if export_dir else None)

@@ -21,9 +21,9 @@ from dexgrasp_agents.benchmark.schedule import TrialKey
 from dexgrasp_env.errors import InvalidArgumentError
 
 RESULT_SETTINGS = ("protocol", "physics", "seed", "point_cloud", "point_noise", "n_points",
-                   "object_mass")
+                   "object_mass", "hand")
 """The settings a trial's outcome depends on (besides its key): resumed files must match them."""
-RESULT_DEFAULTS = {"object_mass": "assumed"}
+RESULT_DEFAULTS = {"object_mass": "assumed", "hand": "allegro"}
 """The value of a setting that files written before it existed were run with."""
 
 

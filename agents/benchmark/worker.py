@@ -22,6 +22,7 @@ from dexgrasp_agents.benchmark.schedule import TrialKey
 from dexgrasp_agents.benchmark.store import safe, save_trial
 from dexgrasp_agents.benchmark.truth import truth_terms
 from dexgrasp_env.errors import DexGraspError, InfeasibleError
+from dexgrasp_env.hand import DEFAULT_HAND
 
 
 @dataclass
@@ -51,7 +52,7 @@ class _WorkerCache:
 
     env_key: tuple | None = None
     env: Any = None
-    planners: dict[tuple[str, str], Any] = field(default_factory=dict)
+    planners: dict[tuple[str, str, str], Any] = field(default_factory=dict)
 
     def environment(self, obj: ObjectSpec, settings: dict[str, Any]) -> Any:
         import gymnasium as gym
@@ -64,19 +65,21 @@ class _WorkerCache:
             self.env = gym.make(
                 "DexGrasp-v0", protocol=settings["protocol"], physics=settings["physics"],
                 point_cloud_mode=settings["point_cloud"], point_noise=settings["point_noise"],
-                n_points=settings["n_points"], hand=settings.get("hand", "builtin"),
+                n_points=settings["n_points"], hand=settings.get("hand", DEFAULT_HAND),
                 render_mode="rgb_array" if settings.get("render") else None,
                 record_video=bool(settings.get("video")), **obj.env_kwargs())
             self.env_key = key
         return self.env
 
-    def planner(self, label: str, mode: str) -> Any:
+    def planner(self, label: str, mode: str, hand: str = DEFAULT_HAND) -> Any:
         from dexgrasp_agents.planners.registry import make_planner
 
-        if (label, mode) not in self.planners:
-            kwargs = {"execute_rejected": True} if mode == "rejected" else {}
-            self.planners[(label, mode)] = make_planner(label, **kwargs)
-        return self.planners[(label, mode)]
+        if (label, mode, hand) not in self.planners:
+            kwargs: dict[str, Any] = {"execute_rejected": True} if mode == "rejected" else {}
+            if hand != DEFAULT_HAND:
+                kwargs["hand"] = hand
+            self.planners[(label, mode, hand)] = make_planner(label, **kwargs)
+        return self.planners[(label, mode, hand)]
 
     def release_env(self) -> None:
         if self.env is not None:
@@ -101,7 +104,7 @@ def run_job(job: Job) -> list[dict[str, Any]]:
     out = []
     for key in job.keys:
         planner = job.instance if job.instance is not None and key.mode == "plan" else \
-            _CACHE.planner(job.planner, key.mode)
+            _CACHE.planner(job.planner, key.mode, job.settings.get("hand", DEFAULT_HAND))
         result = run_trial(env, planner, job.obj, key, job.settings)
         result = _finish(env, job, key, result)
         if job.out_dir is not None:

@@ -27,7 +27,7 @@ from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
 from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp.mesh_distance import serial_queries
-from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, hand_name, resolve_hand
 from dexgrasp_env.plan import GraspPlan
 
 
@@ -85,8 +85,11 @@ class SceneOptions:
         model_source: ``"convex_hull"`` (the paper) or ``"privileged"`` (needs the observation's
             ``"object"`` name and ``"object_pose"``; studies only).
         table_height: known table height (m) for the segmentation; None fits the plane.
-        seeds: the IK seeding parameters. certificate: the certificate's thresholds.
-        hand: hand source.
+        seeds: the IK seeding parameters (fields left None: the hand's).
+        certificate: the certificate's thresholds; None: the hand's
+            (:meth:`CertificateConfig.for_hand`).
+        hand: the hand, a registered name (``dexgrasp_env.list_hands()``) or a spec; stored as
+            given (a name: its registered name).
         screen: the placement screen's thresholds
             (:class:`~dexgrasp_agents.planners.screening.ScreenConfig`) applied to every batch of
             latents sampled on the scene; None: no screen (every placement is solved and refined).
@@ -95,9 +98,20 @@ class SceneOptions:
     model_source: str = "convex_hull"
     table_height: float | None = None
     seeds: SeedConfig = field(default_factory=SeedConfig)
-    certificate: CertificateConfig = field(default_factory=CertificateConfig)
-    hand: str = "builtin"
+    certificate: CertificateConfig | None = None
+    hand: str | HandSpec = DEFAULT_HAND
     screen: ScreenConfig | None = field(default_factory=ScreenConfig)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.hand, HandSpec):
+            object.__setattr__(self, "hand", hand_name(self.hand))  # unknown: an error naming the hands
+        if self.certificate is None:
+            object.__setattr__(self, "certificate", CertificateConfig.for_hand(self.hand))
+
+    @property
+    def hand_spec(self) -> HandSpec:
+        """The :class:`HandSpec` of :attr:`hand`."""
+        return resolve_hand(self.hand)
 
 
 @dataclass(frozen=True, eq=False)
@@ -131,11 +145,11 @@ class PlanningScene:
         return cls(cloud, model, surface, seeder, certifier, screen)
 
     def pad_signed_distances(self, q: np.ndarray) -> np.ndarray:
-        """(3,) signed distances (m) of the pads (thumb, index, middle) of ``q`` (22,) to the model."""
+        """(3,) signed distances (m) of the pads (thumb, index, middle) of ``q`` (nq,) to the model."""
         import torch
 
         kin = self.seeder.kin
-        pads = kin.fingertips(torch.as_tensor(np.array(q, float)[None]))[0, list(GRASP_FINGER_INDEX)]
+        pads = kin.fingertips(torch.as_tensor(np.array(q, float)[None]))[0, list(kin.hand.grasp_finger_index)]
         return self.surface.signed_distance(pads.numpy())
 
     def describe(self) -> dict[str, Any]:
@@ -149,10 +163,11 @@ class Models:
     """The CVAE and the hand kinematics of one planner, loaded on first use (kept per instance).
 
     Args:
-        cvae_path: a CVAE checkpoint; None = the shipped one. hand: hand source of the kinematics.
+        cvae_path: a CVAE checkpoint; None = the shipped one. hand: the hand of the kinematics
+            (a registered name or a spec).
     """
 
-    def __init__(self, cvae_path: str | None = None, hand: str = "builtin") -> None:
+    def __init__(self, cvae_path: str | None = None, hand: str | HandSpec = DEFAULT_HAND) -> None:
         self.cvae_path, self.hand = cvae_path, hand
         self._cvae = self._kin = None
 

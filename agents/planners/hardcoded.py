@@ -15,12 +15,13 @@ for palm heights 4.2 and 4.7 cm, 28/30 at 5.2 cm.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.layout import NQ, RING_CLEAR
+from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, resolve_hand
+from dexgrasp_env.hand.layout import RING_CLEAR
 from dexgrasp_env.plan import GraspPlan
 
 TRIPOD_FINGERS = np.array([-0.005, 1.160, 0.388, 0.300,  # index ffj0..3 (rad)
@@ -28,6 +29,8 @@ TRIPOD_FINGERS = np.array([-0.005, 1.160, 0.388, 0.300,  # index ffj0..3 (rad)
                            *RING_CLEAR,                  # ring, held clear
                            1.342, 0.436, 0.242, 0.566])  # thumb
 """Finger joints (16,) rad of the tuned tripod."""
+TRIPOD_HANDS = ("allegro", "menagerie")
+"""The hands the tripod was tuned for (the Allegro's joint roles and link lengths)."""
 
 
 @dataclass(frozen=True)
@@ -38,11 +41,24 @@ class HardcodedPlanner:
         offset: (x_off, y_off, z_off) m; x along the fingers, y lateral (thumb side +), in the
             yaw-rotated hand frame; z above the highest cloud point.
         fingers: (16,) fixed finger joints (rad).
+        hand: the hand; the tuned tripod is the Allegro's (:data:`TRIPOD_HANDS`), another hand
+            is refused unless ``fingers`` is given for it.
     """
 
     offset: tuple[float, float, float] = (0.002, -0.025, 0.045)
-    fingers: np.ndarray = field(default_factory=lambda: TRIPOD_FINGERS.copy())
+    fingers: np.ndarray | None = None
     name: str = "hardcoded"
+    hand: str | HandSpec = DEFAULT_HAND
+
+    def __post_init__(self) -> None:
+        spec = resolve_hand(self.hand)
+        if self.fingers is None:
+            if spec.name not in TRIPOD_HANDS:
+                raise InvalidArgumentError(
+                    f"the hardcoded tripod is tuned for the hands {', '.join(TRIPOD_HANDS)}, not "
+                    f"{spec.name!r}; pass fingers= ({spec.nq - 6},) rad for it")
+            object.__setattr__(self, "fingers", TRIPOD_FINGERS.copy())
+        object.__setattr__(self, "_nq", spec.nq)
 
     def plan(self, observation: Mapping[str, np.ndarray], rng: np.random.Generator) -> GraspPlan:
         """Plan from ``observation["point_cloud"]`` (N, 3) world frame (m); ``rng`` unused
@@ -51,7 +67,7 @@ class HardcodedPlanner:
         yaw = short_axis_yaw(cloud[:, :2])
         c, s = np.cos(yaw), np.sin(yaw)
         x_off, y_off, z_off = self.offset
-        q = np.zeros(NQ)
+        q = np.zeros(self._nq)
         q[0:2] = cloud[:, :2].mean(axis=0) + np.array([c * x_off - s * y_off,
                                                       s * x_off + c * y_off])
         q[2] = cloud[:, 2].max() + z_off

@@ -21,7 +21,7 @@ import torch
 from dexgrasp_dataset.pipeline.collision import CollisionChecker
 from dexgrasp_dataset.pipeline.wrist_seeds import wrist_seeds
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX, GRASP_FINGERS, PAD_BAND
+from dexgrasp_env.hand import HandSpec
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_env.validation import check_positive
 
@@ -32,19 +32,21 @@ class SeedConfig:
 
     Attributes:
         orientations: wrist seeds per placement (the paper: six).
-        pad_depth: pad target depth below the contact along -normal (m).
-        ik_iters: LM iterations; ik_tol: accepted pad-to-target distance (m).
+        pad_depth: pad target depth below the contact along -normal (m); None: the hand's
+            (:meth:`for_hand`; Allegro 4 mm).
+        ik_iters: LM iterations; ik_tol: accepted pad-to-target distance (m); None: the hand's.
         normal_weight: weight of the IK's pad-normal term (0: positions only).
-        band: accepted pad signed distance [d_min, d_max] (m) on the model.
+        band: accepted pad signed distance [d_min, d_max] (m) on the model; None: the hand's
+            pad band.
         swing_deg, curl, direction_weight: the wrist seed family (see ``wrist_seeds``).
     """
 
     orientations: int = 6
-    pad_depth: float = 0.004
+    pad_depth: float | None = None
     ik_iters: int = 30
-    ik_tol: float = 1e-3
+    ik_tol: float | None = None
     normal_weight: float = 1.0
-    band: tuple[float, float] = PAD_BAND
+    band: tuple[float, float] | None = None
     swing_deg: tuple[float, ...] = (0.0, -25.0, 25.0)
     curl: tuple[float, ...] = (1.0, 0.7, 1.25)
     direction_weight: float = 0.3
@@ -52,11 +54,20 @@ class SeedConfig:
     def __post_init__(self) -> None:
         check_positive("orientations", self.orientations, integer=True)
         check_positive("ik_iters", self.ik_iters, integer=True)
-        check_positive("ik_tol", self.ik_tol)
+        if self.ik_tol is not None:
+            check_positive("ik_tol", self.ik_tol)
         if self.orientations > len(self.swing_deg) * len(self.curl):
             raise InvalidArgumentError(
                 f"orientations={self.orientations} exceeds the {len(self.swing_deg) * len(self.curl)} "
                 "wrist seeds of swing_deg x curl")
+
+
+    def for_hand(self, hand: HandSpec) -> SeedConfig:
+        """These settings with the fields left None taken from ``hand`` (pad depth, IK
+        tolerance, pad band)."""
+        return replace(self, pad_depth=hand.pad_depth if self.pad_depth is None else self.pad_depth,
+                       ik_tol=hand.ik_tol if self.ik_tol is None else self.ik_tol,
+                       band=tuple(hand.pad_band) if self.band is None else tuple(self.band))
 
 
 @dataclass(frozen=True)
@@ -111,16 +122,23 @@ class GraspSeeder:
     Args:
         model: the :class:`dexgrasp_agents.perception.ObjectModel`.
         surface: its :class:`~dexgrasp_agents.planners.bilevel.surface.MeshSurface`.
-        kinematics: the hand (float64).
-        config: seeding parameters. hand: hand source of the collision scene.
+        kinematics: the hand (float64); its :class:`HandSpec` is the collision scene's hand.
+        config: seeding parameters (the fields left None from the hand, :meth:`SeedConfig.for_hand`).
+        hand: ignored unless it differs from the kinematics' hand (then an error).
     """
 
     def __init__(self, model, surface, kinematics: HandKinematics, config: SeedConfig = SeedConfig(), *,
-                 hand: str = "builtin") -> None:
+                 hand: str | HandSpec | None = None) -> None:
+        from dexgrasp_env.hand import resolve_hand
         from dexgrasp_env.sim.scene import SceneConfig, build_scene
 
-        self.model, self.surface, self.kin, self.config = model, surface, kinematics, config
-        self.checker = CollisionChecker(build_scene(model.asset, SceneConfig(hand=hand)))
+        if hand is not None and resolve_hand(hand).name != kinematics.hand.name:
+            raise InvalidArgumentError(f"seeder hand {resolve_hand(hand).name!r} differs from its "
+                                       f"kinematics' {kinematics.hand.name!r}")
+        self.hand = kinematics.hand
+        self.model, self.surface, self.kin = model, surface, kinematics
+        self.config = config.for_hand(self.hand)
+        self.checker = CollisionChecker(build_scene(model.asset, SceneConfig(hand=self.hand)))
         self.checker.set_object(model.pose[:3], model.pose[3:])
         self.lower, self.upper = kinematics.lower.numpy(), kinematics.upper.numpy()
         self._remembered: tuple[np.ndarray, np.ndarray, Seeds] | None = None
@@ -151,12 +169,12 @@ class GraspSeeder:
         q0 = wrist_seeds(self.kin, t, n, self.model.centre, k, swing_deg=cfg.swing_deg,
                          curl=cfg.curl, direction_weight=cfg.direction_weight)
         rep_t, rep_n = np.repeat(t, k, axis=0), np.repeat(n, k, axis=0)
-        res = self.kin.solve_ik(torch.as_tensor(rep_t), fingers=GRASP_FINGERS,
+        res = self.kin.solve_ik(torch.as_tensor(rep_t), fingers=self.hand.grasp_fingers,
                                 q0=torch.as_tensor(q0.reshape(b * k, -1)), max_iters=cfg.ik_iters,
                                 tol=0.5 * cfg.ik_tol, normals=torch.as_tensor(rep_n),
                                 normal_weight=cfg.normal_weight)
         q = res.q.numpy().astype(float)
-        pads = self.kin.fingertips(torch.as_tensor(q))[:, list(GRASP_FINGER_INDEX)].numpy()
+        pads = self.kin.fingertips(torch.as_tensor(q))[:, list(self.hand.grasp_finger_index)].numpy()
         sd = self.surface.signed_distance(pads.reshape(-1, 3)).reshape(b, k, 3)
         limits = ((q >= self.lower - 1e-9) & (q <= self.upper + 1e-9)).all(1)
         free = self.checker.check(q)

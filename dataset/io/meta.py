@@ -52,8 +52,8 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
     """Write ``meta/info.json``; on resume the generation parameters must match the stored ones."""
     path = meta_dir(out_dir) / "info.json"
     if path.exists():
-        old = read_info(out_dir)["parameters"]
-        new = info.get("parameters", {})
+        old = _canonical_hand(read_info(out_dir)["parameters"])
+        new = _canonical_hand(info.get("parameters", {}))
         diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         if diff:
             changes = ", ".join(f"{k}: {old.get(k)!r} -> {new.get(k)!r}" for k in diff)
@@ -66,6 +66,18 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
         models = {**merged.get("object_models", {}), **info.get("object_models", {})}
         info = {**info, "objects": merged["objects"], "object_models": models}
     write_json(path, info)
+
+
+def _canonical_hand(params: dict[str, Any]) -> dict[str, Any]:
+    """``params`` with its hand under its registered name (``"builtin"``, as datasets written
+    before the hand registry say, is the Allegro's alias), so such a dataset resumes."""
+    from dexgrasp_env.errors import UnknownNameError
+    from dexgrasp_env.hand import HANDS
+
+    try:
+        return {**params, "hand": HANDS.canonical(str(params["hand"]))} if "hand" in params else params
+    except UnknownNameError:
+        return params
 
 
 def record_object_models(out_dir: Path, models: dict[str, dict[str, Any]]) -> None:

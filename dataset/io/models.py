@@ -17,6 +17,7 @@ from dexgrasp_dataset.caches import cached_asset, is_mesh_path
 from dexgrasp_dataset.io.manifest import file_sha256
 from dexgrasp_dataset.io.meta import object_specs, read_info
 from dexgrasp_env.errors import DatasetError, DexGraspError
+from dexgrasp_env.hand import DEFAULT_HAND
 
 
 @dataclass(frozen=True)
@@ -97,11 +98,12 @@ def object_problems(dataset_dir: str | Path) -> dict[str, str]:
 
 
 def replay_settings(dataset_dir: str | Path) -> dict[str, Any]:
-    """The scene a dataset's records were generated in: ``{"hand": source, "physics": preset,
-    "mesh_density": kg/m^3}``."""
+    """The scene a dataset's records were generated in: ``{"hand": registered name, "physics":
+    preset, "mesh_density": kg/m^3}`` (the hand named in ``meta/info.json``; ``"builtin"``, as
+    datasets before the hand registry say, is the Allegro's alias)."""
     info = read_info(Path(dataset_dir))
     params = info["parameters"]
-    return {"hand": str(params.get("hand", info.get("hand", {}).get("source", "builtin"))),
+    return {"hand": str(params.get("hand", info.get("hand", {}).get("source", DEFAULT_HAND))),
             "physics": str(params.get("physics", "default")),
             "mesh_density": float(params.get("mesh_density", 500.0))}
 

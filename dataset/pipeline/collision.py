@@ -13,12 +13,12 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics
 
 
 class CollisionChecker:
-    """Checks hand configurations ``q`` (22,) against one scene (hand + object + table)."""
+    """Checks hand configurations ``q`` (nq,) against one scene (hand + object + table; the
+    hand the model names, :func:`dexgrasp_env.sim.index.model_hand`)."""
 
     def __init__(self, model: mujoco.MjModel) -> None:
         self.physics = Physics(model)
@@ -26,8 +26,9 @@ class CollisionChecker:
         idx = self.physics.index
         masks = idx.masks
         allowed = np.zeros(model.ngeom, bool)
-        for f in GRASP_FINGERS:
-            allowed[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{f}_tip")] = True
+        hand = self.physics.hand
+        for i in hand.grasp_finger_index:
+            allowed[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, hand.tip_geoms[i])] = True
         self._hand = masks["hand"]
         self._forbid_obj = masks["hand"] & ~allowed
         self._obj = masks["object"]

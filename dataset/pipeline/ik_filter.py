@@ -25,7 +25,6 @@ from dexgrasp_dataset.pipeline.collision import CollisionChecker
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.pipeline.wrist_seeds import wrist_seeds
 from dexgrasp_env.grasp import signed_distance
-from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX, GRASP_FINGERS
 from dexgrasp_env.kinematics import HandKinematics
 
 
@@ -82,7 +81,7 @@ class KinematicFilter:
     def pads(self, q: np.ndarray) -> np.ndarray:
         """World pad positions (B, 3, 3) of thumb, index, middle for ``q`` (B, 22)."""
         tips = self.kin.fingertips(torch.as_tensor(np.asarray(q, np.float64)))
-        return tips[:, list(GRASP_FINGER_INDEX)].numpy()
+        return tips[:, list(self.kin.hand.grasp_finger_index)].numpy()
 
     def pad_signed_distance(self, pads: np.ndarray) -> np.ndarray:
         """(B, 3) signed distances (m) of world pad positions (B, 3, 3) to the object."""
@@ -116,7 +115,7 @@ class KinematicFilter:
                             swing_deg=cfg.seed_swing_deg, curl=cfg.seed_curl,
                             direction_weight=cfg.seed_direction_weight)
         self.times.seeds += time.perf_counter() - t_seed
-        q_out = np.zeros((b, 22), np.float32)
+        q_out = np.zeros((b, self.kin.hand.nq), np.float32)
         done = np.zeros(b, bool)
         reached = np.zeros(b, np.int64)  # furthest check any seed passed, index into LOSS_STAGES
         for s in range(seeds.shape[1]):
@@ -149,7 +148,7 @@ class KinematicFilter:
     def _ik(self, targets: np.ndarray, q0: np.ndarray, normals: np.ndarray) -> np.ndarray:
         t0 = time.perf_counter()
         turn = self.cfg.normal_weight > 0
-        res = self.kin.solve_ik(torch.as_tensor(targets), fingers=GRASP_FINGERS,
+        res = self.kin.solve_ik(torch.as_tensor(targets), fingers=self.kin.hand.grasp_fingers,
                                 q0=torch.as_tensor(q0), max_iters=self.cfg.ik_iters,
                                 tol=0.5 * self.cfg.ik_tol,
                                 normals=torch.as_tensor(normals) if turn else None,

@@ -27,7 +27,6 @@ import torch
 from scipy.spatial import cKDTree
 
 from dexgrasp_dataset.caches import cached_kinematics
-from dexgrasp_env.hand.layout import FINGER_SLICES, GRASP_FINGER_INDEX, GRASP_FINGERS
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_env.kinematics.seed import mid_range_q
 
@@ -61,11 +60,12 @@ def sample_pad_triangles(kin: HandKinematics, samples: int,
     lo, hi = kin.lower.numpy(), kin.upper.numpy()
     q = np.tile(mid_range_q(kin).numpy(), (samples, 1))
     q[:, :6] = 0.0
-    for f in GRASP_FINGERS:
-        s = FINGER_SLICES[f]
-        q[:, s] = rng.uniform(lo[s], hi[s], (samples, 4))
+    hand = kin.hand
+    for f in hand.grasp_fingers:
+        s = hand.finger_slices[f]
+        q[:, s] = rng.uniform(lo[s], hi[s], (samples, s.stop - s.start))
     pads, dirs = [], []
-    order = list(GRASP_FINGER_INDEX)
+    order = list(hand.grasp_finger_index)
     with torch.no_grad():
         for start in range(0, samples, _FK_BATCH):
             qb = torch.as_tensor(q[start:start + _FK_BATCH], dtype=kin.dtype)

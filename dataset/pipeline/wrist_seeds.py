@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS, WRIST_POS, WRIST_ROT
+from dexgrasp_env.hand.layout import WRIST_POS, WRIST_ROT
 from dexgrasp_env.hand.pose import wrist_angles
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_env.kinematics.seed import mid_range_q
@@ -26,14 +26,19 @@ frame's +x (grasping side) through the mount rotation ``R_MOUNT`` (see :mod:`dex
 
 
 def nominal_postures(kin: HandKinematics, curl: tuple[float, ...]) -> np.ndarray:
-    """(K, 22) tripod postures with the wrist at the origin: mid-range flexion (joints 1-3)
-    scaled by each entry of ``curl``."""
+    """(K, nq) tripod postures with the wrist at the origin: the grasping fingers' mid-range
+    flexion (the hand's :attr:`~dexgrasp_env.hand.HandSpec.flexion` joints: the Allegro's j1-j3,
+    the LEAP's j0, j2, j3 and thumb j2, j3) scaled by each entry of ``curl``."""
+    hand = kin.hand
     mid = mid_range_q(kin).numpy().copy()
     out = []
     for scale in curl:
         q = mid.copy()
-        for f in GRASP_FINGERS:
-            q[FINGER_SLICES[f]] *= np.array([1.0, scale, scale, scale])
+        for f in hand.grasp_fingers:
+            s = hand.finger_slices[f]
+            factor = np.ones(s.stop - s.start)
+            factor[list(hand.flexion[hand.fingers.index(f)])] = scale
+            q[s] *= factor
         out.append(np.clip(q, kin.lower.numpy(), kin.upper.numpy()))
     return np.stack(out)
 
@@ -42,7 +47,7 @@ def nominal_pads(kin: HandKinematics, posture: np.ndarray) -> tuple[np.ndarray, 
     """Pad positions (3, 3) m and outward pad normals (3, 3) (thumb, index, middle), and the
     palm centre (3,) m, for a posture with the wrist at the origin (all from the model's FK)."""
     q = torch.as_tensor(posture, dtype=kin.dtype)
-    order = [FINGERS.index(f) for f in GRASP_FINGERS]
+    order = list(kin.hand.grasp_finger_index)
     tips = kin.fingertips(q)[0, order].numpy()
     dirs = kin.pad_normals(q)[0, order].numpy()
     return tips, dirs, kin.frame_positions(q, ["palm_center"])[0, 0].numpy()

@@ -41,6 +41,7 @@ from dexgrasp_dataset.io.schema import clouds_table
 from dexgrasp_dataset.io.shards import (clouds_path, publish_shard, remove_stale_temporaries,
                                         safe_name, shard_path)
 from dexgrasp_dataset.seeding import stream_rng
+from dexgrasp_env.hand import DEFAULT_HAND
 from dexgrasp_env.errors import InvalidArgumentError
 
 YAW_RANGE = float(np.pi)
@@ -71,7 +72,7 @@ class CloudSettings:
     n_points: int = 1024
     camera_size: tuple[int, int] = (320, 240)
     point_noise: float = 0.0
-    hand: str = "builtin"
+    hand: str = DEFAULT_HAND
     physics: str = "default"
     mesh_density: float = 500.0
 

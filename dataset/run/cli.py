@@ -37,6 +37,10 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--out", default="data/grasps", help="dataset folder (default data/grasps)")
     g.add_argument("--max-grasps-per-pose", type=int, default=None)
     g.add_argument("--mu", type=float, default=d.mu)
+    g.add_argument("--hand", default=d.hand,
+                   help="the hand, a registered name (dexgrasp_env.list_hands(): allegro, leap, "
+                        "...); its pad band, IK depth and squeeze bounds come with it; default "
+                        f"{d.hand}")
     g.add_argument("--no-certify", action="store_true",
                    help="keep every kinematically feasible record (the paper's dataset) instead "
                         "of only those whose grasp certificate holds")
@@ -120,7 +124,7 @@ def _check(a: argparse.Namespace) -> int:
 def _generate(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.run.generation import generate
 
-    cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu,
+    cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu, hand=a.hand,
                          max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify,
                          certificates=not a.no_certificates,
                          camera_clouds=a.camera_clouds)

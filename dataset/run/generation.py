@@ -52,10 +52,10 @@ class RunSummary:
 
 
 def _info(config: GenerateConfig, objects: list[str]) -> dict[str, Any]:
-    from dexgrasp_env.hand.model import builtin_hand_xml_path
-
+    hand = config.hand_spec
+    model = hand.mjcf.name if hand.mjcf is not None else hand.source
     return {"schema_version": SCHEMA_VERSION, "format": "dexgrasp grasp dataset (parquet shards)",
-            "hand": {"source": config.hand, "model": builtin_hand_xml_path().name},
+            "hand": {"source": hand.name, "name": hand.name, "model": model, "origin": hand.source},
             "objects": objects, "parameters": config.parameters(),
             "seeds": {"run": config.seed, "derivation": "numpy SeedSequence([seed, crc32(object), pose, stream])"},
             "pad_target": "contact - pad_depth * normal",

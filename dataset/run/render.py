@@ -6,11 +6,12 @@ import mujoco
 import numpy as np
 
 from dexgrasp_dataset.caches import cached_model
+from dexgrasp_env.hand import DEFAULT_HAND
 from dexgrasp_env.sim.physics import Physics
 
 
 def render_grasp(spec: str, q: np.ndarray, rest_pose: np.ndarray, *, mesh_density: float = 500.0,
-                 hand: str = "builtin", physics: str = "default",
+                 hand: str = DEFAULT_HAND, physics: str = "default",
                  size: tuple[int, int] = (320, 240)) -> np.ndarray:
     """RGB image (H, W, 3) uint8 of hand configuration ``q`` (22,) grasping object ``spec`` at
     ``rest_pose`` (7,) (position m, quaternion w, x, y, z), seen by the scene's ``overview``

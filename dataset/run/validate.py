@@ -33,6 +33,7 @@ from dexgrasp_dataset.io.models import ReplayObject, replay_objects, replay_sett
 from dexgrasp_dataset.io.shards import atomic_write_bytes, list_shards
 from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_dataset.run.replay_action import action_source
+from dexgrasp_env.hand import DEFAULT_HAND
 from dexgrasp_env.errors import DatasetError, InvalidArgumentError
 
 
@@ -61,7 +62,7 @@ def certificate_terms(columns: dict[str, list], k: int) -> dict[str, Any]:
 
 
 def replay_shard(shard: str, obj: ReplayObject, protocol: str, physics: str,
-                 hand: str = "builtin", replay: str = "record",
+                 hand: str = DEFAULT_HAND, replay: str = "record",
                  scene: dict[str, Any] | None = None) -> list[dict[str, Any]]:
     """Rows of :mod:`this module <dexgrasp_dataset.run.validate>` for one shard file of ``obj``;
     ``replay``: each record as stored or as exported

@@ -25,7 +25,8 @@ from dexgrasp_env.hand.spec import HandSpec
 
 HAND_FOLDERS: dict[str, str] = {
 }
-"""hand name -> its folder under ``assets/hand/`` (``hand.json`` and the MJCF)."""
+"""hand name -> its folder under ``assets/hand/`` (``hand.json`` and the MJCF), or
+``"folder:variant"`` for one of the folder's documented variants (:mod:`dexgrasp_env.hand.folder`)."""
 
 
 def hand_folder(folder: str) -> Path:
@@ -37,8 +38,9 @@ def _shipped() -> HandRegistry:
     registry = HandRegistry()
     registry.register(DEFAULT_HAND, allegro_spec, aliases=("builtin",))
     registry.register("menagerie", menagerie_spec)
-    for name, folder in HAND_FOLDERS.items():
-        registry.register(name, partial(load_hand_folder, hand_folder(folder), name))
+    for name, entry in HAND_FOLDERS.items():
+        folder, _, variant = entry.partition(":")
+        registry.register(name, partial(load_hand_folder, hand_folder(folder), name, variant or None))
     return registry
 
 

@@ -7,16 +7,23 @@ documentation): ``mjcf``, ``root_body``, ``palm_body``, ``palm_center_site``, ``
 ``ring_clear_rad`` when one finger is idle), ``pad_band_m``, ``pad_depth_m``,
 ``squeeze_force_N``, ``servo`` (``kp_Nm_per_rad``, ``torque_limit_Nm``, ``stall_torque_Nm``),
 ``reach`` (``max_pad_distance_m``: pairs ``th-ff``, ``th-mf``, ``ff-mf`` named by finger),
-optionally ``park_wrist_m``.
+optionally ``park_wrist_m`` and ``ik_tol_m`` (default 1 mm).
 
 The MJCF is compiled once to check the data against it: the joint order, the sites, geoms and
 bodies named, and that the servo numbers agree with the actuators. A finger's contact geoms are
 the geoms of its tip body and of that body's parent (the distal link).
+
+A ``variants`` entry names documented alternatives of the same hand (e.g. ``"stall"``: the
+servos' stall torque instead of their current-limited torque): each lists the keys it replaces
+(``servo`` entries merge into the base's). ``load_hand_folder(folder, name, variant=...)`` gives
+that spec; its simulator model is the MJCF with the finger actuators' force range set to the
+variant's ``servo.torque_limit_Nm`` (the kinematics are the file's).
 """
 
 from __future__ import annotations
 
 import json
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -29,15 +36,16 @@ from dexgrasp_env.hand.spec import N_WRIST, HandSpec, ServoSpec
 HAND_FILE = "hand.json"
 
 
-def load_hand_folder(folder: str | Path, name: str | None = None) -> HandSpec:
+def load_hand_folder(folder: str | Path, name: str | None = None, variant: str | None = None) -> HandSpec:
     """The :class:`HandSpec` of a hand folder (see the module docstring).
 
     Args:
         folder: the folder holding ``hand.json`` and the MJCF it names.
         name: the registry name (default: ``hand.json``'s ``name``).
+        variant: one of ``hand.json``'s ``variants`` (None: the hand as its MJCF is).
 
     Raises:
-        AssetError: a missing file or key, or data that disagrees with the MJCF.
+        AssetError: a missing file or key, an unknown variant, or data that disagrees with the MJCF.
     """
     folder = Path(folder)
     path = folder / HAND_FILE
@@ -45,9 +53,43 @@ def load_hand_folder(folder: str | Path, name: str | None = None) -> HandSpec:
         raise AssetError(f"hand folder {folder} has no {HAND_FILE}")
     data = json.loads(path.read_text())
     try:
-        return _spec(folder, data, name or str(data["name"]))
+        spec = _spec(folder, data, name or str(data["name"]))
+        if variant is None:
+            return spec
+        return _variant(spec, data, variant)
     except KeyError as err:
         raise AssetError(f"{path}: missing key {err.args[0]!r} (see dexgrasp_env.hand.folder)") from err
+
+
+def _variant(spec: HandSpec, data: dict[str, Any], variant: str) -> HandSpec:
+    from dataclasses import replace
+
+    variants = data.get("variants", {})
+    if variant not in variants:
+        raise AssetError(f"hand {spec.name!r} has no variant {variant!r}; variants: {sorted(variants)}")
+    v = variants[variant]
+    torque = float(v.get("servo", {}).get("torque_limit_Nm", spec.servo.torque_limit))
+    fields: dict[str, Any] = {"servo": replace(spec.servo, torque_limit=torque),
+                              "source": f"{spec.source} (variant {variant})",
+                              "builder": partial(_with_torque, spec.mjcf, spec.joint_names[N_WRIST:], torque)}
+    if "pad_band_m" in v:
+        fields["pad_band"] = tuple(float(x) for x in v["pad_band_m"])
+    if "pad_depth_m" in v:
+        fields["pad_depth"] = float(v["pad_depth_m"])
+    if "squeeze_force_N" in v:
+        fields["squeeze_force"] = tuple(float(x) for x in v["squeeze_force_N"])
+    if "ik_tol_m" in v:
+        fields["ik_tol"] = float(v["ik_tol_m"])
+    return replace(spec, **fields)
+
+
+def _with_torque(mjcf: Path, finger_joints: tuple[str, ...], torque: float) -> mujoco.MjSpec:
+    """The MJCF's ``MjSpec`` with the finger actuators' force range +-``torque`` N m."""
+    spec = mujoco.MjSpec.from_file(str(mjcf))
+    for act in spec.actuators:
+        if act.target in finger_joints:
+            act.forcerange = [-torque, torque]
+    return spec
 
 
 def _spec(folder: Path, d: dict[str, Any], name: str) -> HandSpec:
@@ -85,7 +127,7 @@ def _spec(folder: Path, d: dict[str, Any], name: str) -> HandSpec:
         open_fingers=_floats(d["open_fingers_rad"]), park_fingers=_floats(d["park_fingers_rad"]),
         idle_fingers=tuple((f, _floats(p)) for f, p in idle.items()),
         pad_band=tuple(float(x) for x in d["pad_band_m"]),  # type: ignore[arg-type]
-        pad_depth=float(d["pad_depth_m"]),
+        pad_depth=float(d["pad_depth_m"]), ik_tol=float(d.get("ik_tol_m", 1e-3)),
         squeeze_force=tuple(float(x) for x in d["squeeze_force_N"]),  # type: ignore[arg-type]
         max_finger_gap=float(reach[f"{g[1]}-{g[2]}"]),
         max_thumb_reach=max(float(reach[f"{g[0]}-{g[1]}"]), float(reach[f"{g[0]}-{g[2]}"])),

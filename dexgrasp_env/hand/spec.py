@@ -53,7 +53,8 @@ class HandSpec:
         name: the registry name (``"allegro"``, ``"leap"``, ...).
         mjcf: the hand-on-wrist MJCF file (root body ``root_body``, no joint on it); None when
             ``builder`` makes the model (e.g. a downloaded one).
-        builder: optional factory of a fresh ``MjSpec`` (overrides ``mjcf``).
+        builder: optional factory of a fresh ``MjSpec`` (overrides ``mjcf`` for the simulator;
+            e.g. a servo variant of the file's model, or a downloaded model without a file).
         wrist_joints: the six wrist joint names, first in ``q``.
         fingers: finger prefixes in model order (e.g. ``ff, mf, rf, th``).
         finger_joints: per finger (``fingers`` order), its joint names in ``q`` order.
@@ -68,6 +69,7 @@ class HandSpec:
         idle_fingers: per non-grasping finger, its joints' fixed pose that keeps it clear.
         pad_band: [d_min, d_max] (m, negative inside): a pad site on the surface it presses.
         pad_depth: IK target depth (m) of a pad site below its contact (inside ``pad_band``).
+        ik_tol: accepted pad-to-target distance (m) of the grasp IK (within the band's reach).
         squeeze_force: (f_min, f_max) normal force bounds (N) of a commanded squeeze that the
             servos can deliver at the fingertips.
         max_finger_gap, max_thumb_reach: largest index-middle and thumb-finger contact
@@ -96,6 +98,7 @@ class HandSpec:
     max_finger_gap: float
     max_thumb_reach: float
     servo: ServoSpec
+    ik_tol: float = 1e-3
     park_wrist: tuple[float, float, float] = (0.0, 0.0, 0.6)
     root_body: str = "wrist_mount"
     palm_body: str = "palm"
@@ -192,8 +195,9 @@ class HandSpec:
 
     def mjcf_xml(self) -> tuple[str, dict[str, bytes] | None]:
         """The MJCF text of the hand (and in-memory assets) for parsers that read XML
-        (pytorch-kinematics): the file itself when there is one, else the built spec's XML."""
-        if self.builder is None and self.mjcf is not None:
+        (pytorch-kinematics): the file itself when there is one (a ``builder`` of such a hand
+        may change its servos, never its kinematics), else the built spec's XML."""
+        if self.mjcf is not None:
             return Path(self.mjcf).read_text(), None
         spec = self.mjspec()
         spec.compile()

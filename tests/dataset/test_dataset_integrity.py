@@ -172,7 +172,7 @@ def test_validate_replays_in_the_datasets_own_scene(copy, monkeypatch):
     validate_module.validate(copy, copy.parent / "v.parquet", progress=False)
     assert len(calls) == 3
     for shard, obj, protocol, physics, hand, replay, scene in calls:
-        assert (protocol, physics, hand) == ("lift", "dexgraspbench", "builtin")
+        assert (protocol, physics, hand) == ("lift", "dexgraspbench", "allegro")
         assert obj.env_kwargs() == {"object_name": "sugar_box", "object_mass": 0.3}
         assert replay == "exported" and scene["mesh_density"] == 500.0
     calls.clear()

@@ -26,7 +26,6 @@ import mujoco
 import numpy as np
 
 from dexgrasp_env.errors import AssetError
-from dexgrasp_env.hand import GRASP_FINGERS, TIP_GEOMS, FINGERS, hand_spec
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_env.kinematics.tree import FrameTree
 
@@ -112,11 +111,13 @@ def capsule_centres(radius: float, half_length: float) -> np.ndarray:
     return np.stack([np.zeros(n), np.zeros(n), np.linspace(-half_length, half_length, n)], axis=1)
 
 
-def hand_spheres(kinematics: HandKinematics, fingers: Sequence[str] = GRASP_FINGERS) -> HandSpheres:
+def hand_spheres(kinematics: HandKinematics, fingers: Sequence[str] | None = None) -> HandSpheres:
     """Spheres of every collision geom of ``kinematics``'s hand model; the tip capsules of
-    ``fingers`` (the grasping pads) are marked ``pad``."""
-    model = hand_spec(kinematics.source).compile()
-    pad_geoms = {TIP_GEOMS[FINGERS.index(f)] for f in fingers}
+    ``fingers`` (default: the hand's grasping fingers) are marked ``pad``."""
+    hand = kinematics.hand
+    model = hand.mjspec().compile()
+    fingers = hand.grasp_fingers if fingers is None else fingers
+    pad_geoms = {hand.tip_geoms[hand.fingers.index(f)] for f in fingers}
     frames, local, radius, names, pad = [], [], [], [], []
     for g in range(model.ngeom):
         if not (model.geom_contype[g] or model.geom_conaffinity[g]):

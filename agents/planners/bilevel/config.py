@@ -8,6 +8,7 @@ import numpy as np
 
 from dexgrasp_env.certificate.config import CertificateConfig
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+from dexgrasp_env.hand import HandSpec, resolve_hand
 from dexgrasp_env.hand.layout import PAD_BAND
 from dexgrasp_env.validation import check_positive
 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
@@ -23,8 +24,8 @@ class RefineConfig:
 
     Attributes:
         band: [d_min, d_max] (m) of each grasping pad site's signed distance to the object
-            (negative inside): the project's ``PAD_BAND``, the compliant pad band the certificate
-            checks as ``pad_depth`` (3.2-6.8 mm deep).
+            (negative inside): the hand's pad band (default the Allegro's ``PAD_BAND``, 3.2-6.8 mm
+            deep), the compliant pad band the certificate checks as ``pad_depth``.
         clearance: margin (m) every other hand sphere keeps from the object, and every sphere
             (pads included) from the table. The spheres round the hand's boxes at their edges
             (see :mod:`~dexgrasp_agents.planners.bilevel.collision`); 1 mm by default.
@@ -147,13 +148,15 @@ class RefineResult:
     load: float = float("nan")
 
 
-def planner_refine_config(certificate: CertificateConfig) -> RefineConfig:
+def planner_refine_config(certificate: CertificateConfig,
+                          hand: str | HandSpec | None = None) -> RefineConfig:
     """The bilevel planner's refinement settings for ``certificate``'s thresholds: the lower
     level asks for equilibrium at the friction the certificate's ``wrench`` check grants
     (``closure_margin x mu``), 3 mm clearance, 5 mm between fingers, a quarter more than the
     load cases, 40 SQP iterations and 10 LM iterations (docs/planners.md, "The bilevel planner's
-    defaults")."""
-    return RefineConfig(max_iter=40, lm_iters=10, clearance=0.003, self_clearance=0.005,
+    defaults"); the pad band is ``hand``'s (default: the default hand's)."""
+    return RefineConfig(band=tuple(resolve_hand(hand).pad_band), max_iter=40, lm_iters=10,
+                        clearance=0.003, self_clearance=0.005,
                         mu=certificate.closure_margin * certificate.mu, load_margin=0.25)
 
 

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from dexgrasp_env.hand import GRASP_FINGER_INDEX, PAD_SITES, TIP_GEOMS
+from dexgrasp_env.hand import HandSpec, resolve_hand
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_agents.planners.bilevel.collision import (HandSpheres, cross_pairs, hand_spheres,
                                                         point_jacobians)
@@ -90,12 +90,14 @@ class Rows:
     load: np.ndarray
 
 
-def tip_frames(spheres: HandSpheres) -> np.ndarray:
-    """(3,) FrameTree index of the grasping pads' tip bodies (th, ff, mf): the frame of each pad
-    capsule's spheres (-1 where a capsule has no sphere or spheres on several frames)."""
+def tip_frames(spheres: HandSpheres, hand: HandSpec | None = None) -> np.ndarray:
+    """(3,) FrameTree index of the grasping pads' tip bodies (th, ff, mf) of ``hand`` (default:
+    the default hand): the frame of each pad capsule's spheres (-1 where a capsule has no sphere
+    or spheres on several frames)."""
+    hand = resolve_hand(hand)
     out = []
-    for i in GRASP_FINGER_INDEX:
-        frames = np.unique(spheres.frames[np.array([g == TIP_GEOMS[i] for g in spheres.geom])])
+    for i in hand.grasp_finger_index:
+        frames = np.unique(spheres.frames[np.array([g == hand.tip_geoms[i] for g in spheres.geom])])
         out.append(frames[0] if len(frames) == 1 else -1)
     return np.array(out, np.int64)
 
@@ -108,12 +110,13 @@ class RowModel:
         self.surface, self.kin, self.settings = surface, kinematics, settings
         self.spheres = hand_spheres(kinematics) if spheres is None else spheres
         self.pairs = cross_pairs(self.spheres) if pairs is None else np.asarray(pairs, np.int64)
-        pads = [kinematics.tree.index(PAD_SITES[i]) for i in GRASP_FINGER_INDEX]
+        hand = kinematics.hand
+        pads = [kinematics.tree.index(hand.pad_sites[i]) for i in hand.grasp_finger_index]
         self._pads = np.asarray(pads, dtype=np.int64)
-        tips = [TIP_GEOMS[i] for i in GRASP_FINGER_INDEX]  # pad capsules, fingers th, ff, mf
+        tips = [hand.tip_geoms[i] for i in hand.grasp_finger_index]  # pad capsules, th, ff, mf
         self._tip_spheres = [np.flatnonzero(np.array([g == t for g in self.spheres.geom]))
                              for t in tips]
-        self._tip_frames = tip_frames(self.spheres)
+        self._tip_frames = tip_frames(self.spheres, hand)
         self.n_rows = (6 + 2 * len(self.spheres.radius) + len(self.pairs) + 1
                        + int(settings.load is not None))
 

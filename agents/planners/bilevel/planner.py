@@ -96,7 +96,8 @@ class BilevelPlanner:
                  refine: bool = True, **scene: Any) -> None:
         self.options = options or SceneOptions(**{"seeds": BILEVEL_SEEDS, **scene})
         self.budget = budget or LatentBudget()
-        self.refine_config = refine_config or planner_refine_config(self.options.certificate)
+        self.refine_config = refine_config or planner_refine_config(self.options.certificate,
+                                                                    self.options.hand)
         check_positive("seeds_per_latent", seeds_per_latent, integer=True)
         check_positive("seed_max_residual", seed_max_residual)
         self.seeds_per_latent, self.seed_max_residual = int(seeds_per_latent), float(seed_max_residual)
