@@ -1,0 +1,39 @@
+"""The planners with another hand: ``make_planner(name, hand=...)`` plans with a hand registered
+in a test (its pad band reaches the certificate and the refinement, its model the kinematics),
+and an unknown hand is refused naming the registered ones."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from dexgrasp_agents.planners import make_planner
+from dexgrasp_agents.planners.sampling import LatentBudget
+from dexgrasp_env.errors import UnknownNameError
+from dexgrasp_env.hand import HANDS
+from dexgrasp_env.hand.allegro import allegro_spec
+
+COPY = replace(allegro_spec(), name="allegro_test", pad_band=(-0.0070, -0.0030), pad_depth=0.0045,
+               squeeze_force=(2.5, 14.0))
+"""The Allegro under another name with its own pad band, IK depth and squeeze bounds."""
+
+
+def test_a_hand_registered_in_a_test_plans(observation) -> None:
+    with HANDS.registered(COPY):
+        planner = make_planner("bilevel", hand="allegro_test", budget=LatentBudget(8, 32, 60.0))
+        assert planner.options.hand == "allegro_test"
+        cert = planner.options.certificate
+        assert (cert.pad_depth, cert.f_min, cert.f_max) == ((0.0030, 0.0070), 2.5, 14.0)
+        assert planner.refine_config.band == COPY.pad_band
+        plan = planner.plan(observation, np.random.default_rng([0, 0]))
+        assert planner.models.kinematics.hand is COPY
+    assert plan.certificate.certified
+    assert all(0.0030 <= d <= 0.0070 for d in plan.certificate.pad_depths)
+
+
+@pytest.mark.parametrize("name", ["bilevel", "cvae_kinematics", "cvae_only", "hardcoded"])
+def test_unknown_hands_are_refused_by_the_planners(name: str) -> None:
+    with pytest.raises(UnknownNameError, match=r"unknown hand 'shadow'; valid choices: allegro, builtin"):
+        make_planner(name, hand="shadow")
