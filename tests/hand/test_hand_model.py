@@ -52,7 +52,7 @@ def test_top_down_at_zero() -> None:
 
 
 def test_unknown_source_lists_choices() -> None:
-    with pytest.raises(DexGraspError, match="builtin, menagerie"):
+    with pytest.raises(DexGraspError, match="unknown hand .shadow.; valid choices: allegro, builtin"):
         hand_mjspec("shadow")
 
 
