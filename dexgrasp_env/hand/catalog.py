@@ -24,6 +24,7 @@ from dexgrasp_env.hand.registry import DEFAULT_HAND, HandRegistry
 from dexgrasp_env.hand.spec import HandSpec
 
 HAND_FOLDERS: dict[str, str] = {
+    "leap": "leap_right",
 }
 """hand name -> its folder under ``assets/hand/`` (``hand.json`` and the MJCF), or
 ``"folder:variant"`` for one of the folder's documented variants (:mod:`dexgrasp_env.hand.folder`)."""
