@@ -55,7 +55,7 @@ def _info(config: GenerateConfig, objects: list[str]) -> dict[str, Any]:
     hand = config.hand_spec
     model = hand.mjcf.name if hand.mjcf is not None else hand.source
     return {"schema_version": SCHEMA_VERSION, "format": "dexgrasp grasp dataset (parquet shards)",
-            "hand": {"source": hand.name, "name": hand.name, "model": model, "origin": hand.source},
+            "hand": {"source": hand.name, "name": hand.name, "model": model},
             "objects": objects, "parameters": config.parameters(),
             "seeds": {"run": config.seed, "derivation": "numpy SeedSequence([seed, crc32(object), pose, stream])"},
             "pad_target": "contact - pad_depth * normal",
