@@ -20,6 +20,7 @@ planner never guesses (the certificate then states the payload a grasp holds ins
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 import numpy as np
 import trimesh
@@ -70,6 +71,18 @@ class ObjectModel:
     def stated_mass(self) -> float | None:
         """The mass (kg) the task stated (or the privileged model's true mass); None when unknown."""
         return None if self.mass_source == "unknown" else float(self.asset.mass)
+
+    @property
+    def digest(self) -> str:
+        """16 hex digits naming this model: a hash of its mesh (vertices, faces), pose, source,
+        mass and completion; logs record it so a plan and its simulation gate can be shown to
+        have used the same model."""
+        h = hashlib.sha256()
+        for array in (np.asarray(self.mesh.vertices, np.float64), np.asarray(self.mesh.faces, np.int64),
+                      np.asarray(self.pose, np.float64), np.asarray([self.asset.mass], np.float64)):
+            h.update(np.ascontiguousarray(array).tobytes())
+        h.update(f"{self.source}|{self.mass_source}|{self.completion}".encode())
+        return h.hexdigest()[:16]
 
     @property
     def centre(self) -> np.ndarray:

@@ -11,7 +11,7 @@ The tolerances are the environment's own for "came to rest where it was put"
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -26,6 +26,9 @@ from dexgrasp_env.sim.scene import build_scene
 
 REST_TIME = 0.5
 """s simulated: the environment's default ``settle_time`` and the capacity probe's settle."""
+REST_MASS = 0.1
+"""kg the model has while it rests: a uniform solid's motion under gravity alone does not depend
+on its mass, and a fixed one keeps the scene valid whatever mass was stated."""
 
 
 @dataclass(frozen=True)
@@ -56,7 +59,8 @@ class RestMotion:
 def rest_motion(asset: ObjectAsset, pose: np.ndarray, duration: float = REST_TIME) -> RestMotion:
     """Release ``asset`` at ``pose`` (7,) (position m + quaternion w, x, y, z, world) on the table,
     hand parked, and return how it moved in ``duration`` s (a non-finite state counts as gone)."""
-    model = build_scene(asset)
+    scale = REST_MASS / float(asset.mass)
+    model = build_scene(replace(asset, mass=REST_MASS, inertia=np.asarray(asset.inertia) * scale))
     physics = Physics(model)
     physics.set_hand_q(park_q(joint_limits(model)))
     physics.set_object_pose(pose[:3], pose[3:])
@@ -68,4 +72,4 @@ def rest_motion(asset: ObjectAsset, pose: np.ndarray, duration: float = REST_TIM
                       turned=float(quat_angle(np.asarray(pose[3:]), np.asarray(quat))))
 
 
-__all__ = ["REST_TIME", "RestMotion", "rest_motion"]
+__all__ = ["REST_MASS", "REST_TIME", "RestMotion", "rest_motion"]

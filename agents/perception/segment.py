@@ -136,6 +136,7 @@ def remove_outliers(points: np.ndarray, k: int = 16, std_ratio: float = 3.0) -> 
 def segment_object(points: np.ndarray, *, table_height: float | None = None,
                    crop: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None,
                    rng: np.random.Generator | None = None, plane_tol: float = 0.004,
+                   plane: TablePlane | None = None, fit_table: bool = True,
                    k: int = 16, std_ratio: float = 3.0, min_points: int = 16) -> np.ndarray:
     """The object's points (M, 3) of a raw world-frame cloud ``points`` (N, 3), m.
 
@@ -144,6 +145,9 @@ def segment_object(points: np.ndarray, *, table_height: float | None = None,
             default ``np.random.default_rng(0)``).
         crop: axis-aligned box ((x, y, z) min, (x, y, z) max), m, world; None = no crop.
         plane_tol: table inlier distance (m).
+        plane: an already fitted table plane (used instead of a fit when ``table_height`` is None).
+        fit_table: False: with neither ``table_height`` nor ``plane``, no table is removed (the
+            caller's fit found none).
         k, std_ratio: neighbours and threshold of the outlier filter.
         min_points: fewest points the object may keep.
 
@@ -155,8 +159,9 @@ def segment_object(points: np.ndarray, *, table_height: float | None = None,
     if table_height is not None:
         p = p[p[:, 2] > float(table_height) + plane_tol]
     else:
-        plane = fit_table_plane(p, rng if rng is not None else np.random.default_rng(0),
-                                plane_tol=plane_tol)
+        if plane is None and fit_table:
+            plane = fit_table_plane(p, rng if rng is not None else np.random.default_rng(0),
+                                    plane_tol=plane_tol)
         if plane is not None:
             p = p[plane.height(p) > plane_tol]
     if crop is not None:

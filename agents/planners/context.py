@@ -1,8 +1,8 @@
 """What the CVAE-based planners share: the observed model, its seeder and certifier, and a
 single-threaded section.
 
-``PlanningScene.from_observation`` segments the observation's cloud
-(:func:`dexgrasp_agents.perception.segment_object`), builds the object model of the chosen source,
+``PlanningScene.from_observation`` takes the observation's model (``"object_model"``) or
+perceives its cloud (:func:`dexgrasp_agents.perception.perceive`: segmentation, the model of the chosen source),
 the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model and the
 same cloud (its payload: ``observation["object_mass"]`` when the task states one, else unknown:
 the certificate then states the capacity it found), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from dexgrasp_agents.perception import ObjectModel, build_model, segment_object
+from dexgrasp_agents.perception import ObjectModel, PerceptionConfig, perceive
 from dexgrasp_agents.planners.bilevel.surface import MeshSurface
 from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig
 from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
@@ -99,6 +99,36 @@ class SceneOptions:
     hand: str = "builtin"
     screen: ScreenConfig | None = field(default_factory=ScreenConfig)
 
+    @property
+    def perception(self) -> PerceptionConfig:
+        """The perception pipeline's settings these options imply: the model source and the table
+        height (None: fitted; an observed cloud without a table is completed down to z = 0,
+        ``DexGrasp-v0``'s table top)."""
+        return PerceptionConfig(model_source=self.model_source, table_height=self.table_height)
+
+
+def observation_model(observation: Mapping[str, Any], options: SceneOptions,
+                      rng: np.random.Generator) -> tuple[ObjectModel, np.ndarray]:
+    """The model and the object's observed points (N, 3) m: ``observation["object_model"]``
+    when given (an :class:`ObjectModel` with its cloud), else what
+    :func:`~dexgrasp_agents.perception.perceive` builds from ``observation["point_cloud"]``
+    (with the stated ``"object_mass"``, and ``"object"`` / ``"object_pose"`` for the
+    privileged source)."""
+    given = observation.get("object_model")
+    if given is not None:
+        if not isinstance(given, ObjectModel) or len(given.cloud) < 16:
+            raise InvalidArgumentError(
+                "observation['object_model'] must be an ObjectModel built from an observed cloud "
+                f"(dexgrasp_agents.perception.perceive), got {type(given).__name__}"
+                + (f" with {len(given.cloud)} cloud points" if isinstance(given, ObjectModel) else ""))
+        return given, given.cloud
+    pose = observation.get("object_pose")
+    name = observation.get("object")
+    seen = perceive(observed_cloud(observation), options.perception, rng,
+                    mass=stated_mass(observation), object_name=None if name is None else str(name),
+                    object_pose=None if pose is None else np.asarray(pose, float))
+    return seen.model, seen.points
+
 
 @dataclass(frozen=True, eq=False)
 class PlanningScene:
@@ -115,13 +145,10 @@ class PlanningScene:
     @classmethod
     def from_observation(cls, observation: Mapping[str, Any], options: SceneOptions, kinematics,
                          rng: np.random.Generator) -> PlanningScene:
-        cloud = segment_object(observed_cloud(observation), table_height=options.table_height, rng=rng)
-        pose = observation.get("object_pose")
-        name = observation.get("object")
-        model = build_model(options.model_source, cloud, object_name=None if name is None else str(name),
-                            object_pose=None if pose is None else np.asarray(pose, float),
-                            mass=stated_mass(observation),
-                            table_height=0.0 if options.table_height is None else options.table_height)
+        """The scene of ``observation``: its ``"object_model"`` (an :class:`ObjectModel` a caller
+        already perceived, e.g. the robot pipeline, whose simulation gate runs on the same
+        model) or else :func:`~dexgrasp_agents.perception.perceive` of its ``"point_cloud"``."""
+        model, cloud = observation_model(observation, options, rng)
         surface = MeshSurface(model.mesh)
         seeder = GraspSeeder(model, surface, kinematics, options.seeds, hand=options.hand)
         observed = model.cloud if model.source != "privileged" else None

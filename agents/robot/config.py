@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from dexgrasp_agents.perception.pipeline import PerceptionConfig
 from dexgrasp_agents.robot.frames import as_transform
 from dexgrasp_agents.robot.safety import SafetyLimits
 from dexgrasp_env.env.assets import OBJECT_MASS_RANGE
@@ -80,7 +81,7 @@ class RobotConfig:
             ``segment_object``'s default left 1,300 table points scattered over the crop box
             (tomato soup can, seed 0) and the model spanned the box; the object's lowest
             centimetre that goes with them is restored by the table footprint
-            (:mod:`dexgrasp_agents.robot.support`).
+            (:func:`dexgrasp_agents.perception.perceive`).
         assumed_object_mass: kg: the object's mass when the task knows it (the planner then
             certifies for it and the simulation gate lifts it); None = unknown: the planner
             states the capacity its plan holds and the gate lifts that.
@@ -91,7 +92,7 @@ class RobotConfig:
             motion (transfer, approach) aborts with TrackingError.
         max_cloud_points: the fused cloud is subsampled to at most this many points.
         smoothing_neighbours: k of the neighbour-mean denoising of the segmented cloud
-            (:mod:`dexgrasp_agents.robot.denoise`); 0 or 1 = off.
+            (:mod:`dexgrasp_agents.perception.denoise`); 0 or 1 = off.
         franka_allegro: the real adapter's links.
     """
 
@@ -133,6 +134,14 @@ class RobotConfig:
     def T_base_world(self) -> np.ndarray:  # noqa: N802 - the frame convention's name
         """(4, 4) array of :attr:`t_base_world`."""
         return np.array(self.t_base_world)
+
+    @property
+    def perception(self) -> PerceptionConfig:
+        """The perception pipeline's settings (planning frame): the table, its tolerance, the crop
+        box and the denoising of this config; the planning frame's table top is z = 0 when the
+        cloud shows no table."""
+        return PerceptionConfig(table_height=self.table_height, table_tolerance=self.table_tolerance,
+                                crop=self.crop, smoothing_neighbours=max(1, self.smoothing_neighbours))
 
 
 _SECTIONS = {"execution": ExecutionConfig, "limits": SafetyLimits,

@@ -1,12 +1,12 @@
 """Observe, plan, validate in simulation, and only then execute: the robot pipeline.
 
 1. ``observation``: one ``get_observation()``; the cloud is mapped into the planning frame.
-2. ``segmentation``: :func:`dexgrasp_agents.perception.segment_object` (table, crop, outliers),
-   then the neighbour-mean denoising of :mod:`dexgrasp_agents.robot.denoise`.
-3. ``object_model``: :func:`dexgrasp_agents.perception.convex_hull_model` of the segmented
-   points and their footprint on the table plane (:mod:`dexgrasp_agents.robot.support`),
-   written to ``DIR/observed_object.obj`` (planning frame).
-4. Up to ``max_plans`` times: ``plan`` (the planner on the segmented cloud), then
+2. ``segmentation`` and 3. ``object_model``: one call of the perception pipeline,
+   :func:`dexgrasp_agents.perception.perceive` (table plane, segmentation, denoising, the convex
+   hull completed down to the table), its model written to ``DIR/observed_object.obj``
+   (planning frame) and named by its ``model_digest``.
+4. Up to ``max_plans`` times: ``plan`` (the planner on that same model, handed over as
+   ``observation["object_model"]``), then
    ``sim_validation`` (:func:`~dexgrasp_agents.robot.gate.simulation_gate`). A planner that
    returns the same plan again, or fails, ends the search.
 5. The first plan that passed is streamed to the robot (``command`` events, one per tick),
@@ -36,12 +36,10 @@ from dexgrasp_agents.robot.action import q_from_action
 from dexgrasp_agents.robot.base import Robot
 from dexgrasp_agents.robot.config import RobotConfig
 from dexgrasp_agents.robot.decisions import DecisionLog
-from dexgrasp_agents.robot.denoise import smooth_cloud
 from dexgrasp_agents.robot.errors import RobotError
 from dexgrasp_agents.robot.frames import invert, transform_points
 from dexgrasp_agents.robot.gate import lift_outcome, simulation_gate
 from dexgrasp_agents.robot.stream import Tracking, stream
-from dexgrasp_agents.robot.support import table_plane
 from dexgrasp_agents.robot.trajectory import Trajectory
 from dexgrasp_env.errors import EXIT_DONE, EXIT_FAILED, EXIT_ROBOT, DexGraspError
 
@@ -82,28 +80,27 @@ def _summary(points: np.ndarray) -> dict[str, Any]:
 
 def perceive(obs: dict, config: RobotConfig, out: Path, mass: float | None, log: DecisionLog,
              rng: np.random.Generator) -> tuple[np.ndarray, Any, Path]:
-    """Segment the observed cloud and build the model (steps 1-3); returns the object points
-    (planning frame), the :class:`ObjectModel` and its mesh file."""
-    from dexgrasp_agents.perception import convex_hull_model, segment_object
+    """Steps 1-3: the observed cloud in the planning frame through the one perception pipeline
+    (:func:`dexgrasp_agents.perception.perceive` with ``config.perception``); returns the object
+    points (planning frame), the :class:`ObjectModel` (which the planner and the gate both use)
+    and its mesh file."""
+    from dexgrasp_agents.perception import perceive as perceive_cloud
 
     cloud = transform_points(invert(config.T_base_world), obs["point_cloud"])
     log.write("observation", **_summary(cloud), frame="world",
               hand_joints=obs["hand_joints"], wrist_position=obs["wrist_position"],
               wrist_quaternion=obs["wrist_quaternion"])
-    points = segment_object(cloud, table_height=config.table_height, crop=config.crop, rng=rng,
-                            plane_tol=config.table_tolerance)
-    points = smooth_cloud(points, config.smoothing_neighbours)
+    mass = mass if mass is not None else config.assumed_object_mass
+    seen = perceive_cloud(cloud, config.perception, rng, mass=mass)
+    points, model = seen.points, seen.model
     log.write("segmentation", **_summary(points), table_height=config.table_height,
               table_tolerance=config.table_tolerance, crop=config.crop,
               smoothing_neighbours=config.smoothing_neighbours)
-    mass = mass if mass is not None else config.assumed_object_mass
-    plane = table_plane(cloud, config.table_height, rng, config.table_tolerance)
-    height = None if plane is None else float(-plane[1] / plane[0][2])
-    model = convex_hull_model(points, mass=mass, table_height=height)
     mesh_path = out / "observed_object.obj"
     model.mesh.export(mesh_path)
     log.write("object_model", source=model.source, path=str(mesh_path), pose=model.pose,
-              closed_on_table=plane is not None,
+              model_digest=model.digest, closed_on_table=seen.table_found,
+              table_height=seen.table_height, completion=model.completion,
               volume=float(model.mesh.volume), extents=model.mesh.extents,
               stated_mass=model.stated_mass)
     return points, model, mesh_path
@@ -127,7 +124,7 @@ def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path:
     exit code (a DexGraspError's own, else :data:`EXIT_NOT_VALIDATED`)."""
     seen: list[np.ndarray] = []
     for attempt in range(config.max_plans):
-        observation = {"point_cloud": points}
+        observation = {"point_cloud": points, "object_model": model}
         if model.stated_mass is not None:
             observation["object_mass"] = model.stated_mass
         try:
@@ -141,7 +138,7 @@ def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path:
                       "plan already tried; no further plans")
             return Search(None, attempt, "the planner returned a plan already tried")
         seen.append(plan.q)
-        log.write("plan", attempt=attempt, planner=plan.planner, q=plan.q,
+        log.write("plan", attempt=attempt, planner=plan.planner, q=plan.q, model_digest=model.digest,
                   certified=plan.certificate.certified, has_pregrasp=plan.pregrasp is not None)
         try:
             gate = simulation_gate(plan, mesh_path, gate_mass(model, plan), model.pose, start_q,
@@ -152,7 +149,7 @@ def find_validated_plan(planner: Any, points: np.ndarray, model: Any, mesh_path:
             return Search(None, attempt + 1, f"the simulation gate failed on plan {attempt}: "
                           f"{_describe(err)}", code)
         log.write("sim_validation", attempt=attempt, passed=gate.passed, reasons=gate.reasons,
-                  executor=gate.executor, stream=gate.stream)
+                  model_digest=model.digest, executor=gate.executor, stream=gate.stream)
         if gate.passed:
             return Search(gate.trajectory, attempt + 1, "passed")
     return Search(None, config.max_plans, f"the limit of {config.max_plans} plans was reached")

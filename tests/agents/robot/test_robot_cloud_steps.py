@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from dexgrasp_agents.perception import convex_hull_model
-from dexgrasp_agents.robot.denoise import smooth_cloud
-from dexgrasp_agents.robot.support import table_plane
+from dexgrasp_agents.perception.denoise import smooth_cloud
 from dexgrasp_env.errors import InvalidArgumentError
 
 
@@ -32,8 +31,6 @@ def test_the_model_closes_a_floating_hull_down_to_the_table():
     top = np.c_[rng.uniform(-0.03, 0.03, 1000), rng.uniform(-0.02, 0.02, 1000),
                 np.full(1000, 0.1)]
     seen = np.concatenate([sides, top])
-    normal, offset = table_plane(seen, 0.0, rng)
-    assert np.allclose(normal, [0, 0, 1]) and offset == 0.0
     floating, grounded = convex_hull_model(seen, table_height=None), convex_hull_model(seen)
     assert floating.mesh.bounds[0, 2] == pytest.approx(0.01, abs=1e-3)
     assert grounded.mesh.bounds[0, 2] == pytest.approx(0.0, abs=1e-12)

@@ -125,3 +125,26 @@ def test_the_search_stops_at_the_plan_limit(sugar_box_observation, tmp_path):
     events = decisions(tmp_path)
     assert sum(e["event"] == "sim_validation" for e in events) == 3
     assert "limit of 3 plans" in events[-1]["reason"]
+
+
+class _ModelSpy(HardcodedPlanner):
+    """The hardcoded planner, remembering the model each observation handed it."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.digests: list[str] = []
+
+    def plan(self, observation, rng):
+        self.digests.append(observation["object_model"].digest)
+        return super().plan(observation, rng)
+
+
+def test_the_planner_and_the_gate_use_the_one_model_the_pipeline_perceived(sugar_box_observation,
+                                                                          tmp_path):
+    planner = _ModelSpy()
+    result = run_pipeline(_recording(sugar_box_observation), planner, RobotConfig(), tmp_path)
+    assert result.executed
+    events = {e["event"]: e for e in decisions(tmp_path)}
+    digest = events["object_model"]["model_digest"]
+    assert planner.digests == [digest]
+    assert events["plan"]["model_digest"] == events["sim_validation"]["model_digest"] == digest
