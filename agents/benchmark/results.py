@@ -151,10 +151,5 @@ class BenchmarkResult:
         present = list(dict.fromkeys(t.category for t in self.trials))
         return [c for c in EVAL_SETS if c in present] + [c for c in present if c not in EVAL_SETS]
 
-    def success_rate(self, planner: str | None = None) -> float:
-        """Success fraction in [0, 1] of one planner or all (NaN without trials)."""
-        ok, n = self.counts(planner)
-        return ok / n if n else float("nan")
-
 
 __all__ = ["BenchmarkResult", "Tally", "TrialResult"]

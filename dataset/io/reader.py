@@ -29,7 +29,7 @@ from dexgrasp_dataset.io.augment import augment_batch, move_to_pose
 from dexgrasp_dataset.io.camera_clouds import PoseClouds, read_pose_clouds
 from dexgrasp_dataset.io.manifest import require_intact
 from dexgrasp_dataset.io.meta import read_info
-from dexgrasp_dataset.io.shards import clouds_path, list_clouds, list_shards
+from dexgrasp_dataset.io.shards import clouds_path, list_shards
 from dexgrasp_env.errors import InvalidArgumentError
 
 ARRAY_SHAPES = {"rest_pose": (7,), "q": (22,), "contacts": (3, 3), "normals": (3, 3),
@@ -66,11 +66,6 @@ class DatasetReader:
         require_intact(self.path, self.shards)
         self._dataset = pads.dataset([str(s) for s in self.shards], format="parquet")
         self._pose_clouds: dict[tuple[str, int], PoseClouds] = {}
-
-    @property
-    def cloud_files(self) -> list[Path]:
-        """The folder's camera-cloud files (``clouds-*.parquet``), sorted by name."""
-        return list_clouds(self.path)
 
     def pose_clouds(self, object_name: str, pose_index: int) -> PoseClouds:
         """The camera clouds of one (object, rest pose) (read once, then cached)."""

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -92,8 +91,3 @@ def _resolve_undecided(p, n, t, mu, i0, row_start, labels, counts) -> None:
         ok = lp_feasible(p[tri], n[tri], t[tri], mu)[0]
         labels[pos] = FEASIBLE if ok else 0
         counts[tri[0] - i0, 0] += int(ok)
-
-
-def compiled_threads() -> int:
-    """Threads numba uses for the parallel loops (both cores on this machine)."""
-    return int(numba.get_num_threads())

@@ -145,10 +145,6 @@ class Physics:
         """True if any hand geom other than a fingertip pad touches the object."""
         return self._touching(self.index.masks["hand_non_pad"], self.index.masks["object"])
 
-    def hand_table_contact(self) -> bool:
-        """True if any hand geom touches the table."""
-        return self._touching(self.index.masks["hand"], self.index.masks["table"])
-
     def hand_touches_scene(self) -> bool:
         """True if any hand geom touches the object or the table."""
         return self._touching(self.index.masks["hand"], self.index.masks["object_or_table"])

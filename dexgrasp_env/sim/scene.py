@@ -77,16 +77,6 @@ def _hide_object_collision(spec: mujoco.MjSpec) -> None:
             geom.rgba = [geom.rgba[0], geom.rgba[1], geom.rgba[2], 0.0]
 
 
-def render_scene_option() -> mujoco.MjvOption:
-    """Scene option for human-facing renders: arena (group 0), the object's visual mesh
-    (group 2) and the hand's geoms (group 3, dark links and white pads) visible."""
-    option = mujoco.MjvOption()
-    option.geomgroup[:] = 0
-    for group in (0, 2, 3):
-        option.geomgroup[group] = 1
-    return option
-
-
 def build_scene(asset: ObjectAsset, config: SceneConfig = SceneConfig()) -> mujoco.MjModel:
     """Compile table + hand + ``asset`` (free body ``object``) into a model.
 
@@ -96,4 +86,4 @@ def build_scene(asset: ObjectAsset, config: SceneConfig = SceneConfig()) -> mujo
     return build_scene_spec(asset, config).compile()
 
 
-__all__ = ["OBJECT_NAME", "SceneConfig", "build_scene", "build_scene_spec", "render_scene_option"]
+__all__ = ["OBJECT_NAME", "SceneConfig", "build_scene", "build_scene_spec"]
