@@ -52,3 +52,45 @@ def test_torch_pin_admits_the_local_cpu_wheel() -> None:
     deps = [Requirement(d) for d in _pyproject()["project"]["dependencies"]]
     torch = next(d for d in deps if d.name == "torch")
     assert torch.specifier.contains("2.13.0")
+
+
+# Declared runtime dependencies that the packages never import by name: each is loaded at run
+# time by the library named here (a backend), so it must stay declared.
+RUNTIME_BACKENDS = {
+    "clarabel": "cvxpylayers / diffcp (solve_method='Clarabel', grasp/lower_level.py)",
+    "rtree": "trimesh (proximity and ray queries)",
+    "manifold3d": "trimesh.boolean.union(engine='manifold') (objects/decompose.py)",
+    "imageio-ffmpeg": "imageio (mp4 videos)",
+    "pillow": "imageio and matplotlib (PNG files)",
+}
+IMPORT_NAMES = {"pytorch-kinematics": "pytorch_kinematics", "imageio-ffmpeg": "imageio_ffmpeg",
+                "pillow": "PIL"}
+
+
+def _imported_top_level_names() -> set[str]:
+    import ast
+
+    names: set[str] = set()
+    for folder in FOLDERS.values():
+        for path in (REPO / folder).rglob("*.py"):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if isinstance(node, ast.Import):
+                    names.update(a.name.split(".")[0] for a in node.names)
+                elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+                    names.add(node.module.split(".")[0])
+    return names
+
+
+def test_every_dependency_is_used() -> None:
+    """A declared dependency is imported by the packages or is a named runtime backend
+    (dm-control was declared and never imported; docs/architecture.md says why it is not)."""
+    from packaging.requirements import Requirement
+
+    imported = _imported_top_level_names()
+    unused = []
+    for dep in _pyproject()["project"]["dependencies"]:
+        name = Requirement(dep).name.lower()
+        module = IMPORT_NAMES.get(name, name.replace("-", "_"))
+        if module not in imported and name not in RUNTIME_BACKENDS:
+            unused.append(name)
+    assert not unused, f"declared in pyproject.toml but never imported: {unused}"
