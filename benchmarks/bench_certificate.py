@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import time
 from pathlib import Path
 
@@ -40,7 +39,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+import dexgrasp_env  # noqa: E402,F401 - first: its platform-aware MUJOCO_GL default precedes mujoco
 
 SETS = {"dev": "dev", "eval": "seen,familiar,novel"}
 PROTOCOLS = ("lift", "six_direction")
@@ -132,7 +131,6 @@ def _shard_task(args: tuple[str, str, str]) -> str:
     """Judge every record of one shard in both modes; writes (atomically) and returns its file."""
     import gymnasium as gym
 
-    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
     from dexgrasp_dataset.io.shards import atomic_write_bytes
 
     shard, name, target = args

@@ -20,12 +20,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import time
 from pathlib import Path
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
+import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0; first: its MUJOCO_GL default precedes mujoco
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
@@ -33,7 +31,6 @@ import trimesh  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
-import dexgrasp_env  # noqa: E402,F401  (registers DexGrasp-v0)
 from dexgrasp_agents import load_cvae  # noqa: E402
 from dexgrasp_dataset import load  # noqa: E402
 from dexgrasp_env.grasp import MeshDistance, is_wrench_feasible  # noqa: E402

@@ -10,11 +10,9 @@ bare steps (one ``mj_step(nstep=...)`` call, no Python in between) from the epis
 from __future__ import annotations
 
 import argparse
-import os
 import time
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
+import dexgrasp_env  # noqa: F401 - first: its platform-aware MUJOCO_GL default precedes mujoco
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 import trimesh  # noqa: E402

@@ -10,10 +10,9 @@ import argparse
 import os
 import time
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
 import numpy as np
 
+import dexgrasp_env  # noqa: F401 - first: its platform-aware MUJOCO_GL default precedes mujoco
 from dexgrasp_env.objects import load_object
 from dexgrasp_env.sim.perception import DepthCameraRig, resample, surface_points
 from dexgrasp_env.sim.physics import Physics
@@ -66,7 +65,7 @@ def main() -> None:
     base = rows[0][2]
     print(
         f"object {args.object}, {args.points} points, {args.repeats} repeats, "
-        f"MUJOCO_GL={os.environ['MUJOCO_GL']}"
+        f"MUJOCO_GL={os.environ.get('MUJOCO_GL', '<unset>')}"
     )
     print(f"| {'mode':26} | {'ms / obs':>9} | {'x surface':>9} | {'object px':>9} |")
     print(f"|{'-' * 28}|{'-' * 11}|{'-' * 11}|{'-' * 11}|")

@@ -24,11 +24,11 @@ import json
 import os
 import time
 
-os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
+import dexgrasp_env  # noqa: F401 - first: its platform-aware MUJOCO_GL default precedes mujoco
 from dexgrasp_env.errors import DexGraspError
 from dexgrasp_env.hand.layout import PAD_BAND
 
@@ -81,7 +81,6 @@ def run_trials(args: argparse.Namespace, names: list[str]) -> tuple[list[dict], 
     import gymnasium as gym
     from tqdm import tqdm
 
-    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
     from dexgrasp_agents.benchmark.objects import category
 
     env = gym.make("DexGrasp-v0", object_name=names[0], protocol="lift")

@@ -37,10 +37,11 @@ import time
 from dataclasses import replace
 from unittest import mock
 
-os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
+
+import dexgrasp_env  # noqa: F401 - first: its platform-aware MUJOCO_GL default precedes mujoco
 
 
 def _spread(values) -> str:
@@ -75,8 +76,6 @@ def compare(args, names: list[str]) -> list[dict]:
         return out
 
     import gymnasium as gym
-
-    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
 
     env = gym.make("DexGrasp-v0", object_name=names[0], protocol="lift")
     records = []
@@ -167,7 +166,6 @@ def rate(args, names: list[str]) -> list[dict]:
         names = [n for n in names if audit.get(n)]
     import gymnasium as gym
 
-    import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
     from dexgrasp_agents.planners.bilevel.collision import hand_spheres
     from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
     from dexgrasp_agents.planners.bilevel.refine import refine_batch

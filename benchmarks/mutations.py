@@ -117,8 +117,7 @@ def run(name: str, keep: bool, all_failures: bool, tests: list[str] | None) -> i
         for package, folder in PACKAGES.items():
             (links / package).symlink_to(copy / folder)
         env = {**os.environ, "PYTHONPATH": os.pathsep.join(
-            [str(links), *filter(None, [os.environ.get("PYTHONPATH")])]),
-            "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+            [str(links), *filter(None, [os.environ.get("PYTHONPATH")])])}
         print(f"{name}: {what} ({path}); pytest in {copy}", flush=True)
         cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                *([] if all_failures else ["-x"]), *(tests or default_tests)]

@@ -18,7 +18,7 @@ import os
 import sys
 from dataclasses import replace
 
-os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is first imported
+from dexgrasp_env.cli import run_command  # first: dexgrasp_env sets its MUJOCO_GL default
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -46,8 +46,6 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (see the module docstring)."""
     args = build_parser().parse_args(argv)
-    from dexgrasp_env.cli import run_command
-
     return run_command("dexgrasp-plan", lambda: _run(args))
 
 

@@ -28,7 +28,6 @@ def init_worker() -> None:
     """
     for var in _THREAD_VARS:
         os.environ[var] = "1"
-    os.environ.setdefault("MUJOCO_GL", "egl")
     import numba
     import torch
 
