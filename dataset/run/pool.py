@@ -20,11 +20,13 @@ _THREAD_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
 
 
 def init_worker() -> None:
-    """Pool initializer: one thread per worker for every numeric library, headless rendering.
+    """Pool initializer: one thread per worker for every numeric library.
 
     BLAS variables only act if set before the library loads (a spawned child may already have
     imported numpy while unpickling its task); torch and numba are limited through their runtime
     APIs (changing ``NUMBA_NUM_THREADS`` after numba started makes its next compile fail).
+    Rendering needs nothing here: a worker inherits the parent's ``MUJOCO_GL``, and this module
+    imports :mod:`dexgrasp_env` (its platform-aware default) before any mujoco import.
     """
     for var in _THREAD_VARS:
         os.environ[var] = "1"
