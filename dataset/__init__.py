@@ -4,7 +4,7 @@ Per object: rest poses by drop simulation; per rest pose: a Poisson-disk point c
 points removed), the exhaustive exact wrench-closure filter over all point triplets, the 3! finger
 assignments of each feasible triplet checked by batched IK, pad signed-distance band, joint
 limits and a MuJoCo collision check; the verified records go to atomically published Parquet
-shards (with ``--camera-clouds K``, or later ``add-camera-clouds DIR --k K``, K fused
+shards (with ``--camera-clouds K``, or later ``add-camera-clouds DIR --camera-clouds K``, K fused
 4-camera clouds per rest pose beside them). ``dexgrasp-dataset
 generate|add-camera-clouds|stats|export-dexgraspbench|validate`` is the command line;
 ``dexgrasp_dataset.load(DIR)`` reads a dataset as torch batches.

@@ -28,7 +28,12 @@ def test_the_console_scripts_are_these_modules_mains():
 @pytest.mark.parametrize("prog, argv, names", [
     ("dexgrasp-dataset", ["stats", "{tmp}"], "is not a dataset folder: no meta/info.json"),
     ("dexgrasp-dataset", ["generate", "--objects", "teapot", "--out", "{tmp}/o"], "'teapot'"),
-    ("dexgrasp-bench", ["--protocol", "shake"], "unknown protocol 'shake'; valid choices: lift"),
+    ("dexgrasp-bench", ["--protocol", "shake"], "unknown value 'shake'; valid choices: lift"),
+    ("dexgrasp-bench", ["--objects", "teapot"], "unknown object, object set or mesh folder 'teapot'"),
+    ("dexgrasp-dataset", ["generate", "--quiet"], "unrecognized arguments: --quiet"),
+    ("dexgrasp-train", ["cvae", "--out", "{tmp}/run"], "the following arguments are required: --data"),
+    ("dexgrasp-plan", ["--robot", "sim", "--planner", "hardcoded", "--object-mass", "1", "--out",
+                       "{tmp}/p"], "unrecognized arguments: --object-mass 1"),
     ("dexgrasp-train", ["cvae", "--data", "{tmp}", "--out", "{tmp}/run"], "is not a dataset folder"),
     ("dexgrasp-plan", ["--robot", "sim", "--planner", "magic", "--out", "{tmp}/p"],
      "unknown planner 'magic'; valid choices:"),

@@ -11,9 +11,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from dexgrasp_agents.benchmark.object_spec import EVAL_SETS, ObjectSpec, category
+from dexgrasp_env.cli import object_set_choices
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 
-OBJECT_SETS = ("all", "training", "seen", "familiar", "novel", "dev")
+OBJECT_SETS = object_set_choices()
 
 
 def resolve_objects(spec: str | list[str] | tuple[str, ...]) -> list[str]:

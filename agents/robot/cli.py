@@ -1,7 +1,7 @@
 """``dexgrasp-plan``: observe, plan, validate in simulation, then execute on a robot.
 
     dexgrasp-plan --robot sim|recording|franka_allegro --planner NAME [--object NAME|MESH]
-                  [--object-mass KG] [--config robot.yaml] [--dry-run] [--seed N]
+                  [--mass-kg KG] [--config robot.yaml] [--dry-run] [--seed N]
                   [--point-noise M] [--max-plans N] --out DIR
 
 Writes ``DIR/decisions.jsonl`` (every decision) and ``DIR/observed_object.obj`` (the model).
@@ -18,35 +18,43 @@ import os
 import sys
 from dataclasses import replace
 
-from dexgrasp_env.cli import run_command  # first: dexgrasp_env sets its MUJOCO_GL default
+from dexgrasp_env.cli import ArgumentParser, run_command  # first: dexgrasp_env sets MUJOCO_GL
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser() -> ArgumentParser:
+    """The command-line interface (``--help``; docs/cli.md)."""
+    from dexgrasp_agents.planners.registry import PLANNERS
     from dexgrasp_agents.robot.factory import ROBOTS
 
-    p = argparse.ArgumentParser(prog="dexgrasp-plan", description=__doc__.split("\n")[0])
-    p.add_argument("--robot", required=True, choices=ROBOTS)
+    p = ArgumentParser(prog="dexgrasp-plan", description=__doc__.split("\n")[0])
+    p.add_argument("--robot", required=True, choices=ROBOTS,
+                   help="sim (the simulated scene as the robot), recording (observes the scene "
+                        "once, then records every command and moves nothing) or franka_allegro "
+                        "(the real robot, the 'real' extra)")
     p.add_argument("--planner", required=True,
-                   help="a registered planner (e.g. hardcoded, bilevel) or module:factory")
+                   help=f"a registered planner ({', '.join(sorted(PLANNERS))}) or "
+                        "'package.module:Factory'")
     p.add_argument("--object", default="sugar_box",
                    help="sim / recording: the catalog object or mesh file placed in the scene")
-    p.add_argument("--object-mass", type=float, default=None,
-                   help="kg of the scene's object (required for a mesh file)")
-    p.add_argument("--config", default=None, help="robot config file (YAML or JSON)")
+    p.add_argument("--mass-kg", type=float, default=None,
+                   help="sim / recording: mass (kg) of the scene's object, required for a mesh "
+                        "file; default: the catalog's mass")
+    p.add_argument("--config", default=None,
+                   help="robot config file (YAML or JSON); default: the built-in RobotConfig")
     p.add_argument("--dry-run", action="store_true",
                    help="check and log every command, transmit none")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0, help="seed of the planner and the simulated scene")
     p.add_argument("--point-noise", type=float, default=0.0,
                    help="sim / recording: std (m) of Gaussian noise on every observed point")
-    p.add_argument("--max-plans", type=int, default=None, help="override config max_plans")
-    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--max-plans", type=int, default=None,
+                   help="plans tried before giving up; default: the config's max_plans")
+    p.add_argument("--out", required=True, help="output folder (decisions.jsonl, observed_object.obj)")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (see the module docstring)."""
-    args = build_parser().parse_args(argv)
-    return run_command("dexgrasp-plan", lambda: _run(args))
+    return run_command("dexgrasp-plan", lambda: _run(build_parser().parse_args(argv)))
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -60,7 +68,7 @@ def _run(args: argparse.Namespace) -> int:
         config = replace(config, max_plans=args.max_plans)
     planner = make_planner(args.planner)
     robot = make_robot(args.robot, config, object_spec=args.object,
-                       object_mass=args.object_mass, seed=args.seed,
+                       object_mass=args.mass_kg, seed=args.seed,
                        point_noise=args.point_noise, dry_run=args.dry_run)
     result = run_pipeline(robot, planner, config, args.out, seed=args.seed)
     stream = sys.stdout if result.exit_code == 0 else sys.stderr

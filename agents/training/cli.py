@@ -14,35 +14,52 @@ import sys
 
 from dexgrasp_agents.models.config import PRESETS, preset
 from dexgrasp_agents.training.config import TrainConfig
-from dexgrasp_env.cli import run_command
+from dexgrasp_env.cli import ArgumentParser, add_no_progress, run_command
 from dexgrasp_env.errors import EXIT_DONE
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="dexgrasp-train", description=__doc__.split("\n")[0])
-    sub = p.add_subparsers(dest="model", required=True)
-    c = sub.add_parser("cvae", help="the PointNet++ fingertip-placement CVAE")
-    d = TrainConfig(data="", out="")
+def build_parser() -> ArgumentParser:
+    """The command-line interface (``--help``; docs/cli.md)."""
+    p = ArgumentParser(prog="dexgrasp-train", description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="model", required=True, metavar="COMMAND",
+                           help="what to train or export (dexgrasp-train COMMAND --help: its flags)")
+    c = sub.add_parser("cvae", help="the PointNet++ fingertip-placement CVAE",
+                       description="Train the PointNet++ fingertip-placement CVAE (rerun to resume).")
+    d, m = TrainConfig(data="", out=""), preset("small")
     c.add_argument("--data", required=True, help="dataset folder (dexgrasp-dataset generate)")
     c.add_argument("--out", required=True, help="run folder; rerun to resume")
-    c.add_argument("--epochs", type=int, default=d.epochs)
-    c.add_argument("--batch-size", type=int, default=d.batch_size, help="global batch")
-    c.add_argument("--lr", type=float, default=d.lr)
-    c.add_argument("--lr-final", type=float, default=d.lr_final)
-    c.add_argument("--latent-dim", type=int, default=None, help="default: the preset's (4)")
-    c.add_argument("--alpha", type=float, default=None, help="KL weight; default 1e-3")
-    c.add_argument("--num-points", type=int, default=None, help="default: the preset's (128)")
-    c.add_argument("--preset", default="small", choices=sorted(PRESETS))
-    c.add_argument("--device", default="auto", choices=("auto", "cpu", "cuda"))
-    c.add_argument("--seed", type=int, default=d.seed)
-    c.add_argument("--jitter", type=float, default=d.jitter, help="cloud noise std, m")
-    c.add_argument("--test-per-object", type=int, default=d.test_per_object)
-    c.add_argument("--camera-clouds", action="store_true",
+    c.add_argument("--epochs", type=int, default=d.epochs, help="passes over the training shards")
+    c.add_argument("--batch-size", type=int, default=d.batch_size,
+                   help="global batch (all processes together)")
+    c.add_argument("--lr", type=float, default=d.lr,
+                   help="Adam learning rate, cosine-decayed per epoch to --lr-final")
+    c.add_argument("--lr-final", type=float, default=d.lr_final,
+                   help="learning rate of the last epoch (at most --lr)")
+    c.add_argument("--latent-dim", type=int, default=None,
+                   help=f"size of the latent z; default: the preset's ({m.latent_dim} for small)")
+    c.add_argument("--alpha", type=float, default=None,
+                   help=f"weight of the KL term; default: the preset's ({m.alpha:g} for small)")
+    c.add_argument("--points", type=int, default=None,
+                   help="points per input cloud (farthest-point resampled); default: the "
+                        f"preset's ({m.num_points} for small)")
+    c.add_argument("--preset", default="small", choices=sorted(PRESETS),
+                   help="network size (dexgrasp_agents.models.config.PRESETS)")
+    c.add_argument("--device", default="auto", choices=("auto", "cpu", "cuda"),
+                   help="auto: cuda when available, else cpu")
+    c.add_argument("--seed", type=int, default=d.seed,
+                   help="seeds init, split, shuffling, augmentation, FPS starts, jitter and eps")
+    c.add_argument("--jitter", type=float, default=d.jitter,
+                   help="std (m) of Gaussian noise added to training clouds")
+    c.add_argument("--test-per-object", type=int, default=d.test_per_object,
+                   help="seeded rest poses held out per object (objects with 3 or more) for the test split")
+    c.add_argument("--use-camera-clouds", action="store_true",
                    help="draw each row's cloud among its pose's dataset cloud and its stored "
                         "camera clouds (dexgrasp-dataset add-camera-clouds), contacts moved along")
-    c.add_argument("--threads", type=int, default=None, help="torch threads per process")
-    c.add_argument("--no-progress", action="store_true")
-    e = sub.add_parser("export-cvae", help="copy a checkpoint without optimizer state (to ship)")
+    c.add_argument("--threads", type=int, default=None,
+                   help="torch CPU threads per process; default: min(2, CPU count) / processes")
+    add_no_progress(c)
+    e = sub.add_parser("export-cvae", help="copy a checkpoint without optimizer state (to ship)",
+                       description="Copy a checkpoint without its optimizer state (to ship).")
     e.add_argument("src", help="e.g. RUN/best.pt")
     e.add_argument("dst", help="e.g. agents/models/checkpoints/cvae_default.pt")
     return p
@@ -51,21 +68,22 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (docs/cli.md): 0 done, 2 bad input or bad data (a
     flag, the dataset folder, a checkpoint file)."""
-    a = _parser().parse_args(argv)
-    if a.model == "export-cvae":
-        return run_command("dexgrasp-train", lambda: _export(a.src, a.dst))
-    return run_command("dexgrasp-train", lambda: _train(a))
+    def command() -> int:
+        a = build_parser().parse_args(argv)
+        return _export(a.src, a.dst) if a.model == "export-cvae" else _train(a)
+
+    return run_command("dexgrasp-train", command)
 
 
 def _train(a: argparse.Namespace) -> int:
     from dexgrasp_agents.training.loop import train
 
     overrides = {k: v for k, v in (("latent_dim", a.latent_dim), ("alpha", a.alpha),
-                                   ("num_points", a.num_points)) if v is not None}
+                                   ("num_points", a.points)) if v is not None}
     cfg = preset(a.preset, **overrides)
     tc = TrainConfig(data=a.data, out=a.out, epochs=a.epochs, batch_size=a.batch_size,
                      lr=a.lr, lr_final=min(a.lr_final, a.lr), seed=a.seed, jitter=a.jitter,
-                     test_per_object=a.test_per_object, camera_clouds=a.camera_clouds,
+                     test_per_object=a.test_per_object, camera_clouds=a.use_camera_clouds,
                      device=a.device, threads=a.threads, progress=not a.no_progress)
     row = train(cfg, tc)
     print("final:", {k: (round(v, 5) if isinstance(v, float) else v) for k, v in row.items()})

@@ -233,8 +233,8 @@ def _check_clouds(reader, shards: list[Path]) -> list[Path]:
         path = clouds_path(reader.path, obj, pose)
         if not path.is_file():
             raise InvalidArgumentError(
-                f"--camera-clouds: {s.name} has no camera clouds ({path.name} is missing); add "
-                f"them with `dexgrasp-dataset add-camera-clouds {reader.path} --k K`")
+                f"--use-camera-clouds: {s.name} has no camera clouds ({path.name} is missing); add "
+                f"them with `dexgrasp-dataset add-camera-clouds {reader.path} --camera-clouds K`")
         files.append(path)
     return files
 

@@ -46,7 +46,7 @@ def read_pose_clouds(path: str | Path) -> PoseClouds:
     if not path.is_file():
         raise InvalidArgumentError(
             f"no camera clouds at {path}; add them with `dexgrasp-dataset add-camera-clouds "
-            f"{path.parent} --k K` (or generate with --camera-clouds K)")
+            f"{path.parent} --camera-clouds K` (or generate with --camera-clouds K)")
     t = pq.read_table(path)
     order = np.argsort(t.column("cloud_index").to_numpy())
     col = t.column("point_cloud").combine_chunks()

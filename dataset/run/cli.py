@@ -6,7 +6,7 @@
     dexgrasp-dataset stats data/grasps            # counts + data/grasps/stats.png
     dexgrasp-dataset export-dexgraspbench data/grasps data/dexgraspbench
     dexgrasp-dataset validate data/grasps --protocol lift --out data/grasps-lift.parquet
-    dexgrasp-dataset add-camera-clouds data/grasps --k 8   # env-style clouds, grasps untouched
+    dexgrasp-dataset add-camera-clouds data/grasps --camera-clouds 8   # env-style clouds
 """
 
 from __future__ import annotations
@@ -18,25 +18,37 @@ from pathlib import Path
 
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import BACKENDS
-from dexgrasp_env.cli import run_command
+from dexgrasp_env.cli import ArgumentParser, add_no_progress, object_set_choices, protocol_choices, run_command
 from dexgrasp_env.errors import EXIT_BAD_INPUT, EXIT_DONE
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="dexgrasp-dataset", description=__doc__.split("\n")[0])
-    sub = p.add_subparsers(dest="command", required=True)
-    g = sub.add_parser("generate", help="generate (or resume) a dataset folder")
+def build_parser() -> ArgumentParser:
+    """The command-line interface (``--help``; docs/cli.md)."""
+    from dexgrasp_env.sim.presets import PHYSICS_PRESETS
+
+    p = ArgumentParser(prog="dexgrasp-dataset", description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                           help="what to do (dexgrasp-dataset COMMAND --help: its flags)")
+    g = sub.add_parser("generate", help="generate (or resume) a dataset folder",
+                       description="Generate (or resume) a dataset folder.")
     d = GenerateConfig()
     g.add_argument("--objects", default="sugar_box",
-                   help="comma-separated catalog names, ycb:<name>, mesh paths, or a set name "
-                        "(training, seen, familiar, novel, all); default sugar_box")
-    g.add_argument("--rest-poses", type=int, default=d.rest_poses)
-    g.add_argument("--points", type=int, default=d.points)
-    g.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
-    g.add_argument("--seed", type=int, default=d.seed)
-    g.add_argument("--out", default="data/grasps", help="dataset folder (default data/grasps)")
-    g.add_argument("--max-grasps-per-pose", type=int, default=None)
-    g.add_argument("--mu", type=float, default=d.mu)
+                   help="comma-separated catalog names, ycb:<name>, mesh paths, or object sets "
+                        f"({', '.join(object_set_choices())})")
+    g.add_argument("--rest-poses", type=int, default=d.rest_poses,
+                   help="rest poses per object (the most frequent of the drop simulation)")
+    g.add_argument("--points", type=int, default=d.points,
+                   help="points per object cloud: Poisson-disk candidate contacts per rest pose "
+                        "(before table removal)")
+    g.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
+                   help="worker processes (results do not depend on it)")
+    g.add_argument("--seed", type=int, default=d.seed,
+                   help="run seed; each task's streams derive from (seed, object, pose)")
+    g.add_argument("--out", default="data/grasps", help="dataset folder (created; a rerun resumes)")
+    g.add_argument("--max-grasps-per-pose", type=int, default=None,
+                   help="cap on records per rest pose (a seeded subsample); default: all")
+    g.add_argument("--mu", type=float, default=d.mu,
+                   help="friction coefficient of the wrench-closure test and the force QP")
     g.add_argument("--no-certify", action="store_true",
                    help="keep every kinematically feasible record (the paper's dataset) instead "
                         "of only those whose grasp certificate holds")
@@ -46,48 +58,63 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--camera-clouds", type=int, default=0, metavar="K",
                    help="also store K fused 4-camera clouds per rest pose, rendered as "
                         "DexGrasp-v0 observes under seeded yaws and shifts "
-                        "(clouds-<object>-<pose>.parquet); default 0 = none")
-    g.add_argument("--backend", choices=BACKENDS, default="process")
-    g.add_argument("--no-progress", action="store_true")
+                        "(clouds-<object>-<pose>.parquet); 0: none")
+    g.add_argument("--backend", choices=BACKENDS, default="process",
+                   help="worker pool: process (multiprocessing) or ray")
+    add_no_progress(g)
     c = sub.add_parser("add-camera-clouds",
                        help="add K camera clouds per rest pose to an existing dataset folder "
-                            "(its grasps are not touched; resumable)")
-    c.add_argument("dir")
-    c.add_argument("--k", type=int, required=True, help="camera clouds per rest pose (>= 1)")
-    c.add_argument("--workers", type=int, default=1)
-    c.add_argument("--backend", choices=BACKENDS, default="process")
-    c.add_argument("--no-progress", action="store_true")
-    s = sub.add_parser("stats", help="print record counts and write a summary PNG")
-    s.add_argument("dir")
-    s.add_argument("--png", default=None, help="default <dir>/stats.png")
-    s.add_argument("--no-render", action="store_true")
-    e = sub.add_parser("export-dexgraspbench", help="write DexGraspBench per-grasp .npy files")
-    e.add_argument("dir")
-    e.add_argument("out")
+                            "(its grasps are not touched; resumable)",
+                       description="Add K camera clouds per rest pose to an existing dataset "
+                                   "folder (its grasps are not touched; resumable).")
+    c.add_argument("dir", help="dataset folder")
+    c.add_argument("--camera-clouds", type=int, required=True, metavar="K",
+                   help="camera clouds per rest pose (>= 1)")
+    c.add_argument("--workers", type=int, default=1,
+                   help="worker processes (results do not depend on it)")
+    c.add_argument("--backend", choices=BACKENDS, default="process",
+                   help="worker pool: process (multiprocessing) or ray")
+    add_no_progress(c)
+    s = sub.add_parser("stats", help="print record counts and write a summary PNG",
+                       description="Print record counts and write a summary PNG.")
+    s.add_argument("dir", help="dataset folder")
+    s.add_argument("--png", default=None, help="figure path; default: <dir>/stats.png")
+    s.add_argument("--no-render", action="store_true",
+                   help="skip the rendered example grasps in the figure")
+    e = sub.add_parser("export-dexgraspbench", help="write DexGraspBench per-grasp .npy files",
+                       description="Write DexGraspBench per-grasp .npy files.")
+    e.add_argument("dir", help="dataset folder")
+    e.add_argument("out", help="folder of the DexGraspBench grasp files")
     e.add_argument("--objects-dir", default=None,
-                   help="where the object folders go (default: OUT's sibling <OUT>_objects)")
+                   help="where the object folders go; default: OUT's sibling <OUT>_objects")
     e.add_argument("--squeeze-force", type=float, default=4.0,
-                   help="mean normal force (N) of the squeeze target; default 4")
+                   help="mean normal force (N) of the squeeze target")
     e.add_argument("--pregrasp", choices=("record", "computed"), default="computed",
-                   help="computed (default): opened only as far as needed for DexGraspBench's "
-                        "motion (wrist and fingers together); record: each record's pregrasp_q "
+                   help="computed: opened only as far as needed for DexGraspBench's motion "
+                        "(wrist and fingers together); record: each record's pregrasp_q "
                         "(certified for our two-stage approach) where its straight path is clear")
     k = sub.add_parser("check", help="check every shard against meta/manifest.json (footer, row "
                        "count, content hash), that no shard is missing and every object replays "
-                       "as generated; exit 2 if not")
-    k.add_argument("dir")
-    v = sub.add_parser("validate", help="replay every record in DexGrasp-v0 at its rest pose")
-    v.add_argument("dir")
-    v.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")
-    v.add_argument("--physics", default=None,
-                   help="default or dexgraspbench; default: the dataset's own (meta/info.json)")
+                       "as generated; exit 2 if not",
+                       description="Check every shard against meta/manifest.json; exit 2 if one "
+                                   "is broken or missing.")
+    k.add_argument("dir", help="dataset folder")
+    v = sub.add_parser("validate", help="replay every record in DexGrasp-v0 at its rest pose",
+                       description="Replay every record in DexGrasp-v0 at its rest pose.")
+    v.add_argument("dir", help="dataset folder")
+    v.add_argument("--protocol", default="lift", choices=protocol_choices(),
+                   help="evaluation protocol (docs/protocols.md)")
+    v.add_argument("--physics", default=None, choices=PHYSICS_PRESETS,
+                   help="physics preset (docs/physics.md); default: the dataset's own "
+                        "(meta/info.json)")
     v.add_argument("--replay", choices=("record", "exported"), default=None,
                    help="each record as stored, or as export-dexgraspbench writes it (contact "
                         "pose, computed pre-grasp, 4 N squeeze); default: exported under "
                         "--physics dexgraspbench (comparable with its evaluator), else record")
-    v.add_argument("--workers", type=int, default=1)
+    v.add_argument("--workers", type=int, default=1,
+                   help="worker processes (results do not depend on it)")
     v.add_argument("--out", required=True, help="output Parquet file, one row per record")
-    v.add_argument("--no-progress", action="store_true")
+    add_no_progress(v)
     return p
 
 
@@ -143,10 +170,10 @@ def _generate(a: argparse.Namespace) -> int:
 def _add_clouds(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.run.camera_clouds import add_camera_clouds
 
-    s = add_camera_clouds(a.dir, a.k, workers=a.workers, backend=a.backend,
+    s = add_camera_clouds(a.dir, a.camera_clouds, workers=a.workers, backend=a.backend,
                           progress=not a.no_progress)
     print(f"camera clouds: wrote {len(s.written)} files, skipped {len(s.skipped)} finished "
-          f"({a.k} per rest pose), in {s.seconds:.1f} s")
+          f"({a.camera_clouds} per rest pose), in {s.seconds:.1f} s")
     for f in s.failures:
         print(f"FAILED {f['object']} pose {f['pose_index']}: {f['error'].strip().splitlines()[-1]}",
               file=sys.stderr)
@@ -178,10 +205,14 @@ def _export(a: argparse.Namespace) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``dexgrasp-dataset`` console script; returns the exit status
     (docs/cli.md: 0 done, 1 ran and failed (a task failed), 2 bad input or bad data)."""
-    a = _parser().parse_args(argv)
     commands = {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export,
                 "validate": _validate, "add-camera-clouds": _add_clouds, "check": _check}
-    return run_command("dexgrasp-dataset", lambda: commands[a.command](a))
+
+    def command() -> int:
+        a = build_parser().parse_args(argv)
+        return commands[a.command](a)
+
+    return run_command("dexgrasp-dataset", command)
 
 
 if __name__ == "__main__":

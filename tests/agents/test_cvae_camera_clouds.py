@@ -1,4 +1,4 @@
-"""dexgrasp-train cvae --camera-clouds: deterministic, recorded in the checkpoint (resume and the
+"""dexgrasp-train cvae --use-camera-clouds: deterministic, recorded in the checkpoint (resume and the
 data fingerprint follow it), the FPS cache keeps camera clouds apart, held-out camera scores."""
 
 from __future__ import annotations

@@ -29,7 +29,7 @@ def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("cli") / "run"
     argv = ["--planners", "hardcoded,bench_testplanners:TimedTripod", "--objects",
             "sugar_box,soda_can", "--trials", "2,hardcoded=1", "--rejected-trials", "1",
-            "--point-cloud", "surface", "--n-points", "256", "--out", str(out), "--quiet"]
+            "--point-cloud", "surface", "--points", "256", "--out", str(out), "--no-progress"]
     return out, argv
 
 
@@ -81,10 +81,13 @@ def test_resumed_cli_run_prints_the_same_tables(run, capsys):
 
 
 @pytest.mark.parametrize("flag, value, expected", [
-    ("--protocol", "shake", "unknown protocol 'shake'; valid choices: lift, six_direction, tabletop"),
-    ("--physics", "bullet", "unknown physics preset 'bullet'; valid choices: default, dexgraspbench"),
-    ("--backend", "dask", "unknown backend 'dask'; valid choices: process, ray"),
-    ("--point-cloud", "lidar", "valid choices: cameras, surface"),
+    ("--protocol", "shake", "argument --protocol: unknown value 'shake'; valid choices: lift, six_direction, tabletop"),
+    ("--physics", "bullet", "argument --physics: unknown value 'bullet'; valid choices: default, dexgraspbench"),
+    ("--backend", "dask", "argument --backend: unknown value 'dask'; valid choices: process, ray"),
+    ("--point-cloud", "lidar", "argument --point-cloud: unknown value 'lidar'; valid choices: cameras, surface"),
+    ("--object-mass", "7", "argument --object-mass: unknown value '7'; valid choices: assumed, known"),
+    ("--seed", "x", "argument --seed: invalid int value: 'x'"),
+    ("--quiet", None, "unrecognized arguments: --quiet"),
     ("--planners", "magic", "unknown planner 'magic'; valid choices: <module>:<factory>, "),
     ("--objects", "teapot", "unknown object, object set or mesh folder 'teapot'; valid choices:"),
     ("--trials", "three", "the count must be an integer >= 1, got 'three'"),
@@ -94,7 +97,7 @@ def test_resumed_cli_run_prints_the_same_tables(run, capsys):
     ("--rejected-trials", "-1", "--rejected-trials must be >= 0"),
 ])
 def test_bad_flags_name_the_valid_choices(flag, value, expected, capsys):
-    assert main(["--objects", "sugar_box", "--quiet", flag, value]) == 2
+    assert main(["--objects", "sugar_box", "--no-progress", flag, *([] if value is None else [value])]) == 2
     err = capsys.readouterr().err
     assert err.startswith("dexgrasp-bench: error: ") and expected in err, err
 
@@ -104,8 +107,8 @@ def test_a_crashing_planner_is_counted_apart_warned_about_and_fails_the_run(tmp_
     the crash text was only in trials.csv and results.json."""
     out = tmp_path / "run"
     argv = ["--planners", "bench_testplanners:Crashing,bench_testplanners:Refusing", "--objects",
-            "gelatin_box", "--trials", "1", "--point-cloud", "surface", "--n-points", "128",
-            "--no-render", "--out", str(out), "--quiet"]
+            "gelatin_box", "--trials", "1", "--point-cloud", "surface", "--points", "128",
+            "--no-render", "--out", str(out), "--no-progress"]
     assert main(argv) == 1
     printed = capsys.readouterr()
     assert "dexgrasp-bench: warning: 1 of 2 trial(s) crashed" in printed.err

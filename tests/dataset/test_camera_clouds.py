@@ -155,7 +155,7 @@ def test_add_camera_clouds_to_an_existing_folder_matches_generate(tiny_dataset, 
     out = tmp_path / "grasps"
     shutil.copytree(plain, out)
     shards = {s.name: s.read_bytes() for s in list_shards(out)}
-    assert cli_main(["add-camera-clouds", str(out), "--k", str(K), "--no-progress"]) == 0
+    assert cli_main(["add-camera-clouds", str(out), "--camera-clouds", str(K), "--no-progress"]) == 0
     assert {s.name: s.read_bytes() for s in list_shards(out)} == shards  # grasps untouched
     made = [f.name for f in list_clouds(out)]
     assert made == [f.name for f in list_clouds(cam_dataset)] and len(made) == len(shards)
