@@ -15,7 +15,7 @@ Run: ``python benchmarks/bench_planner_rate.py [--objects seen,familiar,novel] [
   certified counts, time to the certified plan (s, median / p25 / p75 over each variant's
   certified objects, and the per-object ratio on the objects both certified), latents drawn and
   the placements the screen rejected. ``--clock cpu``: the planners' stage times and their
-  ``max_seconds`` budget in the planning thread's CPU seconds (``StageClock.timer``), so that a
+  ``max_seconds`` budget in the planning thread's CPU seconds (``StageClock(timer=...)``), so that a
   machine shared with other jobs does not change which latents fit the budget.
 - ``--mode rate``: per object, ``--rate-latents`` latents in batches of ``--latents-per-batch``,
   every placement solved as the bilevel planner would (its best ``seeds_per_latent`` IK seeds
@@ -35,6 +35,7 @@ import json
 import os
 import time
 from dataclasses import replace
+from functools import partial
 from unittest import mock
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -82,8 +83,12 @@ def compare(args, names: list[str]) -> list[dict]:
     from dexgrasp_agents.planners.context import StageClock
 
     timer = time.thread_time if args.clock == "cpu" else time.perf_counter
+    # BilevelPlanner makes its per-plan StageClock itself and takes no timer yet: its module's
+    # name is bound to clocks reading this timer (each StageClock keeps its own; nothing else
+    # in the process changes)
     with mock.patch.object(PlacementScreen, "select", counting), \
-            mock.patch.object(StageClock, "timer", staticmethod(timer)):
+            mock.patch("dexgrasp_agents.planners.bilevel.planner.StageClock",
+                       partial(StageClock, timer=timer)):
         for i, (name, seed) in enumerate((n, args.seed + t) for n in names for t in range(args.trials)):
             obs = _observe(env, name, seed)
             if args.object_mass == "known":
@@ -198,7 +203,7 @@ def rate(args, names: list[str]) -> list[dict]:
                 t0 = now()
                 batch = propose(cvae, scene.cloud, scene.surface, args.latents_per_batch, generator)
                 t_cvae = now() - t0
-                clock = StageClock()
+                clock = StageClock(timer=now)
                 t0 = now()
                 result, _ = scene.screen.evaluate(batch, clock)
                 t_screen = now() - t0  # its wrench tests, IK (kept rows) and load QPs

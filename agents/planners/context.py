@@ -178,14 +178,15 @@ class Models:
 class StageClock:
     """Seconds per named stage, accumulated (``with clock("ik"): ...``).
 
-    ``StageClock.timer`` is the clock the stages and the planners' time budgets read: wall time
-    (``time.perf_counter``); a benchmark on a loaded machine may set the planning thread's CPU
-    time (``time.thread_time``; the planners run single-threaded) for every clock made after."""
+    Args:
+        timer: the clock the stages and the planners' time budgets read, in seconds: wall time
+            (``time.perf_counter``, the default), or e.g. the planning thread's CPU time
+            (``time.thread_time``; the planners run single-threaded) for a benchmark on a
+            machine shared with other jobs. Each clock keeps its own.
+    """
 
-    timer: Callable[[], float] = staticmethod(time.perf_counter)
-
-    def __init__(self) -> None:
-        self._now = type(self).timer
+    def __init__(self, timer: Callable[[], float] = time.perf_counter) -> None:
+        self._now = timer
         self.start = self._now()
         self.seconds: dict[str, float] = {}
 
