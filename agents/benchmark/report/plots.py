@@ -1,5 +1,6 @@
 """PNG plots: success per object (planners side by side, the paper's hardware rate marked) and
-success per set (Table 1, ours against the paper's)."""
+success per set (Table 1, ours against the paper's). The title is above each chart's axes, the
+legend to their right: neither covers the other or the bars, whatever the number of objects."""
 
 from __future__ import annotations
 
@@ -24,8 +25,25 @@ def _rate(ok: int, n: int) -> float:
     return 100.0 * ok / n if n else np.nan
 
 
+def _legend_right(ax) -> None:
+    """The legend outside the axes, to their right, top-aligned with them."""
+    ax.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False,
+              borderaxespad=0.0)
+
+
+def _save(fig, path: Path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, bbox_inches="tight")
+    _plt().close(fig)
+
+
 def success_per_object(result: BenchmarkResult, path: Path) -> None:
     """Grouped bars: success (%) per object and planner; black ticks: the paper's hardware rate."""
+    _save(object_figure(result), path)
+
+
+def object_figure(result: BenchmarkResult):
+    """The matplotlib figure of :func:`success_per_object`."""
     plt = _plt()
     names, planners = result.objects(), result.planners()
     width = 0.8 / len(planners)
@@ -45,14 +63,17 @@ def success_per_object(result: BenchmarkResult, path: Path) -> None:
     ax.set_ylabel("success (%)")
     ax.set_title(f"Success per object ({result.protocol}, {result.physics})", fontsize=9,
                  loc="left")
-    ax.legend(fontsize=7, ncol=4, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False)
-    fig.tight_layout()
-    fig.savefig(path, bbox_inches="tight")
-    plt.close(fig)
+    _legend_right(ax)
+    return fig
 
 
 def success_per_set(result: BenchmarkResult, path: Path) -> None:
     """Table 1 as bars: per set and overall, each planner's rate, hatched: the paper's."""
+    _save(set_figure(result), path)
+
+
+def set_figure(result: BenchmarkResult):
+    """The matplotlib figure of :func:`success_per_set`."""
     plt = _plt()
     groups = [*result.categories(), "overall"]
     planners = result.planners()
@@ -70,10 +91,8 @@ def success_per_set(result: BenchmarkResult, path: Path) -> None:
     ax.set_ylim(0, 105)
     ax.set_ylabel("success (%)")
     ax.set_title("Table 1: success per set", fontsize=9, loc="left")
-    ax.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
-    fig.tight_layout()
-    fig.savefig(path, bbox_inches="tight")
-    plt.close(fig)
+    _legend_right(ax)
+    return fig
 
 
-__all__ = ["success_per_object", "success_per_set"]
+__all__ = ["object_figure", "set_figure", "success_per_object", "success_per_set"]
