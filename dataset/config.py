@@ -34,10 +34,9 @@ class GenerateConfig:
         pad_band: accepted pad signed distance [d_min, d_max] (m, negative inside).
         ik_tol: accepted distance from each pad to its target (m).
         ik_iters: Levenberg-Marquardt iterations of the batched IK.
-        normal_weight: weight of the IK's soft pad-normal residual that turns each pad against
-            its contact normal (see ``HandKinematics.solve_ik``); 0 = positions only. With 1.0
-            (against 0.3) a gelatin-box task's kinematically feasible records were certified 22%
-            of the time instead of 7%: tilted pads dig their capsules in too deep.
+        normal_weight: weight (unitless) of the IK's soft pad-normal residual that turns each
+            pad against its contact normal (see ``HandKinematics.solve_ik``); 0 = positions
+            only. Why 1.0: docs/dataset.md, "How the pipeline's constants were chosen".
         seeds_per_grasp: wrist seeds tried per (triplet, finger assignment).
         seed_clearance: seeds whose palm or proximal links penetrate the object or table deeper
             than this (m) are skipped before the IK.
@@ -58,8 +57,8 @@ class GenerateConfig:
             record still verifies after its float32 round trip.
         reach_samples, reach_seed: size and seed of the hand's pad-triangle table
             (:mod:`dexgrasp_dataset.pipeline.reach`); reach_max_distance: assignments whose
-            descriptor distance to the table exceeds this are pruned before the IK (a measured
-            rule; None keeps all); reach_bin: within each chunk of ``reach_chunk`` assignments
+            descriptor distance to the table exceeds this are pruned before the IK (an empirical
+            rule, docs/dataset.md; None keeps all); reach_bin: within each chunk of ``reach_chunk`` assignments
             of the seeded order, assignments go to the IK by distance bins of this width (nearest
             first, the seeded order within a bin).
         max_ik_attempts: per-task budget of IK attempts (one assignment from one wrist seed);

@@ -6,8 +6,8 @@ single-threaded section.
 the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model and the
 same cloud (its payload: ``observation["object_mass"]`` when the task states one, else unknown:
 the certificate then states the capacity it found), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
-torch thread: after the mesh-distance kernels' first parallel call, numba's OpenMP workers kept
-both cores busy and the torch IK ran 10-20x slower (a 96-problem IK: 0.18 s against 1.9 s).
+torch thread, so that numba's parallel workers do not slow the torch IK in the same process
+(docs/planners.md, "Calibration notes").
 """
 
 from __future__ import annotations

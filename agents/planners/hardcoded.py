@@ -3,13 +3,10 @@
 Wrist (palm origin) position: ``x, y = mean(x_i, y_i) + R(yaw) [x_off, y_off]``,
 ``z = max z_i + z_off``; yaw aligns the finger direction (palm +z) with the short principal axis
 of the cloud's x-y projection, so the thumb (one side) and index + middle (other side) close
-across it. The finger joints are fixed. Offsets and joints were tuned in simulation on the seen
-objects (an upright sugar box, a soup can, a mustard bottle): the finger joints solve (by IK on
-the simulator's pad Jacobians) a pad placement 4 mm inside the faces of a 5 cm wide block, thumb
-at the centre line, index and middle 2 cm either side; the offsets centre that pinch on the cloud
-and put it 7.7 cm below the highest point (palm origin 4.5 cm above it). Measured with the lift
-protocol (yaw +-30 deg, xy +-2 cm): 9/9 on the seen set with 3 seeds each, 30/30 with 10 seeds
-for palm heights 4.2 and 4.7 cm, 28/30 at 5.2 cm.
+across it. The finger joints are fixed (:data:`TRIPOD_FINGERS`): they put the pads 4 mm inside
+the faces of a 5 cm wide block, thumb at the centre line, index and middle 2 cm either side; the
+offsets centre that pinch on the cloud, 7.7 cm below its highest point (palm origin 4.5 cm above
+it). How these values were chosen: docs/planners.md, "Calibration notes".
 """
 
 from __future__ import annotations

@@ -50,15 +50,9 @@ class ScreenConfig:
 
     Attributes:
         max_mu_ratio: reject a placement whose projected contacts are not wrench-feasible at
-            this multiple of the certificate's closure friction (``closure_margin x mu``).
-            3.0, measured with every latent refined and certified as the bilevel planner does
-            (seed 0, the evaluation objects' camera clouds): before the load-aware refinement,
-            219 latents of 8 objects, 14 certified, at projected ratios 0.07-4.8 (12 of them
-            below 2.4); the rule rejected 56 latents holding 52 % of the solve time and 2 of the
-            certified ones (4.4x and 4.8x, both full-SQP successes on objects with other
-            certified latents); with the load-aware refinement, 54 latents of 8 objects: 12
-            rejected, none of which certified (``benchmarks/bench_planner_rate.py --mode rate``).
-            Ratios of 2 and 3 never certified in the quick pass (15 latents of 4 objects).
+            this multiple (unitless) of the certificate's closure friction
+            (``closure_margin x mu``); how 3.0 was chosen: docs/planners.md, "Calibration
+            notes".
         mu_ratios: the ratios ``mu_ratio`` is resolved to (ascending; the largest should be
             ``max_mu_ratio``).
         max_residual: reject a placement whose best IK seed ends farther than this (m) from its
@@ -110,10 +104,8 @@ class ScreenResult:
     def ranking(self) -> np.ndarray:
         """Indices of the passed placements, likeliest to certify first: a feasible load QP,
         then a kinematically feasible seed, then the smallest ``mu_ratio`` (ties: the sampling
-        order). Load first: the certificate's ``load`` check is what rejected most refined
-        latents; on 7 object batches with a certified latent (seed 0, 20 objects) this order
-        put a certified latent at mean rank 1.0 against 1.6 in the sampling order and 1.9
-        with closure first."""
+        order). Load first: the certificate's ``load`` check is what rejects most refined
+        latents (docs/planners.md, "Calibration notes")."""
         idx = np.flatnonzero(self.passed)
         key = np.lexsort((idx, self.mu_ratio[idx], ~self.kinematic[idx], ~self.load[idx]))
         return idx[key]

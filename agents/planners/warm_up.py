@@ -2,11 +2,9 @@
 
 The first plan in a process pays one-time costs that have nothing to do with the scene: numba
 compiles the mesh-distance and collision kernels (or loads them from its on-disk cache), torch,
-cvxpy and daqp make their first calls. Measured here on a cold numba cache (a fresh install, as in
-CI): 52 s of the first bilevel plan's 30 s budget went to them (screen 37.8 s, model 7.5 s, CVAE
-6.7 s), so the first trial failed for want of time; the second plan of the same process took 4.3
-s. A budgeted planner therefore runs one small plan on :func:`warm_up_observation` while loading
-its models, before its clock starts.
+cvxpy and daqp make their first calls; on a cold numba cache that is more than a 30 s budget
+(docs/planners.md, "Calibration notes"). A budgeted planner therefore runs one small plan on
+:func:`warm_up_observation` while loading its models, before its clock starts.
 """
 
 from __future__ import annotations

@@ -5,14 +5,8 @@ to three standard deviations on every side, and the hardcoded planner's ``max z`
 noise too. Replacing every point by the mean of its ``k`` nearest neighbours (itself included)
 shrinks the noise across a flat face and leaves the face where it was; it rounds edges and
 corners by about the neighbourhood's radius. The neighbours are found among the noisy points, so
-the gain is less than ``sqrt(k)``: on a face sampled every 1.6 mm with 2 mm noise, k = 16 took
-the std across it to 0.94 mm and its spread (what a hull takes) from 14.8 to 5.8 mm.
-
-Measured on the simulated sugar box (seed 0, 4 cameras at 320 x 240, the pipeline's crop,
-80,000 fused points, 5,349 on the object; 2026-12): the hull of the clean cloud measured
-0.0975 x 0.0577 x 0.1714 m (705 cm^3); with 2 mm noise 0.1062 x 0.0671 x 0.1795 m (985 cm^3),
-and the gate rejected the hardcoded plan (the fat model fell out of the pinch); with 2 mm noise
-and k = 16, 0.0976 x 0.0588 x 0.1710 m (753 cm^3), which the plan lifted.
+the gain is less than ``sqrt(k)``. Measured effect on the simulated sugar box: docs/robot.md,
+"Measurements behind the pipeline's defaults".
 """
 
 from __future__ import annotations

@@ -4,9 +4,8 @@ Each command sets the hand's servo targets (the wrist pose turned back into the 
 the finger targets as given) and advances MuJoCo by one control period (``1 / control_rate``
 s), the targets moving linearly from the previous setpoint to the new one over that period's
 physics steps, as a robot's own servo loop interpolates between streamed setpoints (stepped
-targets make the 20 Hz lift jerk the object in the grasp: measured on the hardcoded sugar box
-grasp, seed 0, the object rose 14.3 cm of the wrist's 20.9 cm with targets stepped at 20 Hz,
-19.5 cm stepped at 50 Hz (the executor's own run: 19.4 cm), 21.0 cm interpolated at 20 Hz).
+targets would jerk the object in the grasp at 20 Hz: docs/robot.md, "Measurements behind the
+pipeline's defaults").
 Observations come from the scene's four depth cameras rendered raw (table included,
 :mod:`dexgrasp_agents.robot.sim_cameras`) and fused by the same code as the real cameras, with
 optional Gaussian point noise, so the pipeline segments a simulated cloud exactly as a real one.

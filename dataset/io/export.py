@@ -163,10 +163,9 @@ def export_dexgraspbench(dataset_dir: str | Path, out_dir: str | Path, *,
         kp: the evaluator's finger servo gain (N m / rad).
         use_record_pregrasp: take each record's ``pregrasp_q`` where it has one and its path is
             clear; False (default) always computes the pre-grasp for DexGraspBench's motion
-            (:func:`~.dexgraspbench_hand.pregrasp_q`): it moves the wrist and closes the fingers
-            together, so the record's pre-grasp (certified for our executor's wrist-then-fingers
-            approach) moved the free object in 63 of 200 of its fc runs (fc 97/200 against
-            176/200 computed, at 4 N).
+            (:func:`~.dexgraspbench_hand.pregrasp_q`): DexGraspBench moves the wrist and closes
+            the fingers together, a motion the record's pre-grasp (certified for our executor's
+            wrist-then-fingers approach) was not checked for (docs/dataset.md, "Export").
     """
     if not (np.isfinite(squeeze_force) and squeeze_force > 0):
         raise InvalidArgumentError(f"squeeze_force must be > 0 N, got {squeeze_force!r}")

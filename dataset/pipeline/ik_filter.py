@@ -1,15 +1,15 @@
 """Kinematic feasibility of finger assignments: batched IK, then the per-record checks.
 
 Pad targets sit ``pad_depth`` inside the surface along the normal, ``target_i = p_i - d n_i``
-(d = 5 mm, the middle of the pad band). For each assignment the wrist seeds of
+(d = ``GenerateConfig.pad_depth``, 4 mm by default). For each assignment the wrist seeds of
 :mod:`dexgrasp_dataset.pipeline.wrist_seeds` are tried in rank order: one batched IK per seed round over the
 assignments still unsolved, then the per-record checks, cheapest first: IK residual and joint
 limits (vectorised), the MuJoCo collision check (~20 us a configuration), then the pad signed
 distance in the band (exact mesh distance, on the survivors). An assignment takes the first seed
 that passes all.
 A seed whose palm, finger bases or proximal links already penetrate the object or the table by
-more than ``seed_clearance`` is not tried (the IK moves the palm ~1 cm; such seeds gave 2 of 37
-successes in a measurement while costing 58% of the IK time).
+more than ``seed_clearance`` (m) is not tried: the IK moves the palm about 1 cm, so such seeds
+rarely succeed (docs/dataset.md, "How the pipeline's constants were chosen").
 Every check runs on ``q`` rounded to float32, the stored precision.
 """
 

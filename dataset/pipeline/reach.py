@@ -10,11 +10,9 @@ x towards the index pad, z normal to the triangle; units of ``1 / normal_weight`
 an assignment to its nearest table entry (Euclidean in the descriptor, ``eps``-approximate k-d tree
 query) says how far the hand must deviate from anything it can do with its wrist free.
 
-This is a measured rule, not a necessary condition: the IK's pad-normal term is soft and the table
-is finite, so reachable grasps can lie far from every entry. On a gelatin-box task (3,000
-candidates in the run's order, 56 kinematically feasible, 5 certified) the 30,000-entry table
-kept all 56 within 4.0 and 52 within 3.0 (377 candidates); beyond 4.0 it removed 60% of the
-candidates and none of the records (docs/dataset.md has the measurement on more tasks).
+This is an empirical rule, not a necessary condition: the IK's pad-normal term is soft and the
+table is finite, so reachable grasps can lie far from every entry. How the pruning distance was
+chosen: docs/dataset.md, "How the pipeline's constants were chosen".
 """
 
 from __future__ import annotations

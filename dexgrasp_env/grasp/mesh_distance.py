@@ -46,9 +46,9 @@ def pseudo_normals(vertices: np.ndarray, faces: np.ndarray, face_edges: np.ndarr
 @contextmanager
 def serial_queries() -> Iterator[None]:
     """Run the distance kernels on one numba thread inside the block (numba's setting is per
-    calling thread; restored on exit). For small queries (a few hundred points) on busy cores:
-    waking numba's thread pool cost 15 ms per 300-point query against 0.3 ms serial, and its
-    spinning workers slowed torch in the same process 10-20x (docs/planners.md)."""
+    calling thread; restored on exit). For small queries (a few hundred points), where waking
+    numba's thread pool costs more than the query and its spinning workers slow torch in the
+    same process (docs/planners.md, "Calibration notes")."""
     previous = numba.get_num_threads()
     numba.set_num_threads(1)
     try:

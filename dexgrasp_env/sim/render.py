@@ -59,8 +59,8 @@ class FrameRenderer:
         ``lookat`` (3,) m, world: instead of the fixed camera, a free camera 0.7 m away from the
         overview camera's direction, aimed at this point (e.g. the lifted object).
 
-        ``fast`` turns shadows and reflections off (video frames): measured here (Mesa llvmpipe,
-        640 x 480) 44 ms instead of 276 ms per frame.
+        ``fast`` turns shadows and reflections off (video frames; several times faster on a
+        software renderer: docs/benchmark.md, "The report").
         """
         if self._renderer is None:
             raise InvalidArgumentError("the renderer is closed")
