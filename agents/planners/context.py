@@ -28,7 +28,6 @@ from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp.mesh_distance import serial_queries
 from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX
-from dexgrasp_env.plan import GraspPlan
 
 
 @contextmanager

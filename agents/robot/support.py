@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from dexgrasp_env.errors import InvalidArgumentError
-
 
 def table_plane(cloud: np.ndarray, table_height: float | None, rng: np.random.Generator,
                 tolerance: float = 0.004) -> tuple[np.ndarray, float] | None:

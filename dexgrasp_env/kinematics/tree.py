@@ -15,7 +15,6 @@ from dataclasses import dataclass
 import pytorch_kinematics as pk
 import torch
 
-from dexgrasp_env.errors import AssetError
 from dexgrasp_env.kinematics.tree_data import frame_rows, joint_maps, level_parents, local_bases
 
 
