@@ -1,7 +1,8 @@
 """Denoising a segmented object cloud before it is modelled: each point becomes the mean of its
 ``k`` nearest neighbours. A convex hull takes the extremes of the cloud, so depth noise inflates it
 on every side; the neighbour mean shrinks the noise across a face and rounds edges by about the
-neighbourhood's radius (measured on the sugar box with 2 mm noise: docs/robot.md, step 2).
+neighbourhood's radius (measured on the sugar box with 2 mm noise: docs/robot.md, "Measurements
+behind the pipeline's defaults").
 """
 
 from __future__ import annotations

@@ -6,8 +6,8 @@ perceives its cloud (:func:`dexgrasp_agents.perception.perceive`: segmentation, 
 the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model and the
 same cloud (its payload: ``observation["object_mass"]`` when the task states one, else unknown:
 the certificate then states the capacity it found), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
-torch thread: after the mesh-distance kernels' first parallel call, numba's OpenMP workers kept
-both cores busy and the torch IK ran 10-20x slower (a 96-problem IK: 0.18 s against 1.9 s).
+torch thread, so that numba's parallel workers do not slow the torch IK in the same process
+(docs/planners.md, "Calibration notes").
 """
 
 from __future__ import annotations
@@ -28,7 +28,6 @@ from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp.mesh_distance import serial_queries
 from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX
-from dexgrasp_env.plan import GraspPlan
 
 
 @contextmanager
@@ -205,14 +204,15 @@ class Models:
 class StageClock:
     """Seconds per named stage, accumulated (``with clock("ik"): ...``).
 
-    ``StageClock.timer`` is the clock the stages and the planners' time budgets read: wall time
-    (``time.perf_counter``); a benchmark on a loaded machine may set the planning thread's CPU
-    time (``time.thread_time``; the planners run single-threaded) for every clock made after."""
+    Args:
+        timer: the clock the stages and the planners' time budgets read, in seconds: wall time
+            (``time.perf_counter``, the default), or e.g. the planning thread's CPU time
+            (``time.thread_time``; the planners run single-threaded) for a benchmark on a
+            machine shared with other jobs. Each clock keeps its own.
+    """
 
-    timer: Callable[[], float] = staticmethod(time.perf_counter)
-
-    def __init__(self) -> None:
-        self._now = type(self).timer
+    def __init__(self, timer: Callable[[], float] = time.perf_counter) -> None:
+        self._now = timer
         self.start = self._now()
         self.seconds: dict[str, float] = {}
 
