@@ -106,6 +106,18 @@ class SceneOptions:
         return PerceptionConfig(model_source=self.model_source, table_height=self.table_height)
 
 
+def scene_options(options: SceneOptions | None, defaults: Mapping[str, Any],
+                  scene: Mapping[str, Any]) -> SceneOptions:
+    """``options``, or ``SceneOptions(**defaults, **scene)`` when None; a planner given both
+    ``options`` and scene keywords refuses them (they would be ignored)."""
+    if options is None:
+        return SceneOptions(**{**defaults, **scene})
+    if scene:
+        raise InvalidArgumentError(f"give either options or scene keywords, not both: "
+                                   f"{sorted(scene)} would be ignored beside options={options!r}")
+    return options
+
+
 def observation_model(observation: Mapping[str, Any], options: SceneOptions,
                       rng: np.random.Generator) -> tuple[ObjectModel, np.ndarray]:
     """The model and the object's observed points (N, 3) m: ``observation["object_model"]``
@@ -233,4 +245,4 @@ class StageClock:
         return {**self.seconds, "total": self.elapsed()}
 
 
-__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "observed_cloud", "single_threaded", "stated_mass"]
+__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "observed_cloud", "scene_options", "single_threaded", "stated_mass"]

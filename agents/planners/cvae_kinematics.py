@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
-                                              single_threaded)
+                                              scene_options, single_threaded)
 from dexgrasp_agents.planners.cvae_only import kinematic_plan
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
 from dexgrasp_agents.planners.warm_up import warm_up_observation, warm_up_planner
@@ -60,7 +60,7 @@ class CVAEKinematicsPlanner:
         self.warm_up, self._warm = bool(warm_up), False
         # unscreened by default: the placement screen's wrench test is a dynamics check, the part
         # of the method this ablation leaves out (pass screen=ScreenConfig() to study it)
-        self.options = options or SceneOptions(**{"screen": None, **scene})
+        self.options = scene_options(options, {"screen": None}, scene)
         self.budget = budget or LatentBudget()
         self.models = Models(cvae_path, self.options.hand)
 

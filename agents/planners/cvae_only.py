@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
-                                              single_threaded)
+                                              scene_options, single_threaded)
 from dexgrasp_agents.planners.proposals import propose, torch_generator
 from dexgrasp_env.plan import GraspPlan
 
@@ -52,7 +52,7 @@ class CVAEOnlyPlanner:
 
     def __init__(self, options: SceneOptions | None = None, *, cvae_path: str | None = None,
                  **scene: Any) -> None:
-        self.options = options or SceneOptions(**scene)
+        self.options = scene_options(options, {}, scene)
         self.models = Models(cvae_path, self.options.hand)
 
     def plan(self, observation: Mapping[str, np.ndarray], rng: np.random.Generator) -> GraspPlan:

@@ -30,7 +30,7 @@ from dexgrasp_agents.planners.bilevel.config import RefineConfig, planner_refine
 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.refine import refine_batch
 from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
-                                              single_threaded)
+                                              scene_options, single_threaded)
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
 from dexgrasp_agents.planners.seeding import SeedConfig
 from dexgrasp_agents.planners.warm_up import warm_up_observation, warm_up_planner
@@ -94,7 +94,7 @@ class BilevelPlanner:
                  cvae_path: str | None = None, warm_up: bool = True,
                  capacity_goal: float | None = None, capacity_patience: float = 3.0,
                  refine: bool = True, **scene: Any) -> None:
-        self.options = options or SceneOptions(**{"seeds": BILEVEL_SEEDS, **scene})
+        self.options = scene_options(options, {"seeds": BILEVEL_SEEDS}, scene)
         self.budget = budget or LatentBudget()
         self.refine_config = refine_config or planner_refine_config(self.options.certificate)
         check_positive("seeds_per_latent", seeds_per_latent, integer=True)

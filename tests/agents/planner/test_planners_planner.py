@@ -130,3 +130,12 @@ def test_bilevel_refines_at_the_certificates_closure_friction():
         planner = BilevelPlanner(SceneOptions(certificate=cert))
         assert planner.refine_config.mu == pytest.approx(cert.closure_margin * cert.mu)
         assert planner.refine_config.contact == "pad_geom"
+
+
+@pytest.mark.parametrize("planner", ["bilevel", "cvae_only", "cvae_kinematics"])
+def test_scene_keywords_beside_options_are_refused_not_dropped(planner):
+    from dexgrasp_agents.planners.context import SceneOptions
+
+    with pytest.raises(InvalidArgumentError, match="model_source"):
+        make_planner(planner, options=SceneOptions(), model_source="privileged")
+    assert make_planner(planner, model_source="privileged").options.model_source == "privileged"
