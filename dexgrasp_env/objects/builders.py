@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from dexgrasp_env.objects import shapes_basic, shapes_composite, shapes_extra, shapes_revolved
-from dexgrasp_env.objects.shapes_basic import Shape
+from dexgrasp_env.objects.shapes import basic as shapes_basic, composite as shapes_composite, extra as shapes_extra, revolved as shapes_revolved
+from dexgrasp_env.objects.shapes.basic import Shape
 
 BUILDERS: dict[str, Callable[..., Shape]] = {
     "box": shapes_basic.box,

@@ -15,7 +15,7 @@ import numpy as np
 from dexgrasp_env.errors import unknown_name
 from dexgrasp_env.objects.builders import BUILDERS
 from dexgrasp_env.objects.catalog_data import CATALOG
-from dexgrasp_env.objects.shapes_basic import Shape
+from dexgrasp_env.objects.shapes.basic import Shape
 
 SETS = ("training", "seen", "familiar", "novel", "dev")
 

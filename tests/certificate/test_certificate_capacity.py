@@ -128,7 +128,7 @@ def test_the_hull_over_a_concavity_is_not_supported():
     surface 1-3 cm below it along its normal (a large support gap), while the hull's faces on
     the real faces have observed points on them (no gap), however sparse the cloud."""
     from dexgrasp_env.certificate.support import support_gaps
-    from dexgrasp_env.objects.shapes_extra import box_union
+    from dexgrasp_env.objects.shapes.extra import box_union
     from scipy.spatial import cKDTree
 
     shape = box_union([((0.10, 0.04, 0.02), (0.0, 0.0, 0.0)), ((0.02, 0.04, 0.08), (0.04, 0.0, 0.02))])

@@ -1,6 +1,6 @@
 """More procedural shapes for the development set: ellipsoid, regular prism, pyramid, box unions.
 
-Each returns a :class:`~dexgrasp_env.objects.shapes_basic.Shape` in its build frame (metres, z up,
+Each returns a :class:`~dexgrasp_env.objects.shapes.basic.Shape` in its build frame (metres, z up,
 resting on z = 0); convex shapes have one part, unions one part per box.
 """
 
@@ -12,8 +12,8 @@ import numpy as np
 import trimesh
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.objects.shapes_basic import Shape, _lift_to_table, box, convex_shape
-from dexgrasp_env.objects.shapes_composite import union
+from dexgrasp_env.objects.shapes.basic import Shape, _lift_to_table, box, convex_shape
+from dexgrasp_env.objects.shapes.composite import union
 
 
 def ellipsoid(radii: tuple[float, float, float], subdivisions: int = 3) -> Shape:

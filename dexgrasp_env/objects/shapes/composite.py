@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from dexgrasp_env.objects.shapes_basic import Shape, box
-from dexgrasp_env.objects.shapes_revolved import revolve
+from dexgrasp_env.objects.shapes.basic import Shape, box
+from dexgrasp_env.objects.shapes.revolved import revolve
 
 
 def union(shapes: list[Shape]) -> Shape:

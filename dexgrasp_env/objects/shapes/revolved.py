@@ -12,7 +12,7 @@ import numpy as np
 import trimesh
 
 from dexgrasp_env.errors import InvalidArgumentError
-from dexgrasp_env.objects.shapes_basic import Shape
+from dexgrasp_env.objects.shapes.basic import Shape
 
 SECTIONS = 48  # polygon sides of every revolved surface
 
