@@ -58,7 +58,8 @@ GL_AT_MUJOCO_IMPORT = textwrap.dedent("""
     sys.meta_path.insert(0, Watch())
     target, sys.argv = sys.argv[1], [sys.argv[1], "--help"]
     try:
-        if target.endswith(".py"):
+        if target.endswith(".py"):  # as `python script.py` does: its folder first on the path
+            sys.path.insert(0, os.path.dirname(os.path.abspath(target)))
             runpy.run_path(target, run_name="__main__")
         else:
             runpy.run_module(target, run_name="__main__")

@@ -18,6 +18,7 @@ import torch
 import trimesh
 
 from conftest import TINY
+from dgb_chain import MenagerieChain, SceneCheck, object_frame
 from dexgrasp_dataset.caches import cached_asset, cached_model
 from dexgrasp_dataset.io.export import export_dexgraspbench
 from dexgrasp_dataset.io.shards import list_shards
@@ -25,8 +26,7 @@ from dexgrasp_env.execution.bench import planned_squeeze
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.grasp import signed_distance
 from dexgrasp_env.hand.layout import GRASP_FINGERS
-from dexgrasp_env.hand.model import hand_spec
-from dexgrasp_env.hand.pose import palm_rotation_from_q, q_wrist_from_palm_pose
+from dexgrasp_env.hand.pose import palm_rotation_from_q
 from dexgrasp_env.kinematics import HandKinematics
 from dexgrasp_env.rotations import mat_to_quat, quat_to_mat
 from dexgrasp_env.sim.physics import Physics
@@ -61,48 +61,6 @@ def exported(tiny_dataset, tmp_path_factory):
 def computed_pregrasps(tiny_dataset, tmp_path_factory):
     """{relative path: grasp dict} of an export that ignores the records' own ``pregrasp_q``."""
     return _export(tiny_dataset[0], tmp_path_factory.mktemp("dgb_pre"), use_record_pregrasp=False)[1]
-
-
-class MenagerieChain:
-    """FK of a DexGraspBench-style hand: root pose (7,) -> palm at ``quat="0 1 0 1"`` -> our
-    MJCF's palm-to-site and palm-to-geom transforms for the finger joints (16,)."""
-
-    def __init__(self) -> None:
-        self.model = hand_spec("builtin").compile()
-        self.data = mujoco.MjData(self.model)
-        r = np.zeros(9)
-        mujoco.mju_quat2Mat(r, np.array([0.0, 1.0, 0.0, 1.0]) / np.sqrt(2.0))
-        self.r_delta = r.reshape(3, 3)
-        self.palm = self.model.body("palm").id
-
-    def _frames(self, qpos: np.ndarray):
-        self.data.qpos[:] = 0.0
-        self.data.qpos[6:] = qpos[7:]
-        mujoco.mj_kinematics(self.model, self.data)
-        p0, r0 = self.data.xpos[self.palm], self.data.xmat[self.palm].reshape(3, 3)
-        r_palm = quat_to_mat(qpos[3:7]) @ self.r_delta
-        return lambda x: (np.asarray(x) - p0) @ r0 @ r_palm.T + qpos[:3], r_palm @ r0.T
-
-    def pads(self, qpos: np.ndarray) -> np.ndarray:
-        """(4, 3) world pad sites ff, mf, rf, th."""
-        to_world, _ = self._frames(qpos)
-        return to_world(self.data.site_xpos[[self.model.site(f"{f}_pad").id
-                                             for f in ("ff", "mf", "rf", "th")]])
-
-    def capsule_points(self, qpos: np.ndarray, finger: str, n: int = 81):
-        """(n, 3) world points along the tip capsule's axis, and its radius (m)."""
-        to_world, _ = self._frames(qpos)
-        g = self.model.geom(f"{finger}_tip")
-        c, axis = self.data.geom_xpos[g.id], self.data.geom_xmat[g.id].reshape(3, 3)[:, 2]
-        s = np.linspace(-1.0, 1.0, n)[:, None] * g.size[1]
-        return to_world(c + s * axis), float(g.size[0])
-
-    def palm_rotation(self, qpos: np.ndarray) -> np.ndarray:
-        return quat_to_mat(qpos[3:7]) @ self.r_delta
-
-
-def _object_frame(points: np.ndarray, pose: np.ndarray) -> np.ndarray:
-    return (points - pose[:3]) @ quat_to_mat(pose[3:7])
 
 
 def test_file_names_and_keys(exported) -> None:
@@ -175,7 +133,7 @@ def test_pads_touch_the_surface_at_grasp(exported) -> None:
         for i, f in enumerate(GRASP_FINGERS):
             for qpos, out in ((g["grasp_qpos"], None), (q_rec, record_depths)):
                 pts, radius = chain.capsule_points(qpos, f)
-                sd = signed_distance(_object_frame(pts, g["obj_pose"]), asset.sdf_mesh)
+                sd = signed_distance(object_frame(pts, g["obj_pose"]), asset.sdf_mesh)
                 d = float(sd.min()) - radius
                 if out is None:
                     assert abs(d) <= SURFACE_TOL, (rel, f, d)
@@ -243,28 +201,6 @@ def test_pregrasp_is_the_records_own_where_its_path_is_clear(exported, computed_
     assert summary.pregrasp_from_record == own
 
 
-class SceneCheck:
-    """Penetration (m) of our hand (q from a DexGraspBench root pose via the palm mount) into the
-    object and the table, by MuJoCo's collision detection in our scene."""
-
-    def __init__(self) -> None:
-        self.physics = Physics(cached_model("sugar_box", TINY.mesh_density, "builtin", "default"))
-        self.chain = MenagerieChain()
-
-    def depths(self, qpos: np.ndarray, obj_pose: np.ndarray) -> tuple[float, float]:
-        m, d, idx = self.physics.model, self.physics.data, self.physics.index
-        hand, obj, table = idx.masks["hand"], idx.masks["object"], idx.masks["table"]
-        r_palm = self.chain.palm_rotation(qpos)
-        d.qpos[idx.hand_qpos] = np.r_[q_wrist_from_palm_pose(qpos[:3], r_palm), qpos[7:]]
-        d.qpos[idx.object_qpos] = obj_pose
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_collision(m, d)
-        c = d.contact[:d.ncon]
-        ho = (hand[c.geom1] & obj[c.geom2]) | (obj[c.geom1] & hand[c.geom2])
-        ht = (hand[c.geom1] & table[c.geom2]) | (table[c.geom1] & hand[c.geom2])
-        return float(-c.dist[ho].min(initial=0.0)), float(-c.dist[ht].min(initial=0.0))
-
-
 @pytest.mark.parametrize("source", ["record", "computed"])
 def test_pregrasp_clear_of_object_and_table(exported, computed_pregrasps, source) -> None:
     """At pregrasp_qpos no hand geom penetrates the object deeper than 1 cm (DexGraspBench's
@@ -281,7 +217,7 @@ def test_pregrasp_clear_of_object_and_table(exported, computed_pregrasps, source
         assert np.linalg.norm(pre[:3] - grasp[:3]) > 0.03
         for f in GRASP_FINGERS:
             pts, radius = chain.capsule_points(pre, f)
-            assert signed_distance(_object_frame(pts, g["obj_pose"]), asset.sdf_mesh).min() > radius
+            assert signed_distance(object_frame(pts, g["obj_pose"]), asset.sdf_mesh).min() > radius
         obj, table = scene.depths(pre, g["obj_pose"])
         assert obj < 0.01 and table == 0.0, (rel, obj, table)
         np.testing.assert_allclose(pre[3:7], grasp[3:7], atol=1e-6)  # a pure translation
