@@ -21,7 +21,7 @@ import trimesh  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from dexgrasp_agents.planners.hardcoded import HardcodedPlanner  # noqa: E402
-from dexgrasp_env.execution import PROTOCOLS, execute_plan  # noqa: E402
+from dexgrasp_env.execution import execute_plan, list_protocols  # noqa: E402
 from dexgrasp_env.objects.loader import load_object  # noqa: E402
 from dexgrasp_env.sim.physics import Physics  # noqa: E402
 from dexgrasp_env.sim.presets import PHYSICS_PRESETS  # noqa: E402
@@ -50,7 +50,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=10)
     parser.add_argument("--object", default="sugar_box")
-    parser.add_argument("--protocol", default="lift", choices=PROTOCOLS)
+    parser.add_argument("--protocol", default="lift", choices=list_protocols())
     parser.add_argument("--physics", default="default", choices=PHYSICS_PRESETS)
     args = parser.parse_args()
     asset = load_object(args.object)

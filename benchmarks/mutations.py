@@ -57,7 +57,7 @@ MUTATIONS: dict[str, tuple[str, str, str, str, list[str]]] = {
         "lift success whenever the wrist rose",
         "dexgrasp_env/execution/lift.py",
         "success = (wrist_rise > 0 and rise >= config.lift_ratio * wrist_rise\n"
-        "               and not physics.object_table_contact() and all(finger_contact.values()))",
+        "                   and not physics.object_table_contact() and all(finger_contact.values()))",
         "success = wrist_rise > 0",
         ["tests/sim/test_sim_execution.py", "tests/env/test_env_outcomes.py"]),
     "squeeze": (

@@ -2,7 +2,9 @@
 
 Importing this package registers the Gymnasium environment ``DexGrasp-v0``
 (``gym.make("DexGrasp-v0", object_name="sugar_box")``; see :class:`dexgrasp_env.env.DexGraspEnv`).
-``DexGraspEnv``, ``list_objects`` and ``load_object`` are imported on first use, so that
+``DexGraspEnv``, ``list_objects``, ``load_object`` and the protocol registry's
+``list_protocols``, ``get_protocol``, ``register_protocol`` and ``registered_protocol``
+(:mod:`dexgrasp_env.execution.registry`) are imported on first use, so that
 ``import dexgrasp_env`` stays light.
 """
 
@@ -37,6 +39,10 @@ _LAZY = {
     "DexGraspEnv": ("dexgrasp_env.env", "DexGraspEnv"),
     "list_objects": ("dexgrasp_env.objects", "list_objects"),
     "load_object": ("dexgrasp_env.objects", "load_object"),
+    "list_protocols": ("dexgrasp_env.execution", "list_protocols"),
+    "get_protocol": ("dexgrasp_env.execution", "get_protocol"),
+    "register_protocol": ("dexgrasp_env.execution", "register_protocol"),
+    "registered_protocol": ("dexgrasp_env.execution", "registered_protocol"),
 }
 
 
@@ -49,4 +55,6 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'dexgrasp_env' has no attribute {name!r}")
 
 
-__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "list_objects", "load_object"]
+__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "get_protocol",
+           "list_objects", "list_protocols", "load_object", "register_protocol",
+           "registered_protocol"]

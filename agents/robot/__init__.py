@@ -7,9 +7,9 @@
   tests, with fault injection), ``FrankaAllegroRobot`` (``dexgrasp_agents.robot.franka_allegro``,
   the ``real`` extra);
 - :func:`fuse_depth_frames` (calibrated depth cameras into the base frame),
-  :func:`grasp_trajectory` (the simulator's approach, close, squeeze ``theta* + k J^T f``, lift
-  as a tick-by-tick stream), :func:`simulation_gate` and :func:`run_pipeline`
-  (``dexgrasp-plan``). docs/robot.md.
+  :func:`robot_trajectory` (the hand-target schedule the simulation gate's executor ran, as a
+  tick-by-tick stream), :func:`simulation_gate` and :func:`run_pipeline` (``dexgrasp-plan``).
+  docs/robot.md.
 """
 
 from dexgrasp_agents.robot.action import (
@@ -36,12 +36,12 @@ from dexgrasp_agents.robot.pipeline import PipelineResult, run_pipeline
 from dexgrasp_agents.robot.recording import RecordingRobot
 from dexgrasp_agents.robot.safety import SafetyLimits
 from dexgrasp_agents.robot.sim import SimRobot
-from dexgrasp_agents.robot.trajectory import Trajectory, grasp_trajectory
+from dexgrasp_agents.robot.trajectory import Trajectory, robot_trajectory
 
 __all__ = ["ACTION_FEATURES", "ROBOTS", "STATE_FEATURES", "DepthFrame", "FrankaAllegroConfig",
            "GateResult", "Intrinsics", "LimitViolationError", "MissingExtraError",
            "PipelineResult", "RecordingRobot", "Robot", "RobotConfig", "RobotConnectionError",
            "RobotError", "RobotNotConnectedError", "RobotTimeoutError", "SafetyLimits",
            "SimRobot", "TrackingError", "Trajectory", "action_from_q", "fuse_depth_frames",
-           "grasp_trajectory", "load_config", "make_robot", "q_from_action", "run_pipeline",
+           "load_config", "make_robot", "q_from_action", "robot_trajectory", "run_pipeline",
            "simulation_gate"]

@@ -1,7 +1,7 @@
 """``dexgrasp-plan``: observe, plan, validate in simulation, then execute on a robot.
 
     dexgrasp-plan --robot sim|recording|franka_allegro --planner NAME [--object NAME|MESH]
-                  [--object-mass KG] [--config robot.yaml] [--dry-run] [--seed N]
+                  [--object-mass KG] [--config robot.yaml] [--protocol NAME] [--dry-run] [--seed N]
                   [--point-noise M] [--max-plans N] --out DIR
 
 Writes ``DIR/decisions.jsonl`` (every decision) and ``DIR/observed_object.obj`` (the model).
@@ -33,6 +33,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--object-mass", type=float, default=None,
                    help="kg of the scene's object (required for a mesh file)")
     p.add_argument("--config", default=None, help="robot config file (YAML or JSON)")
+    p.add_argument("--protocol", default=None,
+                   help="the simulation gate's protocol (default: the config's, lift): a "
+                        "registered protocol that runs on a robot")
     p.add_argument("--dry-run", action="store_true",
                    help="check and log every command, transmit none")
     p.add_argument("--seed", type=int, default=0)
@@ -60,6 +63,8 @@ def _run(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     if args.max_plans is not None:
         config = replace(config, max_plans=args.max_plans)
+    if args.protocol is not None:
+        config = replace(config, protocol=args.protocol)
     planner = make_planner(args.planner)
     robot = make_robot(args.robot, config, object_spec=args.object,
                        object_mass=args.object_mass, seed=args.seed,

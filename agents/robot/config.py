@@ -20,7 +20,7 @@ from dexgrasp_agents.robot.frames import as_transform
 from dexgrasp_agents.robot.safety import SafetyLimits
 from dexgrasp_env.env.assets import OBJECT_MASS_RANGE
 from dexgrasp_env.errors import AssetError, InvalidArgumentError, unknown_name
-from dexgrasp_env.execution import ExecutionConfig
+from dexgrasp_env.execution import ExecutionConfig, list_protocols
 from dexgrasp_env.validation import check_positive
 
 Box = tuple[tuple[float, float, float], tuple[float, float, float]]
@@ -70,6 +70,8 @@ class RobotConfig:
 
     Attributes:
         control_rate: Hz at which commands are streamed (the paper: 20).
+        protocol: the simulation gate's protocol: a registered protocol that runs on a robot
+            (:func:`dexgrasp_env.execution.list_protocols` with ``on_robot=True``; ``lift``).
         execution: phase timings, squeeze gain (k x kp) and default force, lift height.
         limits: the safety limits.
         t_base_world: (4, 4) the planning frame (z up, table top at z = 0) in the base frame.
@@ -96,6 +98,7 @@ class RobotConfig:
     """
 
     control_rate: float = 20.0
+    protocol: str = "lift"
     execution: ExecutionConfig = field(default_factory=ExecutionConfig)
     limits: SafetyLimits = field(default_factory=SafetyLimits)
     t_base_world: tuple[tuple[float, ...], ...] = tuple(map(tuple, np.eye(4).tolist()))
@@ -128,6 +131,9 @@ class RobotConfig:
                        integer=True)
         t = as_transform("t_base_world", self.t_base_world)
         object.__setattr__(self, "t_base_world", tuple(map(tuple, t.tolist())))
+        if self.protocol not in list_protocols(on_robot=True):
+            raise unknown_name("robot gate protocol (one that runs on a robot)", self.protocol,
+                               list_protocols(on_robot=True))
 
     @property
     def T_base_world(self) -> np.ndarray:  # noqa: N802 - the frame convention's name

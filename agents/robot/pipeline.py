@@ -39,11 +39,12 @@ from dexgrasp_agents.robot.decisions import DecisionLog
 from dexgrasp_agents.robot.denoise import smooth_cloud
 from dexgrasp_agents.robot.errors import RobotError
 from dexgrasp_agents.robot.frames import invert, transform_points
-from dexgrasp_agents.robot.gate import lift_outcome, simulation_gate
-from dexgrasp_agents.robot.stream import Tracking, stream
+from dexgrasp_agents.robot.gate import simulation_gate
+from dexgrasp_agents.robot.stream import Tracking, stream_judged
 from dexgrasp_agents.robot.support import table_plane
 from dexgrasp_agents.robot.trajectory import Trajectory
 from dexgrasp_env.errors import EXIT_DONE, EXIT_FAILED, EXIT_ROBOT, DexGraspError
+from dexgrasp_env.execution import get_protocol
 
 EXIT_EXECUTED, EXIT_NOT_VALIDATED, EXIT_ROBOT_ERROR = EXIT_DONE, EXIT_FAILED, EXIT_ROBOT
 """Exit codes: executed (or a complete dry run); no plan passed the gate (or perception failed);
@@ -64,7 +65,7 @@ class Search:
 @dataclass(frozen=True)
 class PipelineResult:
     """What the pipeline did: ``executed`` (commands were transmitted), the exit code, a one-line
-    ``message``, plans tried, ticks sent, and (SimRobot only) the lift outcome."""
+    ``message``, plans tried, ticks sent, and (SimRobot only) the protocol's outcome."""
 
     executed: bool
     exit_code: int
@@ -174,23 +175,12 @@ def _error_terms(err: BaseException) -> dict[str, Any]:
 
 def execute(robot: Robot, trajectory: Trajectory, config: RobotConfig, log: DecisionLog,
             realtime: bool) -> tuple[int, dict | None]:
-    """Step 5: stream the trajectory; for a SimRobot also judge the lift (None otherwise)."""
-    from dexgrasp_agents.robot.sim import SimRobot
-
+    """Step 5: stream the trajectory; for a SimRobot also judge it by the gate's protocol's
+    success rule (None otherwise)."""
     tracking = Tracking(config.tracking_tolerance, config.tracking_wrist_tolerance,
                         config.tracking_ticks)
-    t_bw = config.T_base_world
-    lift = trajectory.phase_slice("lift").start
-    sim = isinstance(robot, SimRobot) and not robot.dry_run
-    object_z0 = float(robot.physics.object_pose()[0][2]) if sim else 0.0
-    n = stream(robot, trajectory, t_bw, log, tracking=tracking, realtime=realtime,
-               ticks=slice(0, lift))
-    wrist_z0 = float(robot.physics.hand_q()[2]) if sim else 0.0
-    n += stream(robot, trajectory, t_bw, log, tracking=tracking, realtime=realtime,
-                ticks=slice(lift, None))
-    outcome = lift_outcome(robot.physics, object_z0, wrist_z0,
-                           config.execution.lift_ratio) if sim else None
-    return n, outcome
+    return stream_judged(robot, trajectory, config.T_base_world, get_protocol(config.protocol),
+                         config.execution, log, tracking=tracking, realtime=realtime)
 
 
 def run_pipeline(robot: Robot, planner: Any, config: RobotConfig, out_dir: str | Path, *,

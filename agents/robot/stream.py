@@ -13,7 +13,9 @@ a simulated robot advances its own clock instead.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -21,8 +23,11 @@ from dexgrasp_agents.robot.action import action_from_q
 from dexgrasp_agents.robot.base import Robot
 from dexgrasp_agents.robot.decisions import DecisionLog
 from dexgrasp_agents.robot.errors import TrackingError
+from dexgrasp_agents.robot.sim import SimRobot
 from dexgrasp_agents.robot.trajectory import FREE_PHASES, Trajectory
+from dexgrasp_env.execution import ExecutionConfig, Protocol, Snapshot, snapshot
 from dexgrasp_env.hand.layout import FINGER_JOINTS
+from dexgrasp_env.sim.presets import model_preset
 
 
 @dataclass(frozen=True)
@@ -36,16 +41,19 @@ class Tracking:
 
 def stream(robot: Robot, trajectory: Trajectory, t_base_world: np.ndarray,
            log: DecisionLog | None = None, *, tracking: Tracking | None = Tracking(),
-           realtime: bool = False, ticks: slice = slice(None)) -> int:
+           realtime: bool = False, ticks: slice = slice(None),
+           on_phase: Callable[[str], None] | None = None) -> int:
     """Send the ticks ``ticks`` (default all) of ``trajectory`` (see the module docstring);
-    returns the number of ticks sent. Errors from the robot propagate (after the ticks before
-    them were logged)."""
+    returns the number of ticks sent. ``on_phase(phase)`` is called before the first tick of
+    each phase. Errors from the robot propagate (after the ticks before them were logged)."""
     period = 1.0 / trajectory.rate
     start = time.monotonic()
     lagging = 0
     first, stop, _ = ticks.indices(len(trajectory))
     for i in range(first, stop):
         q, phase = trajectory.targets[i], trajectory.phases[i]
+        if on_phase is not None and (i == first or trajectory.phases[i - 1] != phase):
+            on_phase(phase)
         if realtime:
             time.sleep(max(0.0, start + (i - first) * period - time.monotonic()))
         sent = robot.send_action(action_from_q(q, t_base_world))
@@ -54,6 +62,31 @@ def stream(robot: Robot, trajectory: Trajectory, t_base_world: np.ndarray,
         if tracking is not None and phase in FREE_PHASES and not robot.dry_run:
             lagging = _check_tracking(robot, sent, tracking, lagging, i, phase)
     return max(0, stop - first)
+
+
+def stream_judged(robot: Robot, trajectory: Trajectory, t_base_world: np.ndarray,
+                  protocol: Protocol, execution: ExecutionConfig,
+                  log: DecisionLog | None = None, *, tracking: Tracking | None = Tracking(),
+                  realtime: bool = False) -> tuple[int, dict[str, Any] | None]:
+    """Stream all of ``trajectory``; on a simulated robot that moves (a :class:`SimRobot`, not
+    a dry run) also judge the end state by ``protocol``'s success rule
+    (:meth:`~dexgrasp_env.execution.Protocol.judge`), from snapshots taken as the executor takes
+    them: ``"start"`` before the first tick, and each phase's at its first tick. Returns the
+    ticks sent and the outcome terms (None on any other robot)."""
+    sim = isinstance(robot, SimRobot) and not robot.dry_run
+    marks: dict[str, Snapshot] = {}
+
+    def mark(phase: str) -> None:
+        marks[phase] = snapshot(robot.physics)
+
+    if sim:
+        mark("start")
+    n = stream(robot, trajectory, t_base_world, log, tracking=tracking, realtime=realtime,
+               on_phase=mark if sim else None)
+    if not sim:
+        return n, None
+    config = protocol.configure(execution, model_preset(robot.physics.model))
+    return n, protocol.judge(robot.physics, marks, config, {})
 
 
 def _check_tracking(robot: Robot, sent: dict, tracking: Tracking, lagging: int, tick: int,
@@ -74,4 +107,4 @@ def _check_tracking(robot: Robot, sent: dict, tracking: Tracking, lagging: int, 
     return lagging
 
 
-__all__ = ["Tracking", "stream"]
+__all__ = ["Tracking", "stream", "stream_judged"]

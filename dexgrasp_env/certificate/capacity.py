@@ -8,9 +8,9 @@ at ``formation_mass``. From that formed state (saved once per plan), each tested
 (kg) restores the state, sets the model's mass to ``m`` (inertia scaled with it) and runs the
 protocol's rest:
 
-- ``lift``: the ``lift`` protocol's lift and hold with its own success rule
-  (:func:`dexgrasp_env.execution.lift.run_lift`: the object rose with the hand, is off the table,
-  and thumb, index and middle still touch it);
+- ``lift``: the ``lift`` protocol's lift and hold phases judged by its own success rule
+  (:meth:`dexgrasp_env.execution.lift.LiftProtocol.judge`: the object rose with the hand, is off
+  the table, and thumb, index and middle still touch it);
 - ``six_direction``: formed with gravity and the table off (as that protocol does), then pushes of
   ``m x push_accel`` along +-x, +-y, +-z, each from the formed state, all six held
   (:func:`dexgrasp_env.execution.six_direction.push`).
@@ -31,11 +31,13 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from dexgrasp_env.execution.approach import GraspRecord, form_grasp
+from dexgrasp_env.execution.approach import GraspRecord
 from dexgrasp_env.execution.bench import floating_object
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.divergence import Diverged, clear_warnings
-from dexgrasp_env.execution.lift import run_lift
+from dexgrasp_env.execution.episode import Episode, snapshot
+from dexgrasp_env.execution.formation import form_grasp
+from dexgrasp_env.execution.lift import LIFT
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.execution.six_direction import DIRECTIONS, push
 from dexgrasp_env.hand import joint_limits
@@ -110,7 +112,7 @@ class CapacityProbe:
                  settle_time: float = 0.5) -> None:
         self.model = build_scene(replace(asset, mass=float(formation_mass)), SceneConfig(hand=hand))
         self.physics = Physics(self.model)
-        self.config = execution.for_preset("default")
+        self.config = LIFT.configure(execution, "default")
         self.pose = np.asarray(object_pose, float)
         body = self.physics.index.object_body
         self._body, self._mass0 = body, float(self.model.body_mass[body])
@@ -157,11 +159,14 @@ class CapacityProbe:
 
         def holds(mass: float) -> bool:
             self._load(state, mass)
+            episode = Episode(self.physics, np.asarray(q, float), np.asarray(forces, float),
+                              pregrasp, self.config, self._runner(), targets=targets,
+                              marks={"start": start})
             try:
-                return bool(run_lift(self.physics, targets, self.config, self._runner(), start,
-                                     self._lost_watch(targets, start))["is_success"])
+                episode.run(LIFT.phases(self.config), self._lost_watch(targets, start))
             except (Diverged, _Lost):
                 return False
+            return bool(LIFT.judge(self.physics, episode.marks, self.config, {})["is_success"])
 
         try:
             return bisect_capacity(levels, self._remembered(key, holds), first)
@@ -170,7 +175,7 @@ class CapacityProbe:
 
     def _form_lift(self, q: np.ndarray, forces: np.ndarray, pregrasp: np.ndarray):
         self._load(self._rest)
-        start = self.physics.object_pose()[0]
+        start = snapshot(self.physics)
         try:
             targets = form_grasp(self.physics, q, forces, self.config, self._runner(), GraspRecord(),
                                  pregrasp)
@@ -195,17 +200,19 @@ class CapacityProbe:
 
         return cached
 
-    def _lost_watch(self, targets: np.ndarray, start: np.ndarray) -> Callable[[], None]:
+    def _lost_watch(self, targets: np.ndarray, start: Any) -> Callable[[], None]:
         """A lift monitor that raises :class:`_Lost` once the lift cannot succeed any more: no
         grasping finger touches the object, or the object lags the wrist by more than the
-        success rule allows at the end (an object does not climb back up in the hand)."""
+        success rule allows at the end (an object does not climb back up in the hand);
+        ``start`` is the snapshot before the grasp was formed."""
         ph, cfg = self.physics, self.config
         wrist0 = float(ph.hand_q()[2])
-        final_rise = max(cfg.lift_height, float(targets[2]) + 0.05) - float(targets[2])
+        final_rise = float(LIFT.lift_target(ph, targets, cfg)[2]) - float(targets[2])
         allowed = (1.0 - cfg.lift_ratio) * final_rise + LOST_SLACK
+        z0 = float(start.object_pos[2])
 
         def watch() -> None:
-            lag = (float(ph.hand_q()[2]) - wrist0) - (float(ph.object_pose()[0][2]) - float(start[2]))
+            lag = (float(ph.hand_q()[2]) - wrist0) - (float(ph.object_pose()[0][2]) - z0)
             touching = ph.finger_object_contacts()
             if lag > allowed or not any(touching[f] for f in GRASP_FINGERS):
                 raise _Lost

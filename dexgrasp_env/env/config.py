@@ -9,7 +9,7 @@ import numpy as np
 from dexgrasp_env.env.placement import DEFAULT_XY_RANGE, DEFAULT_YAW_RANGE
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.validation import check_positive
-from dexgrasp_env.execution import PROTOCOLS, ExecutionConfig
+from dexgrasp_env.execution import ExecutionConfig, list_protocols
 from dexgrasp_env.hand import HAND_SOURCES
 from dexgrasp_env.sim.presets import PHYSICS_PRESETS
 
@@ -21,7 +21,8 @@ class EnvConfig:
     """Settings of ``DexGrasp-v0`` (the env's keyword arguments; see its docstring).
 
     Attributes:
-        protocol: evaluation protocol, one of :data:`dexgrasp_env.execution.PROTOCOLS`.
+        protocol: evaluation protocol, a registered name
+            (:func:`dexgrasp_env.execution.list_protocols`).
         hand, physics: hand source and physics preset of the scene.
         n_points: points per observed cloud; point_cloud_mode: ``"cameras"`` or ``"surface"``.
         point_noise: std (m) of Gaussian noise on every observed point.
@@ -52,7 +53,7 @@ class EnvConfig:
 
     def __post_init__(self) -> None:
         for name, value, choices in (
-            ("protocol", self.protocol, PROTOCOLS),
+            ("protocol", self.protocol, list_protocols()),
             ("hand source", self.hand, HAND_SOURCES),
             ("physics preset", self.physics, PHYSICS_PRESETS),
             ("point cloud mode", self.point_cloud_mode, POINT_CLOUD_MODES),

@@ -19,7 +19,7 @@ from dexgrasp_env.sim.render import FrameRenderer
 from dexgrasp_env.env.observation import observe, reset_info
 from dexgrasp_env.env.spaces import action_space, observation_space, parse_action
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
-from dexgrasp_env.execution import ExecutionConfig, execute_plan
+from dexgrasp_env.execution import ExecutionConfig, Schedule, Segment, execute_plan
 from dexgrasp_env.hand import joint_limits
 from dexgrasp_env.sim.perception import DepthCameraRig
 from dexgrasp_env.sim.physics import Physics
@@ -72,9 +72,11 @@ class DexGraspEnv(gym.Env):
     ============== ========== ===================================================================
 
     A NaN/inf entry, a wrong shape or a missing ``q`` / ``contact_forces`` raises
-    ``InvalidArgumentError``. ``protocol`` is ``"lift"``, ``"six_direction"`` or ``"tabletop"``
-    (docs/protocols.md). An episode in which MuJoCo raised a divergence warning ends early with
-    ``info["diverged"] = True``, ``is_success = False`` and the names in ``info["warnings"]``.
+    ``InvalidArgumentError``. ``protocol`` is a registered protocol
+    (:func:`dexgrasp_env.list_protocols`: ``"lift"``, ``"six_direction"``, ``"tabletop"`` and any
+    registered at run time; docs/protocols.md). An episode in which MuJoCo raised a divergence
+    warning ends early with ``info["diverged"] = True``, ``is_success = False`` and the names in
+    ``info["warnings"]``.
 
     **Reward**: ``info["reward_terms"] = {"success": 1.0 if info["is_success"] else 0.0}``; the
     reward is the sum of the terms. **Info** after ``step``: every deterministic term
@@ -82,7 +84,9 @@ class DexGraspEnv(gym.Env):
     ``max_penetration``, ``approach_collision``, ``clipped_joints``, ``sim_steps``,
     ``phase_times`` ...), ``reward_terms``, ``forces_clipped``, ``object``, ``rest_pose``,
     ``initial_object_pose`` (7,). Wall-clock time is kept out of ``info`` (so that a seed and an
-    action determine it) and stored in ``env.last_wall_time`` (s). After ``reset`` the info has
+    action determine it) and stored in ``env.last_wall_time`` (s); the hand-target schedule the
+    step ran (its phases with their targets, :class:`dexgrasp_env.execution.Schedule`) is
+    ``env.last_schedule``. After ``reset`` the info has
     ``object``, ``rest_pose``, ``yaw`` (rad), ``offset`` (2,) m and ``object_pose`` (7,) (settled).
 
     ``render()`` (``render_mode="rgb_array"``) returns the ``overview`` camera (H, W, 3) uint8;
@@ -149,6 +153,7 @@ class DexGraspEnv(gym.Env):
         self._frames: FrameRenderer | None = None
         self.frames: list[np.ndarray] = []
         self.last_wall_time = float("nan")
+        self.last_schedule: Schedule | None = None
         self._ready = False
         self._load(object_name)
 
@@ -214,17 +219,13 @@ class DexGraspEnv(gym.Env):
         self.frames = []
         callback = self._record_frame if self.config.record_video else None
         start = time.perf_counter()
-        raw = execute_plan(
-            self.physics,
-            q,
-            forces,
-            protocol=self.config.protocol,
-            config=self.config.execution_config,
-            frame_callback=callback,
-            callback_every=self._callback_every(),
-            pregrasp=pregrasp,
-        )
+        segments: list[Segment] = []
+        raw = execute_plan(self.physics, q, forces, protocol=self.config.protocol,
+                           config=self.config.execution_config, frame_callback=callback,
+                           callback_every=self._callback_every(), pregrasp=pregrasp,
+                           schedule=segments)
         self.last_wall_time = time.perf_counter() - start
+        self.last_schedule = Schedule(tuple(segments))
         self._ready = False
         terms = reward_terms(raw)
         info = deterministic_info(raw)
@@ -268,7 +269,7 @@ class DexGraspEnv(gym.Env):
 
     @property
     def protocol(self) -> str:
-        """The evaluation protocol of every step (``lift``, ``six_direction`` or ``tabletop``)."""
+        """The name of the evaluation protocol of every step (a registered protocol)."""
         return self.config.protocol
 
     # --- helpers ----------------------------------------------------------------------------

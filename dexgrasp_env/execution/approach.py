@@ -1,10 +1,10 @@
-"""Forming the grasp: pre-grasp, approach, close, squeeze, settle (shared by every protocol).
+"""Where the execution starts: the pre-grasp, the joint limits, and what forming the grasp
+recorded (:class:`GraspRecord`).
 
 The pre-grasp is the plan's own (``GraspPlan.pregrasp``, the env action's ``pregrasp_q``) when
 given, else the default :func:`dexgrasp_env.hand.approach.pregrasp_configuration` of ``q`` with
-``config.pregrasp_backoff`` (wrist backed off along the palm normal, fingers open). The two
-segments are those of :func:`dexgrasp_env.hand.approach.approach_path`: the wrist moves with the
-fingers held at the pre-grasp's pre-shape, then the fingers close with the wrist at ``q``'s.
+``config.pregrasp_backoff`` (wrist backed off along the palm normal, fingers open). The grasp
+itself is formed by :mod:`dexgrasp_env.execution.formation`.
 """
 
 from __future__ import annotations
@@ -14,16 +14,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dexgrasp_env.execution.config import ExecutionConfig
-from dexgrasp_env.execution.phases import PhaseRunner
-from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, grip_scale, squeeze_targets
-from dexgrasp_env.hand.approach import approach_path, pregrasp_configuration
+from dexgrasp_env.hand.approach import pregrasp_configuration
 from dexgrasp_env.hand.layout import JOINT_NAMES
 from dexgrasp_env.sim.physics import Physics, validate_q
 
 
 @dataclass
 class GraspRecord:
-    """What happened while the grasp was formed (filled in by :func:`form_grasp`).
+    """What happened while the grasp was formed (filled in by
+    :func:`dexgrasp_env.execution.formation.form`).
 
     ``pregrasp_source`` is ``"plan"`` (the plan's pre-grasp) or ``"default"``; depths in m."""
 
@@ -66,38 +65,6 @@ def start_configuration(physics: Physics, q: np.ndarray, pregrasp: np.ndarray | 
     return clip_to_limits(physics, pre)[0]
 
 
-def form_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray, config: ExecutionConfig,
-               runner: PhaseRunner, record: GraspRecord,
-               pregrasp: np.ndarray | None = None) -> np.ndarray:
-    """Run approach, close, squeeze and settle from the pre-grasp (the plan's ``pregrasp`` (22,)
-    or the default, see the module docstring); returns the final actuator targets (22,)."""
-    q, record.clipped_joints = clip_to_limits(physics, q)
-    record.planned_penetration = static_penetration(physics, q)
-    pre = start_configuration(physics, q, pregrasp, config, record)
-    physics.set_hand_q(pre)
-
-    def watch_approach() -> None:
-        record.approach_collision |= physics.hand_touches_scene()
-
-    def watch_contact() -> None:
-        record.max_penetration = max(record.max_penetration, physics.hand_object_penetration())
-
-    watch_approach()
-    approach_end = approach_path(pre, q, n_approach=1, n_close=1)[1]  # wrist at q, pre-shape
-    runner.ramp("approach", pre, approach_end, config.approach_time, watch_approach)
-    runner.ramp("close", approach_end, q, config.close_time, watch_contact)
-    if not np.any(forces):
-        forces = default_forces(grasp_pads(physics), config.default_force)
-    else:  # the plan's squeeze, scaled up to ExecutionConfig.squeeze_torque_fraction of the range
-        scale = grip_scale(physics, forces, config.squeeze_torque_fraction or 0.0)
-        forces = scale * np.asarray(forces, float)
-    record.squeeze_forces = np.asarray(forces, float)
-    squeezed, _ = clip_to_limits(physics, squeeze_targets(physics, q, forces, config.squeeze_gain_kp))
-    runner.ramp("squeeze", q, squeezed, config.squeeze_time, watch_contact)
-    runner.hold("settle", config.settle_time, watch_contact)
-    return squeezed
-
-
 def static_penetration(physics: Physics, q: np.ndarray) -> float:
     """Hand-object penetration (m) with the hand teleported to ``q``; the state is restored."""
     saved_q, saved_ctrl = physics.hand_q(), physics.hand_ctrl()
@@ -108,5 +75,5 @@ def static_penetration(physics: Physics, q: np.ndarray) -> float:
     return depth
 
 
-__all__ = ["GraspRecord", "clip_to_limits", "form_grasp", "pregrasp_q", "start_configuration",
+__all__ = ["GraspRecord", "clip_to_limits", "pregrasp_q", "start_configuration",
            "static_penetration"]

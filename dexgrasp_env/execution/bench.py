@@ -1,14 +1,11 @@
-"""What DexGraspBench's two tests share: a floating object, the pre-grasp rejection, the grasp
-formed stage-wise, and the pose error (see docs/protocols.md).
+"""What DexGraspBench's two tests share: a floating object, the pre-grasp rejection, the squeeze
+target at the planned ``q``, and the pose error (see docs/protocols.md).
 
-Under the ``dexgraspbench`` preset the grasp is formed as its evaluator does: the hand is reset to
-the pre-grasp, its targets move to ``q`` in one piecewise-constant interpolation
-(:func:`bench_stages`: 10 stages of ``stage_time / 10``, all 22 targets together, the wrist's
-orientation by slerp), then to the squeeze target ``q + k J^T f`` (Jacobians at the planned
-``q``) in another, with no settle. The preset welds the hand root to a mocap body
+Its grasp style (``staged``: 10 piecewise-constant stages to ``q``, then 10 to the squeeze target,
+:mod:`dexgrasp_env.execution.formation`) is chosen by ``ExecutionConfig.grasp_style``; under the
+``dexgraspbench`` physics preset the hand root is welded to a mocap body
 (:mod:`dexgrasp_env.sim.mocap_root`), so the wrist targets move that body, as DexGraspBench's
-``control_hand_with_interp`` moves its mocap. Under ``default`` it is formed by
-:func:`~dexgrasp_env.execution.approach.form_grasp` (approach, close, squeeze, settle).
+``control_hand_with_interp`` moves its mocap.
 """
 
 from __future__ import annotations
@@ -19,18 +16,10 @@ from contextlib import contextmanager
 import mujoco
 import numpy as np
 
-from dexgrasp_env.execution.approach import (
-    GraspRecord,
-    clip_to_limits,
-    form_grasp,
-    start_configuration,
-    static_penetration,
-)
+from dexgrasp_env.execution.approach import clip_to_limits, start_configuration
 from dexgrasp_env.execution.config import ExecutionConfig
-from dexgrasp_env.execution.phases import PhaseRunner
+from dexgrasp_env.execution.episode import Episode
 from dexgrasp_env.execution.squeeze import default_forces, grasp_pads, squeeze_targets
-from dexgrasp_env.hand.pose import palm_pose_from_q, q_wrist_from_palm_pose
-from dexgrasp_env.rotations import quat_to_mat, slerp
 from dexgrasp_env.sim.physics import Physics
 
 
@@ -86,6 +75,19 @@ def pregrasp_penetration(physics: Physics, pregrasp: np.ndarray, with_table: boo
     return depth
 
 
+def admit_pregrasp(episode: Episode, with_table: bool) -> bool:
+    """DexGraspBench's rule: a pre-grasp deeper than ``max_pregrasp_penetration`` in the object
+    (and the table if ``with_table``) or the hand in itself is not simulated. Notes
+    ``pregrasp_penetration`` (m) and ``pregrasp_rejected``; the hand is left at the pre-grasp."""
+    physics = episode.physics
+    pre = start_configuration(physics, clip_to_limits(physics, episode.q)[0], episode.pregrasp,
+                              episode.config, episode.record)
+    depth = pregrasp_penetration(physics, pre, with_table=with_table)
+    rejected = depth > episode.config.max_pregrasp_penetration
+    episode.notes.update(pregrasp_penetration=depth, pregrasp_rejected=bool(rejected))
+    return not rejected
+
+
 def planned_squeeze(physics: Physics, q: np.ndarray, forces: np.ndarray,
                     config: ExecutionConfig) -> tuple[np.ndarray, np.ndarray]:
     """The squeeze target (22,) ``q + k J(q)^T f`` with the Jacobians at the planned ``q``
@@ -100,52 +102,6 @@ def planned_squeeze(physics: Physics, q: np.ndarray, forces: np.ndarray,
     return clip_to_limits(physics, target)[0], np.asarray(forces, float)
 
 
-def form_bench_grasp(physics: Physics, q: np.ndarray, forces: np.ndarray,
-                     config: ExecutionConfig, runner: PhaseRunner, record: GraspRecord,
-                     pregrasp: np.ndarray | None, preset: str) -> np.ndarray:
-    """Form the grasp for six_direction / tabletop as the preset says (module docstring), from
-    the hand already reset to the pre-grasp; returns the final targets (22,)."""
-    if preset != "dexgraspbench":
-        return form_grasp(physics, q, forces, config, runner, record, pregrasp)
-    q, record.clipped_joints = clip_to_limits(physics, q)
-    record.planned_penetration = static_penetration(physics, q)
-    pre = start_configuration(physics, q, pregrasp, config, record)
-    squeezed, record.squeeze_forces = planned_squeeze(physics, q, forces, config)
-    physics.set_hand_q(pre)
-    bench_stages(physics, runner, "grasp", pre, q, config.stage_time)
-    bench_stages(physics, runner, "squeeze", q, squeezed, config.stage_time)
-    return squeezed
-
-
-def stage_targets(start: np.ndarray, end: np.ndarray, n_stages: int = 10) -> np.ndarray:
-    """DexGraspBench's interpolation targets (n_stages, 22) from ``start`` to ``end`` (22,),
-    excluding ``start``: stage i (1..n) is ``i / n`` of the way, linear in the wrist position
-    and the finger joints, slerp in the palm orientation. The wrist angles (rad) follow the
-    slerp continuously from ``start``'s (each unwrapped to within pi of the stage before), so
-    they may end 2 pi away from ``end``'s, at the same orientation."""
-    start, end = np.asarray(start, float), np.asarray(end, float)
-    quat0, quat1 = palm_pose_from_q(start)[1], palm_pose_from_q(end)[1]
-    out = np.empty((n_stages, len(start)))
-    previous = start[3:6]
-    for i in range(1, n_stages + 1):
-        t = i / n_stages
-        out[i - 1] = start + t * (end - start)
-        angles = q_wrist_from_palm_pose(out[i - 1, :3], quat_to_mat(slerp(quat0, quat1, t)))[3:]
-        previous = previous + (angles - previous + np.pi) % (2.0 * np.pi) - np.pi
-        out[i - 1, 3:6] = previous
-    return out
-
-
-def bench_stages(physics: Physics, runner: PhaseRunner, name: str, start: np.ndarray,
-                 end: np.ndarray, duration: float, n_stages: int = 10) -> None:
-    """Run DexGraspBench's ``control_hand_with_interp``: each target of
-    :func:`stage_targets` set at once (a welded root's mocap body with it) and held for
-    ``duration / n_stages`` s (phase ``name``)."""
-    for targets in stage_targets(start, end, n_stages):
-        physics.set_hand_ctrl(targets)
-        runner.hold(name, duration / n_stages)
-
-
 def pose_error(pos0: np.ndarray, quat0: np.ndarray, pos: np.ndarray,
                quat: np.ndarray) -> tuple[float, float]:
     """Distance (m) and rotation angle (rad) between two object poses (position (3,),
@@ -157,5 +113,4 @@ def pose_error(pos0: np.ndarray, quat0: np.ndarray, pos: np.ndarray,
     return moved, turned
 
 
-__all__ = ["bench_stages", "floating_object", "form_bench_grasp", "planned_squeeze",
-           "pose_error", "pregrasp_penetration", "stage_targets"]
+__all__ = ["admit_pregrasp", "floating_object", "planned_squeeze", "pose_error", "pregrasp_penetration"]

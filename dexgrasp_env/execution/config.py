@@ -17,6 +17,18 @@ the object's real mass (None); the plan's squeeze is scaled up to the finger act
 under ``default`` (``squeeze_torque_fraction`` 1.0) and commanded as given under ``dexgraspbench``
 (0.0, as DexGraspBench does)."""
 
+GRASP_STYLES = ("scripted", "staged")
+"""How the grasp is formed (:mod:`dexgrasp_env.execution.formation`): ``"scripted"`` is ours
+(approach, close, squeeze, settle, minimum-jerk ramps, the squeeze at the state after closing),
+``"staged"`` DexGraspBench's (pre-grasp -> grasp -> squeeze in 10 piecewise-constant stages each,
+the squeeze at the planned ``q``, no settle)."""
+
+PRESET_GRASP_STYLES: dict[str, str] = {"default": "scripted", "dexgraspbench": "staged"}
+"""The grasp style of a protocol that follows the physics preset's (six_direction and tabletop:
+DexGraspBench's tests form the grasp its way under its physics) when
+``ExecutionConfig.grasp_style`` is None. The preset itself sets physics only; this table is the
+one place that pairs it with a default style."""
+
 
 @dataclass(frozen=True)
 class ExecutionConfig:
@@ -78,6 +90,10 @@ class ExecutionConfig:
         stage_time: duration (s) of each DexGraspBench interpolation stage (pre-grasp -> grasp,
             grasp -> squeeze, the tabletop lift), 10 piecewise-linear steps.
         tabletop_lift: rise (m) of the wrist in tabletop.
+        grasp_style: how the grasp is formed, one of :data:`GRASP_STYLES`; None = the
+            protocol's own default (``lift``: ``"scripted"``; ``six_direction`` and
+            ``tabletop``: :data:`PRESET_GRASP_STYLES` of the physics preset), see
+            :meth:`dexgrasp_env.execution.protocol.Protocol.configure`.
     """
 
     approach_time: float = 0.8
@@ -102,10 +118,13 @@ class ExecutionConfig:
     max_pregrasp_penetration: float = 0.01
     stage_time: float = 0.4
     tabletop_lift: float = 0.1
+    grasp_style: str | None = None
 
     def __post_init__(self) -> None:
+        if self.grasp_style is not None and self.grasp_style not in GRASP_STYLES:
+            raise unknown_name("grasp style", self.grasp_style, GRASP_STYLES)
         for name, value in vars(self).items():
-            if value is None:
+            if value is None or name == "grasp_style":
                 continue
             if not (value == value) or value < 0:  # NaN or negative
                 raise InvalidArgumentError(f"ExecutionConfig.{name} must be >= 0, got {value}")
@@ -130,4 +149,4 @@ class ExecutionConfig:
         return replace(self, **fill)
 
 
-__all__ = ["PRESET_DEFAULTS", "ExecutionConfig"]
+__all__ = ["GRASP_STYLES", "PRESET_DEFAULTS", "PRESET_GRASP_STYLES", "ExecutionConfig"]

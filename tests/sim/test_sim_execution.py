@@ -7,7 +7,7 @@ import pytest
 
 from sim_support import place
 from dexgrasp_env.errors import InvalidArgumentError, UnknownNameError
-from dexgrasp_env.execution import PROTOCOLS, ExecutionConfig, execute_plan
+from dexgrasp_env.execution import ExecutionConfig, execute_plan, list_protocols
 from dexgrasp_env.hand.layout import JOINT_NAMES, OPEN_FINGERS
 
 NO_FORCE = np.zeros((3, 3))
@@ -82,7 +82,7 @@ def test_bad_forces_and_protocol_raise(make_physics):
         execute_plan(phys, q, np.zeros(9))
     with pytest.raises(UnknownNameError, match="valid choices: lift, six_direction, tabletop"):
         execute_plan(phys, q, NO_FORCE, protocol="shake")
-    assert PROTOCOLS == ("lift", "six_direction", "tabletop")
+    assert list_protocols() == ("lift", "six_direction", "tabletop")
 
 
 def test_six_direction_reports_every_push_and_restores_the_model(pinched_box):

@@ -24,7 +24,8 @@ import pytest
 from sim_support import place
 
 from dexgrasp_env.execution import ExecutionConfig, execute_plan
-from dexgrasp_env.execution.bench import floating_object, stage_targets
+from dexgrasp_env.execution.bench import floating_object
+from dexgrasp_env.execution.schedule import stage_targets
 from dexgrasp_env.execution.six_direction import DIRECTIONS
 from dexgrasp_env.hand.layout import OPEN_FINGERS, WRIST_JOINTS
 from dexgrasp_env.hand.pose import palm_rotation_from_q

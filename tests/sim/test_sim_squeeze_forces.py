@@ -32,7 +32,8 @@ import pytest
 from sim_support import place
 
 from dexgrasp_env.execution import ExecutionConfig
-from dexgrasp_env.execution.approach import GraspRecord, form_grasp
+from dexgrasp_env.execution.approach import GraspRecord
+from dexgrasp_env.execution.formation import form_grasp
 from dexgrasp_env.execution.bench import floating_object
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.execution.squeeze import contact_jacobians

@@ -1,9 +1,8 @@
-"""The tick-by-tick grasp trajectory: the simulator's phases at the configured rate, the squeeze
-``theta* + k J^T f`` (linear in k, doing positive work along f), within the default limits."""
+"""The tick-by-tick grasp trajectory: the executor's schedule at the configured rate after a
+transfer, the squeeze ``theta* + k J^T f`` (linear in k, doing positive work along f), within
+the default limits."""
 
 from __future__ import annotations
-
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -11,10 +10,12 @@ import pytest
 from dexgrasp_agents.planners import HardcodedPlanner
 from dexgrasp_agents.robot.action import action_from_q
 from dexgrasp_agents.robot.safety import SafetyLimits
-from dexgrasp_agents.robot.trajectory import PHASES, grasp_trajectory
+from dexgrasp_agents.robot.trajectory import robot_trajectory
 from dexgrasp_env.env import DexGraspEnv
-from dexgrasp_env.execution import ExecutionConfig
+from dexgrasp_env.execution import ExecutionConfig, Schedule, execute_plan
 from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS
+
+PHASES = ["transfer", "approach", "close", "squeeze", "settle", "lift", "hold"]
 
 
 @pytest.fixture(scope="module")
@@ -26,24 +27,30 @@ def scene():
     env.close()
 
 
-def _traj(scene, rate=20.0, **cfg):
+def _traj(scene, rate=20.0, pregrasp=None, **cfg):
+    """The trajectory of the schedule the executor runs for the plan from the reset scene."""
     env, plan = scene
-    return grasp_trajectory(plan, env.physics.hand_q(), env.physics, ExecutionConfig(**cfg), rate)
+    env.reset(seed=0)
+    start = env.physics.hand_q()
+    segments = []
+    info = execute_plan(env.physics, plan.q, plan.forces, config=ExecutionConfig(**cfg),
+                        pregrasp=pregrasp, schedule=segments)
+    return robot_trajectory(Schedule(tuple(segments)), start, rate, info["squeeze_forces"])
 
 
 def test_phases_in_order_with_the_configured_durations(scene):
     for rate in (20.0, 50.0):
         traj = _traj(scene, rate)
-        assert list(dict.fromkeys(traj.phases)) == list(PHASES)
+        assert list(dict.fromkeys(traj.phases)) == PHASES
         cfg = ExecutionConfig()
         for phase, seconds in (("approach", cfg.approach_time), ("close", cfg.close_time),
-                               ("squeeze", cfg.squeeze_time), ("lift", cfg.lift_time),
-                               ("hold", cfg.hold_time)):
+                               ("squeeze", cfg.squeeze_time), ("settle", cfg.settle_time),
+                               ("lift", cfg.lift_time), ("hold", cfg.hold_time)):
             assert traj.phases.count(phase) == round(seconds * rate)
         env, plan = scene
         np.testing.assert_allclose(traj.targets[traj.phase_slice("close")][-1], plan.q,
                                    atol=1e-6)
-        np.testing.assert_allclose(traj.targets[0][:3] - env.physics.hand_q()[:3],
+        np.testing.assert_allclose(traj.targets[0][:3] - traj.schedule.segments[0].start[:3],
                                    traj.targets[1][:3] - traj.targets[0][:3], atol=0.02)
 
 
@@ -86,6 +93,5 @@ def test_a_pre_grasp_carried_by_the_plan_is_used(scene):
     pre = plan.q.copy()
     pre[2] += 0.05
     pre[6:] = 0.3  # inside every finger joint range (thj0 >= 0.263)
-    traj = grasp_trajectory(replace(plan, pregrasp=pre), env.physics.hand_q(), env.physics,
-                            ExecutionConfig(), 20.0)
+    traj = _traj(scene, pregrasp=pre)
     np.testing.assert_allclose(traj.targets[traj.phase_slice("transfer")][-1], pre)
