@@ -20,6 +20,9 @@ from dexgrasp_env.errors import EXIT_DONE, EXIT_FAILED
 def build_parser() -> argparse.ArgumentParser:
     """The command-line interface (see ``dexgrasp-bench --help`` and docs/benchmark.md)."""
     from dexgrasp_agents.planners.registry import PLANNERS
+    from dexgrasp_env.env.config import POINT_CLOUD_MODES
+    from dexgrasp_env.execution import list_protocols
+    from dexgrasp_env.sim.presets import PHYSICS_PRESETS
 
     p = argparse.ArgumentParser(prog="dexgrasp-bench", description=__doc__.splitlines()[0])
     p.add_argument("--planners", "--planner", dest="planners", default="hardcoded",
@@ -31,8 +34,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trials", default="3",
                    help="trials per object: '6', or per planner 'cvae=6,hardcoded=3' "
                         "(cvae: cvae_only, cvae_kinematics, bilevel; a bare count: the default)")
-    p.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")
-    p.add_argument("--physics", default="default", help="physics preset: default, dexgraspbench")
+    p.add_argument("--protocol", default="lift",
+                   help=f"evaluation protocol: {', '.join(list_protocols())} (the registry's)")
+    p.add_argument("--physics", default="default",
+                   help=f"physics preset: {', '.join(PHYSICS_PRESETS)}")
     p.add_argument("--workers", type=int, default=1, help="worker processes (results do not "
                    "depend on it)")
     p.add_argument("--backend", default="process", help="process (multiprocessing) or ray")
@@ -40,7 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=None, help="run folder: per-trial files (a rerun resumes), "
                    "report.md, tables/*.csv, results.json, plots, images, index.html")
     p.add_argument("--point-cloud", default="cameras",
-                   help="cameras (fused 4-camera depth, the paper's) or surface (mesh samples)")
+                   help=f"point cloud mode: {', '.join(POINT_CLOUD_MODES)} (cameras: fused "
+                        "4-camera depth, the paper's; surface: mesh samples)")
     p.add_argument("--point-noise", type=float, default=0.0, help="point noise std (m)")
     p.add_argument("--n-points", type=int, default=1024, help="points per observation")
     p.add_argument("--rejected-trials", type=int, default=0,

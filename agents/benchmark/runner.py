@@ -20,11 +20,11 @@ from dexgrasp_agents.benchmark.results import BenchmarkResult, TrialResult
 from dexgrasp_agents.benchmark.schedule import TrialKey, parse_trials, trial_keys
 from dexgrasp_agents.benchmark.store import load_trial, write_json_atomic
 from dexgrasp_agents.benchmark.worker import Job, release, run_job
+from dexgrasp_env.env.config import POINT_CLOUD_MODES
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
+from dexgrasp_env.execution import list_protocols
+from dexgrasp_env.sim.presets import PHYSICS_PRESETS
 
-PROTOCOLS = ("lift", "six_direction", "tabletop")
-PHYSICS = ("default", "dexgraspbench")
-POINT_CLOUDS = ("cameras", "surface")
 OBJECT_MASS = ("assumed", "known")
 DIVERSITY_OBJECT = "sugar_box"
 """The paper's Fig. 4 object (upright: its evaluation pose): every success on it is rendered."""
@@ -47,9 +47,12 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
             worker processes).
         objects: sets, catalog names and mesh folders (:func:`resolve_object_specs`).
         trials: trials per object, an int or ``--trials`` text (``"cvae=6,hardcoded=3"``).
-        protocol: ``lift``, ``six_direction`` or ``tabletop``; physics: ``default`` or
-            ``dexgraspbench``; point_cloud: ``cameras`` (fused depth, the paper's) or
-            ``surface``; point_noise: m; n_points: cloud size.
+        protocol: a registered protocol (:func:`dexgrasp_env.list_protocols`: ``lift``,
+            ``six_direction``, ``tabletop``, or one registered in this process; worker
+            processes must import the module that registers it); physics: a physics preset
+            (:data:`~dexgrasp_env.sim.presets.PHYSICS_PRESETS`); point_cloud: a point cloud
+            mode (:data:`~dexgrasp_env.env.config.POINT_CLOUD_MODES`: ``cameras``, fused
+            depth, the paper's, or ``surface``); point_noise: m; n_points: cloud size.
         seed: base seed of every trial seed (:class:`~.schedule.TrialKey`).
         out_dir: run folder: trial files, images, and (``report``) the report files.
         workers, backend: worker processes and ``"process"`` or ``"ray"``
@@ -69,9 +72,9 @@ def run_benchmark(planners: Any, objects: str | Sequence[str], trials: int | str
         UnknownNameError: an unknown planner, protocol, physics, point cloud or object.
         InvalidArgumentError: a bad count, or planner objects with ``workers > 1``.
     """
-    _check_choice("protocol", protocol, PROTOCOLS)
-    _check_choice("physics preset", physics, PHYSICS)
-    _check_choice("point cloud mode", point_cloud, POINT_CLOUDS)
+    _check_choice("protocol", protocol, list_protocols())
+    _check_choice("physics preset", physics, PHYSICS_PRESETS)
+    _check_choice("point cloud mode", point_cloud, POINT_CLOUD_MODES)
     _check_choice("object mass", object_mass, OBJECT_MASS)
     if int(workers) < 1:
         raise InvalidArgumentError(f"--workers must be an integer >= 1, got {workers!r}")
@@ -220,4 +223,4 @@ def _execute(jobs: list[Job], workers: int, backend: str, progress: bool,
     return out
 
 
-__all__ = ["DIVERSITY_OBJECT", "OBJECT_MASS", "PHYSICS", "POINT_CLOUDS", "PROTOCOLS", "run_benchmark"]
+__all__ = ["DIVERSITY_OBJECT", "OBJECT_MASS", "run_benchmark"]

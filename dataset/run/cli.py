@@ -20,6 +20,8 @@ from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import BACKENDS
 from dexgrasp_env.cli import run_command
 from dexgrasp_env.errors import EXIT_BAD_INPUT, EXIT_DONE
+from dexgrasp_env.execution import list_protocols
+from dexgrasp_env.sim.presets import PHYSICS_PRESETS
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -78,9 +80,11 @@ def _parser() -> argparse.ArgumentParser:
     k.add_argument("dir")
     v = sub.add_parser("validate", help="replay every record in DexGrasp-v0 at its rest pose")
     v.add_argument("dir")
-    v.add_argument("--protocol", default="lift", help="lift, six_direction or tabletop")
+    v.add_argument("--protocol", default="lift",
+                   help=f"evaluation protocol: {', '.join(list_protocols())} (the registry's)")
     v.add_argument("--physics", default=None,
-                   help="default or dexgraspbench; default: the dataset's own (meta/info.json)")
+                   help=f"physics preset: {', '.join(PHYSICS_PRESETS)}; default: the "
+                        "dataset's own (meta/info.json)")
     v.add_argument("--replay", choices=("record", "exported"), default=None,
                    help="each record as stored, or as export-dexgraspbench writes it (contact "
                         "pose, computed pre-grasp, 4 N squeeze); default: exported under "

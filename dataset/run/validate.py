@@ -33,7 +33,9 @@ from dexgrasp_dataset.io.models import ReplayObject, replay_objects, replay_sett
 from dexgrasp_dataset.io.shards import atomic_write_bytes, list_shards
 from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_dataset.run.replay_action import action_source
-from dexgrasp_env.errors import DatasetError, InvalidArgumentError
+from dexgrasp_env.errors import DatasetError, InvalidArgumentError, unknown_name
+from dexgrasp_env.execution import get_protocol
+from dexgrasp_env.sim.presets import PHYSICS_PRESETS
 
 
 def _scalar(value: Any) -> Any:
@@ -100,6 +102,9 @@ def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift"
     """Replay every record of ``dataset_dir``; writes and returns the table (see module docstring).
 
     Args:
+        protocol: a registered protocol (:func:`dexgrasp_env.list_protocols`; one registered
+            at run time is known to ``workers=1``, and to worker processes only if they import
+            the module that registers it).
         physics: the replay's physics preset; None = the dataset's own (``meta/info.json``).
         replay: ``"record"`` (each record as stored) or ``"exported"`` (as
             ``export-dexgraspbench`` writes it); None = ``"exported"`` under
@@ -107,10 +112,15 @@ def validate(dataset_dir: str | Path, out: str | Path, *, protocol: str = "lift"
             export), else ``"record"``.
 
     Raises:
+        UnknownNameError: an unregistered protocol or an unknown physics preset (before any
+            replay).
         InvalidArgumentError: the folder holds no shards.
         DatasetError: a corrupt ``meta/info.json``, a shard that disagrees with the manifest, or
             an object that cannot be replayed as it was generated.
     """
+    get_protocol(protocol)
+    if physics is not None and physics not in PHYSICS_PRESETS:
+        raise unknown_name("physics preset", physics, PHYSICS_PRESETS)
     root = Path(dataset_dir)
     shards = list_shards(root)
     if not shards:
