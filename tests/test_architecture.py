@@ -4,12 +4,16 @@ imports inside functions and under ``TYPE_CHECKING``):
 - the three packages depend one way: ``dexgrasp_env`` <- ``dexgrasp_dataset`` <- ``dexgrasp_agents``;
 - no import cycle between modules, and none between the sub-packages of a package (so each
   sub-package sits on a layer above the ones it uses);
-- no module over 300 lines except the declared exception, no folder over 20% of the lines.
+- no module over 300 lines except the declared exception, no folder over 20% of the lines;
+- the ``grep`` counts of docs/architecture.md ("One success rule, one schedule, one registry")
+  hold.
 """
 
 from __future__ import annotations
 
 import ast
+import re
+import subprocess
 from collections import defaultdict
 from pathlib import Path
 
@@ -128,3 +132,20 @@ def test_file_and_folder_sizes():
     big = {str(f.relative_to(ROOT)): round(n / total, 3) for f, n in folders.items()
            if n / total > MAX_FOLDER_SHARE}
     assert not big, f"folders over {MAX_FOLDER_SHARE:.0%} of {total} lines: {big}"
+
+
+def _grep_lines() -> list[tuple[str, int]]:
+    text = (ROOT / "docs" / "architecture.md").read_text()
+    block = text.split("## One success rule, one schedule, one registry", 1)[1]
+    block = re.search(r"```sh\n(.*?)```", block, flags=re.S).group(1)
+    found = [re.fullmatch(r"(.*\S)\s+# (\d+)\b.*", line) for line in block.splitlines()]
+    return [(m.group(1), int(m.group(2))) for m in found if m]
+
+
+def test_the_architecture_greps_give_their_counts():
+    lines = _grep_lines()
+    assert len(lines) >= 8
+    for command, count in lines:
+        out = subprocess.run(["bash", "-c", command], cwd=ROOT, capture_output=True, text=True,
+                             check=True).stdout
+        assert int(out.strip()) == count, (command, out)

@@ -1,10 +1,15 @@
 """One protocol registry: a protocol registered in a test is accepted by the env, ``validate``,
 ``dexgrasp-bench`` and the robot gate; unknown names list the registered ones; nothing
-registered by one test is seen by another."""
+registered by one test is seen by another; the docs' recipe for adding a protocol runs."""
 
 from __future__ import annotations
 
 import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -24,6 +29,7 @@ from dexgrasp_env.execution import (
 BUILT_IN = ("lift", "six_direction", "tabletop")
 HOLD = LiftProtocol("hold", height=0.3)
 """``lift`` with a lower height: the wrist ends 0.3 m above the table instead of 0.43 m."""
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "protocols.md"
 
 
 def test_the_registry_holds_the_built_in_protocols_and_names_the_choices():
@@ -136,3 +142,13 @@ def test_a_registered_protocol_is_accepted_by_the_robot_gate(tmp_path):
     assert gate["passed"] and gate["stream"]["wrist_rise"] > 0.05
     commands = [e for e in events if e["event"] == "command"]
     assert commands[-1]["wrist_position"][2] == pytest.approx(0.3, abs=1e-6)
+
+
+def test_the_docs_recipe_for_adding_a_protocol_runs(tmp_path):
+    section = DOCS.read_text().split("## Adding a protocol", 1)[1]
+    code = re.search(r"```python\n(.*?)```", section, flags=re.S).group(1)
+    env = {**os.environ, "MUJOCO_GL": "egl", "OMP_NUM_THREADS": "1"}
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "steady_lift True 0.3" in done.stdout
