@@ -127,10 +127,6 @@ class Schedule:
         targets = np.concatenate(parts) if parts else np.empty((0, NQ))
         return targets, names
 
-    def then(self, *segments: Segment) -> Schedule:
-        """This schedule followed by ``segments``."""
-        return Schedule(self.segments + tuple(segments))
-
 
 __all__ = ["N_STAGES", "SHAPES", "Schedule", "Segment", "min_jerk", "ramp_ticks",
            "stage_targets"]

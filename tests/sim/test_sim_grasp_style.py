@@ -50,3 +50,16 @@ def test_the_style_set_is_the_formation_run(make_physics, box_pinch, protocol, p
         formed = set(info["phase_times"]) & (SCRIPTED | STAGED)
         assert formed == (SCRIPTED if style == "scripted" else STAGED), (style, info["phase_times"])
         assert info["physics"] == preset and not info["diverged"]
+
+
+@pytest.mark.parametrize(("protocol", "preset"), [("lift", "default"), ("tabletop", "default"),
+                                                   ("tabletop", "dexgraspbench")])
+def test_a_protocol_runs_the_phases_it_declares(make_physics, box_pinch, protocol, preset):
+    asset, phys = make_physics("sugar_box", preset)
+    place(phys, asset, yaw=np.pi / 2)
+    q = box_pinch(phys, asset)
+    chosen = get_protocol(protocol)
+    config = ExecutionConfig(lift_time=0.2, hold_time=0.1)
+    declared = [p.name for p in chosen.all_phases(chosen.configure(config, preset))]
+    info = execute_plan(phys, q, NO_FORCE, protocol=protocol, config=config)
+    assert list(info["phase_times"]) == declared
