@@ -41,27 +41,25 @@ class Tracking:
 
 def stream(robot: Robot, trajectory: Trajectory, t_base_world: np.ndarray,
            log: DecisionLog | None = None, *, tracking: Tracking | None = Tracking(),
-           realtime: bool = False, ticks: slice = slice(None),
-           on_phase: Callable[[str], None] | None = None) -> int:
-    """Send the ticks ``ticks`` (default all) of ``trajectory`` (see the module docstring);
-    returns the number of ticks sent. ``on_phase(phase)`` is called before the first tick of
-    each phase. Errors from the robot propagate (after the ticks before them were logged)."""
+           realtime: bool = False, on_phase: Callable[[str], None] | None = None) -> int:
+    """Send every tick of ``trajectory`` (see the module docstring); returns the number of
+    ticks sent. ``on_phase(phase)`` is called before the first tick of each phase. Errors from
+    the robot propagate (after the ticks before them were logged)."""
     period = 1.0 / trajectory.rate
     start = time.monotonic()
     lagging = 0
-    first, stop, _ = ticks.indices(len(trajectory))
-    for i in range(first, stop):
+    for i in range(len(trajectory)):
         q, phase = trajectory.targets[i], trajectory.phases[i]
-        if on_phase is not None and (i == first or trajectory.phases[i - 1] != phase):
+        if on_phase is not None and (i == 0 or trajectory.phases[i - 1] != phase):
             on_phase(phase)
         if realtime:
-            time.sleep(max(0.0, start + (i - first) * period - time.monotonic()))
+            time.sleep(max(0.0, start + i * period - time.monotonic()))
         sent = robot.send_action(action_from_q(q, t_base_world))
         if log is not None:
             log.write("command", tick=i, phase=phase, **sent)
         if tracking is not None and phase in FREE_PHASES and not robot.dry_run:
             lagging = _check_tracking(robot, sent, tracking, lagging, i, phase)
-    return max(0, stop - first)
+    return len(trajectory)
 
 
 def stream_judged(robot: Robot, trajectory: Trajectory, t_base_world: np.ndarray,
