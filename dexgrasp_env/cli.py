@@ -87,10 +87,11 @@ def add_no_progress(parser: argparse.ArgumentParser) -> None:
 
 
 def protocol_choices() -> tuple[str, ...]:
-    """The evaluation protocols a ``--protocol`` flag accepts (the execution's list)."""
-    from dexgrasp_env.execution import PROTOCOLS
+    """The evaluation protocols a ``--protocol`` flag accepts: the registry's
+    (:func:`dexgrasp_env.list_protocols`, read when the parser is built)."""
+    from dexgrasp_env.execution import list_protocols
 
-    return tuple(PROTOCOLS)
+    return tuple(list_protocols())
 
 
 def object_set_choices() -> tuple[str, ...]:

@@ -1,7 +1,7 @@
 """``dexgrasp-plan``: observe, plan, validate in simulation, then execute on a robot.
 
     dexgrasp-plan --robot sim|recording|franka_allegro --planner NAME [--object NAME|MESH]
-                  [--mass-kg KG] [--config robot.yaml] [--dry-run] [--seed N]
+                  [--mass-kg KG] [--config robot.yaml] [--protocol NAME] [--dry-run] [--seed N]
                   [--point-noise M] [--max-plans N] --out DIR
 
 Writes ``DIR/decisions.jsonl`` (every decision) and ``DIR/observed_object.obj`` (the model).
@@ -41,6 +41,9 @@ def build_parser() -> ArgumentParser:
                         "file; default: the catalog's mass")
     p.add_argument("--config", default=None,
                    help="robot config file (YAML or JSON); default: the built-in RobotConfig")
+    p.add_argument("--protocol", default=None,
+                   help="the simulation gate's protocol (default: the config's, lift): a "
+                        "registered protocol that runs on a robot")
     p.add_argument("--dry-run", action="store_true",
                    help="check and log every command, transmit none")
     p.add_argument("--seed", type=int, default=0, help="seed of the planner and the simulated scene")
@@ -66,6 +69,8 @@ def _run(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     if args.max_plans is not None:
         config = replace(config, max_plans=args.max_plans)
+    if args.protocol is not None:
+        config = replace(config, protocol=args.protocol)
     planner = make_planner(args.planner)
     robot = make_robot(args.robot, config, object_spec=args.object,
                        object_mass=args.mass_kg, seed=args.seed,
