@@ -17,7 +17,7 @@ from dexgrasp_env.errors import (EXIT_BAD_INPUT, EXIT_FAILED, DatasetError, Infe
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPTS = {"dexgrasp-dataset": "dexgrasp_dataset.run.cli", "dexgrasp-bench": "dexgrasp_agents.benchmark.cli",
-           "dexgrasp-train": "dexgrasp_agents.training.cli", "dexgrasp-plan": "dexgrasp_agents.robot.cli"}
+           "dexgrasp-train": "dexgrasp_agents.training.cli", "dexgrasp-plan": "dexgrasp_agents.deploy.cli"}
 
 
 def test_the_console_scripts_are_these_modules_mains():

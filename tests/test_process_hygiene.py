@@ -44,7 +44,7 @@ def test_mujoco_gl_is_defaulted_only_when_unset_and_headless():
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # The console scripts (pyproject's [project.scripts]) and the benchmark scripts that render.
-ENTRY_POINTS = ["dexgrasp_agents.benchmark.cli", "dexgrasp_dataset.run.cli", "dexgrasp_agents.robot.cli",
+ENTRY_POINTS = ["dexgrasp_agents.benchmark.cli", "dexgrasp_dataset.run.cli", "dexgrasp_agents.deploy.cli",
                 "dexgrasp_agents.training.cli"]
 SCRIPTS = ["bench_certificate", "bench_cvae", "bench_env", "bench_perception", "bench_planner",
            "bench_planner_rate"]

@@ -111,9 +111,9 @@ def test_a_registered_protocol_is_accepted_by_dexgrasp_bench(tmp_path, capsys):
     from dexgrasp_agents.benchmark.cli import main
 
     args = ["--planners", "hardcoded", "--objects", "sugar_box", "--trials", "1",
-            "--point-cloud", "surface", "--no-render", "--quiet", "--out", str(tmp_path / "b")]
+            "--point-cloud", "surface", "--no-render", "--no-progress", "--out", str(tmp_path / "b")]
     assert main([*args, "--protocol", "hold"]) == 2  # not registered: bad input
-    assert "unknown protocol 'hold'" in capsys.readouterr().err
+    assert "--protocol: unknown value 'hold'; valid choices: lift," in capsys.readouterr().err
     with registered_protocol(HOLD):
         assert main([*args, "--protocol", "hold"]) == 0
     run = json.loads((tmp_path / "b" / "run.json").read_text())
@@ -123,9 +123,9 @@ def test_a_registered_protocol_is_accepted_by_dexgrasp_bench(tmp_path, capsys):
 def test_a_registered_protocol_is_accepted_by_the_robot_gate(tmp_path):
     from dexgrasp_agents.planners import HardcodedPlanner
     from dexgrasp_agents.robot.config import RobotConfig
-    from dexgrasp_agents.robot.decisions import read_decisions
+    from dexgrasp_agents.deploy.decisions import read_decisions
     from dexgrasp_agents.robot.factory import sim_robot
-    from dexgrasp_agents.robot.pipeline import run_pipeline
+    from dexgrasp_agents.deploy.pipeline import run_pipeline
 
     with pytest.raises(UnknownNameError, match="valid choices: lift$"):
         RobotConfig(protocol="hold")

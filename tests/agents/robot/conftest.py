@@ -39,6 +39,6 @@ def sugar_box_observation() -> dict:
 
 
 def decisions(path) -> list[dict]:
-    from dexgrasp_agents.robot.decisions import read_decisions
+    from dexgrasp_agents.deploy.decisions import read_decisions
 
     return read_decisions(path / "decisions.jsonl")

@@ -39,8 +39,8 @@ def robot_run(observation: dict) -> dict[str, Any]:
     """Run the pipeline on a recording robot holding ``observation``; the pinned terms."""
     from dexgrasp_agents.planners import HardcodedPlanner
     from dexgrasp_agents.robot.config import RobotConfig
-    from dexgrasp_agents.robot.decisions import read_decisions
-    from dexgrasp_agents.robot.pipeline import run_pipeline
+    from dexgrasp_agents.deploy.decisions import read_decisions
+    from dexgrasp_agents.deploy.pipeline import run_pipeline
     from dexgrasp_agents.robot.recording import RecordingRobot
 
     state = {k: v for k, v in observation.items() if k != "point_cloud"}

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from conftest import decisions
 
-from dexgrasp_agents.robot.cli import main
+from dexgrasp_agents.deploy.cli import main
 from dexgrasp_agents.robot.config import FrankaAllegroConfig, RobotConfig
 from dexgrasp_agents.robot.errors import MissingExtraError, RobotConnectionError
 from dexgrasp_agents.robot.factory import make_robot, sim_robot
@@ -67,7 +67,7 @@ def test_missing_real_extra_gives_one_line_naming_it(monkeypatch, capsys, tmp_pa
 
 def test_missing_real_extra_from_a_fresh_process(tmp_path):
     code = ("import sys; [sys.modules.__setitem__(m, None) for m in "
-            "('franky', 'roslibpy', 'pyrealsense2')]; from dexgrasp_agents.robot.cli import main;"
+            "('franky', 'roslibpy', 'pyrealsense2')]; from dexgrasp_agents.deploy.cli import main;"
             f" sys.exit(main(['--robot', 'franka_allegro', '--planner', 'hardcoded', '--out', "
             f"{str(tmp_path)!r}]))")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import decisions
 
-from dexgrasp_agents.robot.cli import main
+from dexgrasp_agents.deploy.cli import main
 from dexgrasp_agents.robot.config import load_config
 from dexgrasp_env.errors import InvalidArgumentError, UnknownNameError
 from dexgrasp_env.rotations import rot_z

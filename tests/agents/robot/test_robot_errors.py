@@ -8,9 +8,9 @@ import json
 from conftest import decisions
 
 from dexgrasp_agents.planners import HardcodedPlanner
-from dexgrasp_agents.robot.cli import main
+from dexgrasp_agents.deploy.cli import main
 from dexgrasp_agents.robot.config import RobotConfig
-from dexgrasp_agents.robot.pipeline import run_pipeline
+from dexgrasp_agents.deploy.pipeline import run_pipeline
 from dexgrasp_agents.robot.recording import RecordingRobot
 from robot_testplanners import Buggy
 

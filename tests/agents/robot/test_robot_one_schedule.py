@@ -10,10 +10,10 @@ import pytest
 from dexgrasp_agents.planners import HardcodedPlanner
 from dexgrasp_agents.robot.action import ACTION_FEATURES
 from dexgrasp_agents.robot.config import RobotConfig
-from dexgrasp_agents.robot.pipeline import run_pipeline
+from dexgrasp_agents.deploy.pipeline import run_pipeline
 from dexgrasp_agents.robot.recording import RecordingRobot
 from dexgrasp_agents.robot.sim import SimRobot
-from dexgrasp_agents.robot.trajectory import robot_trajectory
+from dexgrasp_agents.deploy.trajectory import robot_trajectory
 from dexgrasp_env.env import DexGraspEnv
 from dexgrasp_env.execution import ExecutionConfig, Schedule, execute_plan
 from dexgrasp_env.execution.phases import PhaseRunner

@@ -11,7 +11,7 @@ from conftest import OffsetPlanner, decisions
 
 from dexgrasp_agents.planners import HardcodedPlanner
 from dexgrasp_agents.robot.config import RobotConfig
-from dexgrasp_agents.robot.pipeline import (
+from dexgrasp_agents.deploy.pipeline import (
     EXIT_EXECUTED,
     EXIT_NOT_VALIDATED,
     EXIT_ROBOT_ERROR,

@@ -10,7 +10,7 @@ import pytest
 from dexgrasp_agents.planners import HardcodedPlanner
 from dexgrasp_agents.robot.action import action_from_q
 from dexgrasp_agents.robot.safety import SafetyLimits
-from dexgrasp_agents.robot.trajectory import robot_trajectory
+from dexgrasp_agents.deploy.trajectory import robot_trajectory
 from dexgrasp_env.env import DexGraspEnv
 from dexgrasp_env.execution import ExecutionConfig, Schedule, execute_plan
 from dexgrasp_env.hand.layout import FINGER_SLICES, FINGERS, GRASP_FINGERS

@@ -1,4 +1,4 @@
-"""Streaming a :class:`~dexgrasp_agents.robot.trajectory.Trajectory` to a robot, tick by tick.
+"""Streaming a :class:`~dexgrasp_agents.deploy.trajectory.Trajectory` to a robot, tick by tick.
 
 Every target becomes an action (:func:`~dexgrasp_agents.robot.action.action_from_q`, through
 ``T_base_world``), goes through ``Robot.send_action`` (the safety limits), and what was actually
@@ -21,10 +21,10 @@ import numpy as np
 
 from dexgrasp_agents.robot.action import action_from_q
 from dexgrasp_agents.robot.base import Robot
-from dexgrasp_agents.robot.decisions import DecisionLog
+from dexgrasp_agents.deploy.decisions import DecisionLog
 from dexgrasp_agents.robot.errors import TrackingError
 from dexgrasp_agents.robot.sim import SimRobot
-from dexgrasp_agents.robot.trajectory import FREE_PHASES, Trajectory
+from dexgrasp_agents.deploy.trajectory import FREE_PHASES, Trajectory
 from dexgrasp_env.execution import ExecutionConfig, Protocol, Snapshot, snapshot
 from dexgrasp_env.hand.layout import FINGER_JOINTS
 from dexgrasp_env.sim.presets import model_preset

@@ -7,12 +7,12 @@
    (planning frame) and named by its ``model_digest``.
 4. Up to ``max_plans`` times: ``plan`` (the planner on that same model, handed over as
    ``observation["object_model"]``), then
-   ``sim_validation`` (:func:`~dexgrasp_agents.robot.gate.simulation_gate`). A planner that
+   ``sim_validation`` (:func:`~dexgrasp_agents.deploy.gate.simulation_gate`). A planner that
    returns the same plan again, or fails, ends the search.
 5. The first plan that passed is streamed to the robot (``command`` events, one per tick),
    then ``executed`` (or ``dry_run_complete``); if none passed, ``abort``.
 
-Every step is logged to ``DIR/decisions.jsonl`` (:mod:`dexgrasp_agents.robot.decisions`). A
+Every step is logged to ``DIR/decisions.jsonl`` (:mod:`dexgrasp_agents.deploy.decisions`). A
 robot error (disconnect, timeout, tracking, limits) is logged as ``abort`` with its name and
 message; the ticks sent before it are in the log already. An error raised by the planner or
 inside the simulation gate also ends in ``abort``, with its type, message and (for an exception
@@ -35,12 +35,12 @@ import numpy as np
 from dexgrasp_agents.robot.action import q_from_action
 from dexgrasp_agents.robot.base import Robot
 from dexgrasp_agents.robot.config import RobotConfig
-from dexgrasp_agents.robot.decisions import DecisionLog
+from dexgrasp_agents.deploy.decisions import DecisionLog
 from dexgrasp_agents.robot.errors import RobotError
 from dexgrasp_agents.robot.frames import invert, transform_points
-from dexgrasp_agents.robot.gate import simulation_gate
-from dexgrasp_agents.robot.stream import Tracking, stream_judged
-from dexgrasp_agents.robot.trajectory import Trajectory
+from dexgrasp_agents.deploy.gate import simulation_gate
+from dexgrasp_agents.deploy.stream import Tracking, stream_judged
+from dexgrasp_agents.deploy.trajectory import Trajectory
 from dexgrasp_env.errors import EXIT_DONE, EXIT_FAILED, EXIT_ROBOT, DexGraspError
 from dexgrasp_env.execution import get_protocol
 

@@ -18,7 +18,7 @@ import os
 import sys
 from dataclasses import replace
 
-from dexgrasp_env.cli import ArgumentParser, run_command  # first: dexgrasp_env sets MUJOCO_GL
+from dexgrasp_env.cli import ArgumentParser, protocol_choices, run_command  # first: dexgrasp_env sets MUJOCO_GL
 
 
 def build_parser() -> ArgumentParser:
@@ -41,9 +41,9 @@ def build_parser() -> ArgumentParser:
                         "file; default: the catalog's mass")
     p.add_argument("--config", default=None,
                    help="robot config file (YAML or JSON); default: the built-in RobotConfig")
-    p.add_argument("--protocol", default=None,
-                   help="the simulation gate's protocol (default: the config's, lift): a "
-                        "registered protocol that runs on a robot")
+    p.add_argument("--protocol", default=None, choices=protocol_choices(),
+                   help="the simulation gate's protocol (default: the config's, lift); it must "
+                        "be one that runs on a robot (RobotConfig refuses the others)")
     p.add_argument("--dry-run", action="store_true",
                    help="check and log every command, transmit none")
     p.add_argument("--seed", type=int, default=0, help="seed of the planner and the simulated scene")
@@ -64,7 +64,7 @@ def _run(args: argparse.Namespace) -> int:
     from dexgrasp_agents.planners import make_planner
     from dexgrasp_agents.robot.config import load_config
     from dexgrasp_agents.robot.factory import make_robot
-    from dexgrasp_agents.robot.pipeline import run_pipeline
+    from dexgrasp_agents.deploy.pipeline import run_pipeline
 
     config = load_config(args.config)
     if args.max_plans is not None:

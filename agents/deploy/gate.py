@@ -5,10 +5,10 @@ the observed object model in DexGrasp-v0, twice:
 1. **executor**: ``env.step(plan.action())``, the project's own evaluation (the hand starts at
    the pre-grasp); it leaves the hand-target schedule it ran (``env.last_schedule``);
 2. **stream**: that schedule as the tick-by-tick trajectory the robot will receive
-   (:func:`~dexgrasp_agents.robot.trajectory.robot_trajectory`: a transfer from the robot's
+   (:func:`~dexgrasp_agents.deploy.trajectory.robot_trajectory`: a transfer from the robot's
    current hand pose, then the executor's segments at the robot's control rate), through a
    :class:`~dexgrasp_agents.robot.sim.SimRobot` with the robot's own safety limits, judged by
-   the same protocol's success rule (:func:`~dexgrasp_agents.robot.stream.stream_judged`).
+   the same protocol's success rule (:func:`~dexgrasp_agents.deploy.stream.stream_judged`).
 
 The trajectory that passed is the one the pipeline sends: the gate validates exactly the motion
 the robot receives. The scene holds the observed model (an
@@ -26,8 +26,8 @@ import numpy as np
 
 from dexgrasp_agents.robot.config import RobotConfig
 from dexgrasp_agents.robot.sim import SimRobot
-from dexgrasp_agents.robot.stream import Tracking, stream_judged
-from dexgrasp_agents.robot.trajectory import Trajectory, robot_trajectory
+from dexgrasp_agents.deploy.stream import Tracking, stream_judged
+from dexgrasp_agents.deploy.trajectory import Trajectory, robot_trajectory
 from dexgrasp_env.errors import DexGraspError
 from dexgrasp_env.execution import Schedule, get_protocol
 from dexgrasp_env.plan import GraspPlan
