@@ -10,18 +10,16 @@ bare steps (one ``mj_step(nstep=...)`` call, no Python in between) from the epis
 from __future__ import annotations
 
 import argparse
-import os
 import time
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
+import dexgrasp_env  # noqa: F401 - first: its platform-aware MUJOCO_GL default precedes mujoco
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 import trimesh  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from dexgrasp_agents.planners.hardcoded import HardcodedPlanner  # noqa: E402
-from dexgrasp_env.execution import PROTOCOLS, execute_plan  # noqa: E402
+from dexgrasp_env.execution import execute_plan, list_protocols  # noqa: E402
 from dexgrasp_env.objects.loader import load_object  # noqa: E402
 from dexgrasp_env.sim.physics import Physics  # noqa: E402
 from dexgrasp_env.sim.presets import PHYSICS_PRESETS  # noqa: E402
@@ -50,7 +48,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=10)
     parser.add_argument("--object", default="sugar_box")
-    parser.add_argument("--protocol", default="lift", choices=PROTOCOLS)
+    parser.add_argument("--protocol", default="lift", choices=list_protocols())
     parser.add_argument("--physics", default="default", choices=PHYSICS_PRESETS)
     args = parser.parse_args()
     asset = load_object(args.object)

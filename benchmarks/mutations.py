@@ -57,7 +57,7 @@ MUTATIONS: dict[str, tuple[str, str, str, str, list[str]]] = {
         "lift success whenever the wrist rose",
         "dexgrasp_env/execution/lift.py",
         "success = (wrist_rise > 0 and rise >= config.lift_ratio * wrist_rise\n"
-        "               and not physics.object_table_contact() and all(finger_contact.values()))",
+        "                   and not physics.object_table_contact() and all(finger_contact.values()))",
         "success = wrist_rise > 0",
         ["tests/sim/test_sim_execution.py", "tests/env/test_env_outcomes.py"]),
     "squeeze": (
@@ -117,8 +117,7 @@ def run(name: str, keep: bool, all_failures: bool, tests: list[str] | None) -> i
         for package, folder in PACKAGES.items():
             (links / package).symlink_to(copy / folder)
         env = {**os.environ, "PYTHONPATH": os.pathsep.join(
-            [str(links), *filter(None, [os.environ.get("PYTHONPATH")])]),
-            "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+            [str(links), *filter(None, [os.environ.get("PYTHONPATH")])])}
         print(f"{name}: {what} ({path}); pytest in {copy}", flush=True)
         cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                *([] if all_failures else ["-x"]), *(tests or default_tests)]

@@ -2,8 +2,10 @@
 
 Importing this package registers the Gymnasium environment ``DexGrasp-v0``
 (``gym.make("DexGrasp-v0", object_name="sugar_box")``; see :class:`dexgrasp_env.env.DexGraspEnv`).
-``DexGraspEnv``, ``list_objects``, ``load_object``, ``list_hands`` and ``get_hand`` (the registered
-hands, ``gym.make("DexGrasp-v0", hand="leap")``) are imported on first use, so that
+``DexGraspEnv``, ``list_objects``, ``load_object``, the hand registry's ``list_hands`` and
+``get_hand`` (``gym.make("DexGrasp-v0", hand="leap")``) and the protocol registry's
+``list_protocols``, ``get_protocol``, ``register_protocol`` and ``registered_protocol``
+(:mod:`dexgrasp_env.execution.registry`) are imported on first use, so that
 ``import dexgrasp_env`` stays light.
 """
 
@@ -40,6 +42,10 @@ _LAZY = {
     "list_hands": ("dexgrasp_env.hand", "list_hands"),
     "list_objects": ("dexgrasp_env.objects", "list_objects"),
     "load_object": ("dexgrasp_env.objects", "load_object"),
+    "list_protocols": ("dexgrasp_env.execution", "list_protocols"),
+    "get_protocol": ("dexgrasp_env.execution", "get_protocol"),
+    "register_protocol": ("dexgrasp_env.execution", "register_protocol"),
+    "registered_protocol": ("dexgrasp_env.execution", "registered_protocol"),
 }
 
 
@@ -52,5 +58,6 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'dexgrasp_env' has no attribute {name!r}")
 
 
-__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "get_hand", "list_hands",
-           "list_objects", "load_object"]
+__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "get_hand", "get_protocol",
+           "list_hands", "list_objects", "list_protocols", "load_object", "register_protocol",
+           "registered_protocol"]

@@ -1,13 +1,13 @@
 """What the CVAE-based planners share: the observed model, its seeder and certifier, and a
 single-threaded section.
 
-``PlanningScene.from_observation`` segments the observation's cloud
-(:func:`dexgrasp_agents.perception.segment_object`), builds the object model of the chosen source,
+``PlanningScene.from_observation`` takes the observation's model (``"object_model"``) or
+perceives its cloud (:func:`dexgrasp_agents.perception.perceive`: segmentation, the model of the chosen source),
 the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model and the
 same cloud (its payload: ``observation["object_mass"]`` when the task states one, else unknown:
 the certificate then states the capacity it found), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
-torch thread: after the mesh-distance kernels' first parallel call, numba's OpenMP workers kept
-both cores busy and the torch IK ran 10-20x slower (a 96-problem IK: 0.18 s against 1.9 s).
+torch thread, so that numba's parallel workers do not slow the torch IK in the same process
+(docs/planners.md, "Calibration notes").
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from dexgrasp_agents.perception import ObjectModel, build_model, segment_object
+from dexgrasp_agents.perception import ObjectModel, PerceptionConfig, perceive
 from dexgrasp_agents.planners.bilevel.surface import MeshSurface
 from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig
 from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
@@ -28,7 +28,6 @@ from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp.mesh_distance import serial_queries
 from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, hand_name, resolve_hand
-from dexgrasp_env.plan import GraspPlan
 
 
 @contextmanager
@@ -113,6 +112,48 @@ class SceneOptions:
         """The :class:`HandSpec` of :attr:`hand`."""
         return resolve_hand(self.hand)
 
+    @property
+    def perception(self) -> PerceptionConfig:
+        """The perception pipeline's settings these options imply: the model source and the table
+        height (None: fitted; an observed cloud without a table is completed down to z = 0,
+        ``DexGrasp-v0``'s table top)."""
+        return PerceptionConfig(model_source=self.model_source, table_height=self.table_height)
+
+
+def scene_options(options: SceneOptions | None, defaults: Mapping[str, Any],
+                  scene: Mapping[str, Any]) -> SceneOptions:
+    """``options``, or ``SceneOptions(**defaults, **scene)`` when None; a planner given both
+    ``options`` and scene keywords refuses them (they would be ignored)."""
+    if options is None:
+        return SceneOptions(**{**defaults, **scene})
+    if scene:
+        raise InvalidArgumentError(f"give either options or scene keywords, not both: "
+                                   f"{sorted(scene)} would be ignored beside options={options!r}")
+    return options
+
+
+def observation_model(observation: Mapping[str, Any], options: SceneOptions,
+                      rng: np.random.Generator) -> tuple[ObjectModel, np.ndarray]:
+    """The model and the object's observed points (N, 3) m: ``observation["object_model"]``
+    when given (an :class:`ObjectModel` with its cloud), else what
+    :func:`~dexgrasp_agents.perception.perceive` builds from ``observation["point_cloud"]``
+    (with the stated ``"object_mass"``, and ``"object"`` / ``"object_pose"`` for the
+    privileged source)."""
+    given = observation.get("object_model")
+    if given is not None:
+        if not isinstance(given, ObjectModel) or len(given.cloud) < 16:
+            raise InvalidArgumentError(
+                "observation['object_model'] must be an ObjectModel built from an observed cloud "
+                f"(dexgrasp_agents.perception.perceive), got {type(given).__name__}"
+                + (f" with {len(given.cloud)} cloud points" if isinstance(given, ObjectModel) else ""))
+        return given, given.cloud
+    pose = observation.get("object_pose")
+    name = observation.get("object")
+    seen = perceive(observed_cloud(observation), options.perception, rng,
+                    mass=stated_mass(observation), object_name=None if name is None else str(name),
+                    object_pose=None if pose is None else np.asarray(pose, float))
+    return seen.model, seen.points
+
 
 @dataclass(frozen=True, eq=False)
 class PlanningScene:
@@ -129,13 +170,10 @@ class PlanningScene:
     @classmethod
     def from_observation(cls, observation: Mapping[str, Any], options: SceneOptions, kinematics,
                          rng: np.random.Generator) -> PlanningScene:
-        cloud = segment_object(observed_cloud(observation), table_height=options.table_height, rng=rng)
-        pose = observation.get("object_pose")
-        name = observation.get("object")
-        model = build_model(options.model_source, cloud, object_name=None if name is None else str(name),
-                            object_pose=None if pose is None else np.asarray(pose, float),
-                            mass=stated_mass(observation),
-                            table_height=0.0 if options.table_height is None else options.table_height)
+        """The scene of ``observation``: its ``"object_model"`` (an :class:`ObjectModel` a caller
+        already perceived, e.g. the robot pipeline, whose simulation gate runs on the same
+        model) or else :func:`~dexgrasp_agents.perception.perceive` of its ``"point_cloud"``."""
+        model, cloud = observation_model(observation, options, rng)
         surface = MeshSurface(model.mesh)
         seeder = GraspSeeder(model, surface, kinematics, options.seeds, hand=options.hand)
         observed = model.cloud if model.source != "privileged" else None
@@ -193,14 +231,15 @@ class Models:
 class StageClock:
     """Seconds per named stage, accumulated (``with clock("ik"): ...``).
 
-    ``StageClock.timer`` is the clock the stages and the planners' time budgets read: wall time
-    (``time.perf_counter``); a benchmark on a loaded machine may set the planning thread's CPU
-    time (``time.thread_time``; the planners run single-threaded) for every clock made after."""
+    Args:
+        timer: the clock the stages and the planners' time budgets read, in seconds: wall time
+            (``time.perf_counter``, the default), or e.g. the planning thread's CPU time
+            (``time.thread_time``; the planners run single-threaded) for a benchmark on a
+            machine shared with other jobs. Each clock keeps its own.
+    """
 
-    timer: Callable[[], float] = staticmethod(time.perf_counter)
-
-    def __init__(self) -> None:
-        self._now = type(self).timer
+    def __init__(self, timer: Callable[[], float] = time.perf_counter) -> None:
+        self._now = timer
         self.start = self._now()
         self.seconds: dict[str, float] = {}
 
@@ -221,4 +260,4 @@ class StageClock:
         return {**self.seconds, "total": self.elapsed()}
 
 
-__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "observed_cloud", "single_threaded", "stated_mass"]
+__all__ = ["Models", "PlanningScene", "StageClock", "SceneOptions", "observed_cloud", "scene_options", "single_threaded", "stated_mass"]
