@@ -25,6 +25,7 @@ from dexgrasp_env.hand.spec import HandSpec
 
 HAND_FOLDERS: dict[str, str] = {
     "leap": "leap_right",
+    "leap_stall": "leap_right:stall",
 }
 """hand name -> its folder under ``assets/hand/`` (``hand.json`` and the MJCF), or
 ``"folder:variant"`` for one of the folder's documented variants (:mod:`dexgrasp_env.hand.folder`)."""
