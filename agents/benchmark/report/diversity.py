@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from dexgrasp_agents.benchmark.results import BenchmarkResult, TrialResult
+from dexgrasp_env.hand import DEFAULT_HAND
 from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.rotations import quat_to_mat
 
@@ -24,8 +25,9 @@ CLUSTER_RADIUS = 0.02
 """m: contacts closer than this (every finger) are the same grasp."""
 
 
-def object_frame_contacts(t: TrialResult) -> np.ndarray | None:
-    """(3, 3) contacts (m, object frame, rows thumb, index, middle), or None without a pose."""
+def object_frame_contacts(t: TrialResult, hand: str = DEFAULT_HAND) -> np.ndarray | None:
+    """(3, 3) contacts (m, object frame, rows thumb, index, middle), or None without a pose;
+    ``hand``: the run's hand (its pad sites stand in for a plan without contacts)."""
     pose = (t.info or {}).get("initial_object_pose")
     if t.plan is None or pose is None:
         return None
@@ -33,17 +35,16 @@ def object_frame_contacts(t: TrialResult) -> np.ndarray | None:
     world = np.array([[np.nan if v is None else v for v in row] for row in t.plan["contacts"]],
                      float)[order]
     if not np.isfinite(world).all():
-        world = _pad_sites(np.asarray(t.plan["q"], float))
+        world = _pad_sites(np.asarray(t.plan["q"], float), hand)
     pos, rot = np.asarray(pose[:3], float), quat_to_mat(np.asarray(pose[3:], float))
     return (world - pos) @ rot
 
 
-def _pad_sites(q: np.ndarray) -> np.ndarray:
+def _pad_sites(q: np.ndarray, hand: str) -> np.ndarray:
     from dexgrasp_dataset.caches import cached_kinematics
-    from dexgrasp_env.hand.layout import GRASP_FINGER_INDEX
 
-    kin = cached_kinematics("builtin")
-    return kin.fingertips(q[None])[0, list(GRASP_FINGER_INDEX)].detach().numpy().astype(float)
+    kin = cached_kinematics(hand)
+    return kin.fingertips(q[None])[0, list(kin.hand.grasp_finger_index)].detach().numpy().astype(float)
 
 
 def cluster(contacts: Sequence[np.ndarray], radius: float = CLUSTER_RADIUS) -> np.ndarray:
@@ -68,7 +69,8 @@ def distinct_grasps(result: BenchmarkResult, planner: str, object_name: str
                     ) -> tuple[list[TrialResult], np.ndarray]:
     """The planner's successful trials on the object (with contacts) and their cluster labels."""
     trials = [t for t in result.select(planner, object_name) if t.success]
-    kept = [(t, c) for t in trials if (c := object_frame_contacts(t)) is not None]
+    hand = result.settings.get("hand", DEFAULT_HAND)
+    kept = [(t, c) for t in trials if (c := object_frame_contacts(t, hand)) is not None]
     return [t for t, _ in kept], cluster([c for _, c in kept])
 
 
