@@ -8,6 +8,7 @@ from typing import Any
 from dexgrasp_env.certificate import CertificateConfig
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand.layout import PAD_BAND
+from dexgrasp_env.objects.loader import MESH_DENSITY
 
 
 def dataset_certificate() -> CertificateConfig:
@@ -101,7 +102,7 @@ class GenerateConfig:
     seed: int = 0
     hand: str = "builtin"
     physics: str = "default"
-    mesh_density: float = 500.0
+    mesh_density: float = MESH_DENSITY
     min_finger_gap: float = 0.015
     max_finger_gap: float = 0.24
     max_thumb_reach: float = 0.32

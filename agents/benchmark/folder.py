@@ -14,9 +14,11 @@ from pathlib import Path
 
 from dexgrasp_agents.benchmark.object_spec import ObjectSpec
 from dexgrasp_env.errors import AssetError
+from dexgrasp_env.objects.loader import MESH_DENSITY
 
-DEFAULT_DENSITY = 500.0
-"""kg/m^3 for mesh files without a ``masses.json`` entry (``DatasetConfig.mesh_density``)."""
+DEFAULT_DENSITY = MESH_DENSITY
+"""kg/m^3 for mesh files without a ``masses.json`` entry
+(:data:`~dexgrasp_env.objects.loader.MESH_DENSITY`)."""
 MASSES_FILE = "masses.json"
 
 

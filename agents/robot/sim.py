@@ -28,6 +28,7 @@ from dexgrasp_agents.robot.sim_cameras import SimDepthCameras
 from dexgrasp_env.errors import InvalidArgumentError, SimulationError
 from dexgrasp_env.execution.divergence import clear_warnings, fired_warnings
 from dexgrasp_env.sim.perception import add_noise
+from dexgrasp_env.sim.arena import CAMERA_SIZE
 
 
 class SimRobot(Robot):
@@ -53,7 +54,7 @@ class SimRobot(Robot):
     def __init__(self, env: Any, *, limits: SafetyLimits | None = None,
                  control_rate: float = 20.0, dry_run: bool = False, seed: int = 0,
                  reset_options: dict[str, Any] | None = None, cameras: bool = True,
-                 point_noise: float = 0.0, camera_size: tuple[int, int] = (320, 240),
+                 point_noise: float = 0.0, camera_size: tuple[int, int] = CAMERA_SIZE,
                  t_base_world: np.ndarray | None = None, crop: Any = None,
                  max_points: int | None = 20000, start_q: np.ndarray | None = None) -> None:
         super().__init__(limits, control_rate, dry_run)

@@ -17,6 +17,7 @@ from dexgrasp_dataset.caches import cached_asset, is_mesh_path
 from dexgrasp_dataset.io.manifest import file_sha256
 from dexgrasp_dataset.io.meta import object_specs, read_info
 from dexgrasp_env.errors import DatasetError, DexGraspError
+from dexgrasp_env.objects.loader import MESH_DENSITY
 
 
 @dataclass(frozen=True)
@@ -69,7 +70,7 @@ def _entries(root: Path) -> tuple[dict[str, str], dict[str, dict[str, Any]], flo
     info = read_info(root)
     models = info.get("object_models") or {}
     specs = {**object_specs(root), **{n: m["spec"] for n, m in models.items() if "spec" in m}}
-    return specs, models, float(info["parameters"].get("mesh_density", 500.0))
+    return specs, models, float(info["parameters"].get("mesh_density", MESH_DENSITY))
 
 
 def replay_objects(dataset_dir: str | Path) -> dict[str, ReplayObject]:
@@ -103,7 +104,7 @@ def replay_settings(dataset_dir: str | Path) -> dict[str, Any]:
     params = info["parameters"]
     return {"hand": str(params.get("hand", info.get("hand", {}).get("source", "builtin"))),
             "physics": str(params.get("physics", "default")),
-            "mesh_density": float(params.get("mesh_density", 500.0))}
+            "mesh_density": float(params.get("mesh_density", MESH_DENSITY))}
 
 
 __all__ = ["ReplayObject", "mesh_file_sha256", "object_problems", "replay_objects",

@@ -42,6 +42,8 @@ from dexgrasp_dataset.io.shards import (clouds_path, publish_shard, remove_stale
                                         safe_name, shard_path)
 from dexgrasp_dataset.seeding import stream_rng
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.sim.arena import CAMERA_SIZE
+from dexgrasp_env.objects.loader import MESH_DENSITY
 
 YAW_RANGE = float(np.pi)
 """Half-width (rad) of the uniform yaw of a camera cloud's object pose: the whole circle, so the
@@ -69,11 +71,11 @@ class CloudSettings:
     yaw_range: float = YAW_RANGE
     xy_range: float = XY_RANGE
     n_points: int = 1024
-    camera_size: tuple[int, int] = (320, 240)
+    camera_size: tuple[int, int] = CAMERA_SIZE
     point_noise: float = 0.0
     hand: str = "builtin"
     physics: str = "default"
-    mesh_density: float = 500.0
+    mesh_density: float = MESH_DENSITY
 
     def __post_init__(self) -> None:
         if int(self.k) < 1:

@@ -7,11 +7,13 @@ import numpy as np
 
 from dexgrasp_dataset.caches import cached_model
 from dexgrasp_env.sim.physics import Physics
+from dexgrasp_env.sim.arena import CAMERA_SIZE
+from dexgrasp_env.objects.loader import MESH_DENSITY
 
 
-def render_grasp(spec: str, q: np.ndarray, rest_pose: np.ndarray, *, mesh_density: float = 500.0,
+def render_grasp(spec: str, q: np.ndarray, rest_pose: np.ndarray, *, mesh_density: float = MESH_DENSITY,
                  hand: str = "builtin", physics: str = "default",
-                 size: tuple[int, int] = (320, 240)) -> np.ndarray:
+                 size: tuple[int, int] = CAMERA_SIZE) -> np.ndarray:
     """RGB image (H, W, 3) uint8 of hand configuration ``q`` (22,) grasping object ``spec`` at
     ``rest_pose`` (7,) (position m, quaternion w, x, y, z), seen by the scene's ``overview``
     camera (a free camera aimed at the object if the scene has none). Hand collision geoms

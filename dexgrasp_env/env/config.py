@@ -12,6 +12,7 @@ from dexgrasp_env.validation import check_positive
 from dexgrasp_env.execution import ExecutionConfig, list_protocols
 from dexgrasp_env.hand import HAND_SOURCES
 from dexgrasp_env.sim.presets import PHYSICS_PRESETS
+from dexgrasp_env.sim.arena import CAMERA_SIZE
 
 POINT_CLOUD_MODES = ("cameras", "surface")
 
@@ -44,7 +45,7 @@ class EnvConfig:
     object_path: str | None = None
     object_mass: float | None = None
     record_video: bool = False
-    camera_size: tuple[int, int] = (320, 240)
+    camera_size: tuple[int, int] = CAMERA_SIZE
     render_size: tuple[int, int] = (640, 480)
     yaw_range: float = DEFAULT_YAW_RANGE
     xy_range: float = DEFAULT_XY_RANGE

@@ -23,6 +23,7 @@ from dexgrasp_env.execution import ExecutionConfig, Schedule, Segment, execute_p
 from dexgrasp_env.hand import joint_limits
 from dexgrasp_env.sim.perception import DepthCameraRig
 from dexgrasp_env.sim.physics import Physics
+from dexgrasp_env.sim.arena import CAMERA_SIZE
 
 
 class DexGraspEnv(gym.Env):
@@ -119,7 +120,7 @@ class DexGraspEnv(gym.Env):
         object_path: str | None = None,
         object_mass: float | None = None,
         record_video: bool = False,
-        camera_size: tuple[int, int] = (320, 240),
+        camera_size: tuple[int, int] = CAMERA_SIZE,
         render_size: tuple[int, int] = (640, 480),
         yaw_range: float = DEFAULT_YAW_RANGE,
         xy_range: float = DEFAULT_XY_RANGE,

@@ -12,7 +12,7 @@ state (:meth:`~Protocol.judge`). :meth:`Protocol.run` is the template every prot
     return judge(physics, snapshots, config, notes)
 
 The same ``judge`` decides the executor's episode (``DexGrasp-v0``) and the robot pipeline's
-simulated stream (:func:`dexgrasp_agents.robot.stream.stream_judged`), from snapshots taken at
+simulated stream (:func:`dexgrasp_agents.deploy.stream.stream_judged`), from snapshots taken at
 the same phase starts. Protocols are registered by name (:mod:`dexgrasp_env.execution.registry`).
 """
 

@@ -18,6 +18,12 @@ from dexgrasp_env.objects.repair import repaired, sdf_proxy
 PathLike = str | os.PathLike[str]
 
 
+MESH_DENSITY = 500.0
+"""kg/m^3: the density given to a mesh file whose mass nobody stated, wherever the project must
+simulate one (the dataset generator, camera clouds, renders, a benchmark folder without
+``masses.json``); a solid plastic part is about this dense."""
+
+
 def load_object(
     name: str | os.PathLike[str],
     *,

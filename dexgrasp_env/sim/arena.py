@@ -16,6 +16,7 @@ DEPTH_CAMERAS = tuple(f"depth_cam{i}" for i in range(4))
 CAMERA_RING = (0.5, 0.45)  # radius (m), height (m)
 CAMERA_TARGET = (0.0, 0.0, 0.05)
 CAMERA_FOVY = 60.0  # degrees
+CAMERA_SIZE = (320, 240)  # width, height (px) of each depth camera's image (the one default)
 OVERVIEW = ((0.42, -0.42, 0.36), (0.0, 0.0, 0.1))  # position, target (m)
 
 

@@ -24,13 +24,10 @@ import numpy as np
 import trimesh
 
 from dexgrasp_env.errors import InvalidArgumentError, SimulationError, unknown_name
+from dexgrasp_env.sim.arena import DEPTH_CAMERAS
 
-DEFAULT_CAMERAS: tuple[str, ...] = (
-    "depth_cam0",
-    "depth_cam1",
-    "depth_cam2",
-    "depth_cam3",
-)
+DEFAULT_CAMERAS: tuple[str, ...] = DEPTH_CAMERAS
+"""The arena's four depth cameras (:data:`dexgrasp_env.sim.arena.DEPTH_CAMERAS`)."""
 OBJECT_BODY = "object"
 _OFF_FLAGS = (
     mujoco.mjtRndFlag.mjRND_SHADOW,

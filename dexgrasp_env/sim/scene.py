@@ -23,6 +23,7 @@ from dexgrasp_env.sim.arena import add_arena
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand import hand_spec
 from dexgrasp_env.sim.presets import apply_physics_preset
+from dexgrasp_env.sim.arena import CAMERA_SIZE
 
 if TYPE_CHECKING:
     from dexgrasp_env.objects import ObjectAsset
@@ -43,7 +44,7 @@ class SceneConfig:
 
     hand: str = "builtin"
     physics: str = "default"
-    camera_size: tuple[int, int] = (320, 240)
+    camera_size: tuple[int, int] = CAMERA_SIZE
     render_size: tuple[int, int] = (640, 480)
 
     def __post_init__(self) -> None:
