@@ -10,6 +10,7 @@ processes started with ``spawn`` import the planner again by its ``module:attr``
 from __future__ import annotations
 
 import importlib
+from contextlib import contextmanager
 from collections.abc import Callable, Iterator, Mapping
 from typing import Any
 
@@ -43,6 +44,16 @@ class PlannerRegistry(Mapping[str, PlannerFactory]):
             raise InvalidArgumentError(
                 f"planner {name!r} is already registered; pass replace=True to override it")
         self._factories[name] = factory
+
+    def unregister(self, name: str) -> None:
+        """Remove the planner ``name``.
+
+        Raises:
+            UnknownNameError: no planner is registered under ``name``.
+        """
+        if name not in self._factories:
+            raise unknown_name("planner", name, tuple(self._factories))
+        del self._factories[name]
 
     def __getitem__(self, name: str) -> PlannerFactory:
         return self._factories[name]
@@ -95,6 +106,17 @@ def register_planner(name: str, factory: PlannerFactory, *, replace: bool = Fals
     PLANNERS.register(name, factory, replace=replace)
 
 
+@contextmanager
+def registered_planner(name: str, factory: PlannerFactory) -> Iterator[None]:
+    """Register ``factory`` as ``name`` in :data:`PLANNERS` for the ``with`` block only (tests,
+    notebooks): the name is removed again however the block ends."""
+    register_planner(name, factory)
+    try:
+        yield
+    finally:
+        PLANNERS.unregister(name)
+
+
 def make_planner(name: str, **kwargs: Any) -> Any:
     """Build the planner registered as ``name``, or a user planner given as ``"module:attr"``.
 
@@ -124,4 +146,5 @@ def _import_factory(path: str) -> PlannerFactory:
         ) from err
 
 
-__all__ = ["PLANNERS", "PlannerFactory", "PlannerRegistry", "make_planner", "register_planner"]
+__all__ = ["PLANNERS", "PlannerFactory", "PlannerRegistry", "make_planner", "register_planner",
+           "registered_planner"]
