@@ -8,6 +8,7 @@ from typing import Any
 from dexgrasp_env.certificate import CertificateConfig
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, hand_name, resolve_hand
+from dexgrasp_env.objects.loader import MESH_DENSITY
 
 
 def dataset_certificate(hand: str | HandSpec | None = None) -> CertificateConfig:
@@ -107,7 +108,7 @@ class GenerateConfig:
     seed: int = 0
     hand: str = DEFAULT_HAND
     physics: str = "default"
-    mesh_density: float = 500.0
+    mesh_density: float = MESH_DENSITY
     min_finger_gap: float = 0.015
     max_finger_gap: float | None = None
     max_thumb_reach: float | None = None
