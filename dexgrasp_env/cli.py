@@ -94,6 +94,14 @@ def protocol_choices() -> tuple[str, ...]:
     return tuple(list_protocols())
 
 
+def hand_choices() -> tuple[str, ...]:
+    """The hands a ``--hand`` flag accepts: the registry's names and aliases
+    (:func:`dexgrasp_env.list_hands` and ``"builtin"``, read when the parser is built)."""
+    from dexgrasp_env.hand import HANDS
+
+    return HANDS.names(aliases=True)
+
+
 def object_set_choices() -> tuple[str, ...]:
     """The object-set names an ``--objects`` list accepts: ``all`` and the catalog's sets."""
     from dexgrasp_env.objects.catalog import SETS
@@ -101,5 +109,5 @@ def object_set_choices() -> tuple[str, ...]:
     return ("all", *SETS)
 
 
-__all__ = ["EXIT_CODES", "ArgumentParser", "HelpFormatter", "add_no_progress", "error_line", "object_set_choices",
+__all__ = ["EXIT_CODES", "ArgumentParser", "HelpFormatter", "add_no_progress", "error_line", "hand_choices", "object_set_choices",
            "protocol_choices", "run_command"]

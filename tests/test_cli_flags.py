@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from dexgrasp_env.cli import HelpFormatter, protocol_choices
+from dexgrasp_env.cli import HelpFormatter, hand_choices, protocol_choices
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -32,6 +32,7 @@ CONCEPTS = {
     "seed": ("--seed", {"--random-seed"}),
     "output folder or file": ("--out", {"--output", "--out-dir", "-o"}),
     "no rendered images": ("--no-render", {"--no-images"}),
+    "the hand": ("--hand", {"--hand-name", "--hand-source"}),
 }
 
 
@@ -44,7 +45,7 @@ def _registry_choices() -> dict[str, tuple[str, ...]]:
     from dexgrasp_env.env.config import POINT_CLOUD_MODES
     from dexgrasp_env.sim.presets import PHYSICS_PRESETS
 
-    return {"--protocol": protocol_choices(), "--physics": tuple(PHYSICS_PRESETS),
+    return {"--protocol": protocol_choices(), "--hand": hand_choices(), "--physics": tuple(PHYSICS_PRESETS),
             "--point-cloud": tuple(POINT_CLOUD_MODES), "--backend": tuple(BACKENDS),
             "--object-mass": tuple(OBJECT_MASS), "--robot": tuple(ROBOTS),
             "--preset": tuple(sorted(PRESETS))}

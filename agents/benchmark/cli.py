@@ -13,9 +13,10 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from dexgrasp_env.cli import (ArgumentParser, add_no_progress, object_set_choices, protocol_choices,
-                              run_command)
+from dexgrasp_env.cli import (ArgumentParser, add_no_progress, hand_choices, object_set_choices,
+                              protocol_choices, run_command)
 from dexgrasp_env.errors import EXIT_DONE, EXIT_FAILED
+from dexgrasp_env.hand import DEFAULT_HAND
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -66,9 +67,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "kg, and prefers the grasp with the larger one; the paper's setting) or "
                          "known (each observation states the simulator's mass as 'object_mass', "
                          "kg, as a task giving its payload would)")
-    p.add_argument("--hand", default="allegro",
-                   help="the hand (dexgrasp_env.list_hands(): allegro, leap, ...) of the scene "
-                        "and the planners; default allegro")
+    p.add_argument("--hand", default=DEFAULT_HAND, choices=hand_choices(),
+                   help="the hand of the scene and the planners (the registry's, "
+                        "dexgrasp_env.list_hands(); builtin is allegro's former name)")
     p.add_argument("--no-render", action="store_true", help="skip the rendered images")
     p.add_argument("--video", action="store_true",
                    help="also record each planner's first trial per object as a short video")

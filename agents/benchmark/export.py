@@ -62,7 +62,7 @@ def surface_normals(spec: ObjectSpec, q: np.ndarray, pose: np.ndarray) -> np.nda
 
     from dexgrasp_dataset.caches import cached_kinematics
 
-    kin = cached_kinematics("builtin")
+    kin = cached_kinematics(DEFAULT_HAND)
     pads = kin.fingertips(np.asarray(q, float)[None])[0, list(GRASP_FINGER_INDEX)]
     rot = quat_to_mat(np.asarray(pose[3:7], float) / np.linalg.norm(pose[3:7]))
     local = (pads.detach().numpy().astype(float) - pose[:3]) @ rot

@@ -18,7 +18,8 @@ from pathlib import Path
 
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import BACKENDS
-from dexgrasp_env.cli import ArgumentParser, add_no_progress, object_set_choices, protocol_choices, run_command
+from dexgrasp_env.cli import (ArgumentParser, add_no_progress, hand_choices, object_set_choices,
+                              protocol_choices, run_command)
 from dexgrasp_env.errors import EXIT_BAD_INPUT, EXIT_DONE
 
 
@@ -49,10 +50,10 @@ def build_parser() -> ArgumentParser:
                    help="cap on records per rest pose (a seeded subsample); default: all")
     g.add_argument("--mu", type=float, default=d.mu,
                    help="friction coefficient of the wrench-closure test and the force QP")
-    g.add_argument("--hand", default=d.hand,
-                   help="the hand, a registered name (dexgrasp_env.list_hands(): allegro, leap, "
-                        "...); its pad band, IK depth and squeeze bounds come with it; default "
-                        f"{d.hand}")
+    g.add_argument("--hand", default=d.hand, choices=hand_choices(),
+                   help="the hand of the records (the registry's, dexgrasp_env.list_hands(); "
+                        "builtin is allegro's former name); its pad band, IK depth and squeeze "
+                        "bounds come with it")
     g.add_argument("--no-certify", action="store_true",
                    help="keep every kinematically feasible record (the paper's dataset) instead "
                         "of only those whose grasp certificate holds")
