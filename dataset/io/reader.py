@@ -28,11 +28,12 @@ import torch
 from dexgrasp_dataset.io.augment import augment_batch, move_to_pose
 from dexgrasp_dataset.io.camera_clouds import PoseClouds, read_pose_clouds
 from dexgrasp_dataset.io.manifest import require_intact
+from dexgrasp_dataset.io.schema import Q_SIZE
 from dexgrasp_dataset.io.meta import read_info
 from dexgrasp_dataset.io.shards import clouds_path, list_shards
 from dexgrasp_env.errors import InvalidArgumentError
 
-ARRAY_SHAPES = {"rest_pose": (7,), "q": (22,), "contacts": (3, 3), "normals": (3, 3),
+ARRAY_SHAPES = {"rest_pose": (7,), "q": (Q_SIZE,), "contacts": (3, 3), "normals": (3, 3),
                 "forces": (3, 3), "assignment": (3,)}
 
 

@@ -8,12 +8,15 @@ import numpy as np
 import pyarrow as pa
 
 SCHEMA_VERSION: Final = 3
+Q_SIZE: Final = 22
+"""Length of a stored hand configuration ``q``: the 6 wrist entries and 16 finger joints of both
+shipped hands (Allegro, LEAP); a hand with another joint count needs a schema version."""
 
 CERTIFICATE_COLUMNS: Final = {
     "certified": (pa.bool_(), None),
     "failed": (pa.string(), None),
     "squeezed": (pa.bool_(), None),
-    "pregrasp_q": (pa.float32(), 22),
+    "pregrasp_q": (pa.float32(), Q_SIZE),
     "pad_contacts": (pa.float32(), 9),
     "pad_normals": (pa.float32(), 9),
     "pad_depths": (pa.float32(), 3),
@@ -49,7 +52,7 @@ SCHEMA: Final = pa.schema(
         ("rest_pose", pa.list_(pa.float32(), 7)),
         ("rest_pose_index", pa.int32()),
         ("point_cloud", pa.list_(pa.list_(pa.float32(), 3))),
-        ("q", pa.list_(pa.float32(), 22)),
+        ("q", pa.list_(pa.float32(), Q_SIZE)),
         ("contacts", pa.list_(pa.float32(), 9)),
         ("normals", pa.list_(pa.float32(), 9)),
         ("forces", pa.list_(pa.float32(), 9)),
@@ -144,7 +147,7 @@ def records_table(
         _fixed(np.tile(np.asarray(rest_pose, float), (b, 1)), 7, pa.float32()),
         pa.array(np.full(b, rest_pose_index, np.int32)),
         cloud_rows.cast(SCHEMA.field("point_cloud").type),
-        _fixed(q, 22, pa.float32()),
+        _fixed(q, Q_SIZE, pa.float32()),
         _fixed(contacts, 9, pa.float32()),
         _fixed(normals, 9, pa.float32()),
         _fixed(forces, 9, pa.float32()),
@@ -170,5 +173,5 @@ def _certificate_columns(values: dict[str, np.ndarray], rows: int) -> list[pa.Ar
     return out
 
 
-__all__ = ["CERTIFICATE_COLUMNS", "CLOUDS_SCHEMA", "SCHEMA", "SCHEMA_VERSION", "clouds_table",
+__all__ = ["CERTIFICATE_COLUMNS", "CLOUDS_SCHEMA", "Q_SIZE", "SCHEMA", "SCHEMA_VERSION", "clouds_table",
            "records_table"]

@@ -119,7 +119,8 @@ class RecordStage:
     def columns(self) -> dict[str, np.ndarray]:
         """The accumulated rows as stacked columns (certificate columns under ``certificate``)."""
         keys = ("assignment", "q", "contacts", "normals", "forces", "residual")
-        shapes = {"assignment": (0, 3), "q": (0, 22), "contacts": (0, 3, 3), "normals": (0, 3, 3),
+        shapes = {"assignment": (0, 3), "q": (0, self.cfg.hand_spec.nq), "contacts": (0, 3, 3),
+                  "normals": (0, 3, 3),
                   "forces": (0, 3, 3), "residual": (0,)}
         out = {k: np.stack([r[k] for r in self.rows]) if self.rows else np.zeros(shapes[k])
                for k in keys}

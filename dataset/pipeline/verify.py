@@ -47,7 +47,7 @@ def verify_shard(rows: dict[str, Any], spec: str, config: GenerateConfig,
     asset = cached_asset(spec, config.mesh_density)
     pose = _as(rows, "rest_pose", (7,))[0] if len(rows["q"]) else np.r_[0, 0, 0, 1.0, 0, 0, 0]
     rot = quat_to_mat(pose[3:])
-    q = _as(rows, "q", (22,))
+    q = _as(rows, "q", (config.hand_spec.nq,))
     p, n, f = (_as(rows, k, (3, 3)) for k in ("contacts", "normals", "forces"))
     n = n / np.linalg.norm(n, axis=2, keepdims=True)
     out = mechanics(p, n, f, rot, config, float(np.linalg.norm(asset.extents)), rel)
@@ -87,7 +87,7 @@ def _approach_ok(rows: dict[str, Any], q: np.ndarray, certified: np.ndarray, ass
 
     probe = SceneProbe(asset, config.hand)
     probe.set_object_pose(pose)
-    pre = _as(rows, "pregrasp_q", (22,))
+    pre = _as(rows, "pregrasp_q", (config.hand_spec.nq,))
     for k in np.flatnonzero(certified):
         out[k] = path_clearance(probe, pre[k], q[k], config.certificate) >= 0
     return out

@@ -30,9 +30,10 @@ from dexgrasp_dataset.caches import expand_objects, is_mesh_path
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_dataset.io.manifest import read_manifest, record_shard, shard_problem
-from dexgrasp_dataset.io.schema import SCHEMA_VERSION, records_table
+from dexgrasp_dataset.io.schema import Q_SIZE, SCHEMA_VERSION, records_table
 from dexgrasp_dataset.io.shards import publish_shard, remove_stale_temporaries, safe_name, shard_path
 from dexgrasp_dataset.run.task import ObjectPlan, PoseResult, plan_object, run_pose
+from dexgrasp_env.errors import InvalidArgumentError
 
 
 @dataclass
@@ -113,7 +114,13 @@ def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConf
         config: generation parameters.
         workers: worker processes; backend: ``"process"`` or ``"ray"``.
         progress: show a tqdm bar over the pose tasks.
+
+    Raises:
+        InvalidArgumentError: a hand whose ``q`` the schema cannot store (``Q_SIZE`` entries).
     """
+    if config.hand_spec.nq != Q_SIZE:
+        raise InvalidArgumentError(f"hand {config.hand!r} has {config.hand_spec.nq} joints; the "
+                                   f"dataset schema stores q with {Q_SIZE}")
     t0 = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -110,10 +110,10 @@ def _limits(kinematics: HandKinematics) -> tuple[np.ndarray, np.ndarray]:
             kinematics.upper.detach().cpu().numpy().astype(np.float64))
 
 
-def _check_q(q: np.ndarray, name: str) -> np.ndarray:
+def _check_q(q: np.ndarray, name: str, nq: int) -> np.ndarray:
     q = np.asarray(q, dtype=np.float64)
-    if q.ndim != 2 or q.shape[1] != 22 or not np.all(np.isfinite(q)):
-        raise InvalidArgumentError(f"{name} must be finite with shape (B, 22), got shape {q.shape}")
+    if q.ndim != 2 or q.shape[1] != nq or not np.all(np.isfinite(q)):
+        raise InvalidArgumentError(f"{name} must be finite with shape (B, {nq}), got shape {q.shape}")
     return q
 
 
@@ -169,7 +169,7 @@ def refine(q0: np.ndarray, surface: MeshSurface, kinematics: HandKinematics,
     """Refine one seed ``q0`` (22,) against ``surface`` (world frame) above a table at
     ``table_height`` (m, world z). ``spheres``: the hand's collision spheres, built once by
     :func:`~dexgrasp_agents.planners.bilevel.collision.hand_spheres` and reusable."""
-    q0 = _check_q(np.atleast_2d(q0), "q0")[0]
+    q0 = _check_q(np.atleast_2d(q0), "q0", kinematics.hand.nq)[0]
     start = time.perf_counter()
     solver_model, judge_model = row_models(surface, kinematics, config, table_height, spheres)
     lower, upper = _limits(kinematics)
@@ -187,7 +187,7 @@ def refine_batch(q0s: np.ndarray, surface: MeshSurface, kinematics: HandKinemati
     ``sqp=False``: no SQP solve, a seed the pass left infeasible is returned at the pass's end
     point (failed, with its ``violation`` there). A result's ``seconds`` is its share of the LM
     pass plus its own SQP solve."""
-    q0s = _check_q(np.atleast_2d(q0s), "q0s")
+    q0s = _check_q(np.atleast_2d(q0s), "q0s", kinematics.hand.nq)
     start = time.perf_counter()
     solver_model, judge_model = row_models(surface, kinematics, config, table_height, spheres)
     lower, upper = _limits(kinematics)
