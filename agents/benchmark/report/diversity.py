@@ -40,7 +40,7 @@ def object_frame_contacts(t: TrialResult, hand: str = DEFAULT_HAND) -> np.ndarra
     return (world - pos) @ rot
 
 
-def _pad_sites(q: np.ndarray, hand: str) -> np.ndarray:
+def _pad_sites(q: np.ndarray, hand: str = DEFAULT_HAND) -> np.ndarray:
     from dexgrasp_dataset.caches import cached_kinematics
 
     kin = cached_kinematics(hand)
