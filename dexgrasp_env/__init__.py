@@ -2,7 +2,8 @@
 
 Importing this package registers the Gymnasium environment ``DexGrasp-v0``
 (``gym.make("DexGrasp-v0", object_name="sugar_box")``; see :class:`dexgrasp_env.env.DexGraspEnv`).
-``DexGraspEnv``, ``list_objects``, ``load_object`` and the protocol registry's
+``DexGraspEnv``, ``list_objects``, ``load_object``, the hand registry's ``list_hands`` and
+``get_hand`` (``gym.make("DexGrasp-v0", hand="leap")``) and the protocol registry's
 ``list_protocols``, ``get_protocol``, ``register_protocol`` and ``registered_protocol``
 (:mod:`dexgrasp_env.execution.registry`) are imported on first use, so that
 ``import dexgrasp_env`` stays light.
@@ -37,6 +38,8 @@ register(id="DexGrasp-v0", entry_point="dexgrasp_env.env:DexGraspEnv")
 
 _LAZY = {
     "DexGraspEnv": ("dexgrasp_env.env", "DexGraspEnv"),
+    "get_hand": ("dexgrasp_env.hand", "get_hand"),
+    "list_hands": ("dexgrasp_env.hand", "list_hands"),
     "list_objects": ("dexgrasp_env.objects", "list_objects"),
     "load_object": ("dexgrasp_env.objects", "load_object"),
     "list_protocols": ("dexgrasp_env.execution", "list_protocols"),
@@ -55,6 +58,6 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'dexgrasp_env' has no attribute {name!r}")
 
 
-__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "get_protocol",
-           "list_objects", "list_protocols", "load_object", "register_protocol",
+__all__ = ["Certificate", "DexGraspEnv", "DexGraspError", "GraspPlan", "get_hand", "get_protocol",
+           "list_hands", "list_objects", "list_protocols", "load_object", "register_protocol",
            "registered_protocol"]

@@ -13,9 +13,10 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from dexgrasp_env.cli import (ArgumentParser, add_no_progress, object_set_choices, protocol_choices,
-                              run_command)
+from dexgrasp_env.cli import (ArgumentParser, add_no_progress, hand_choices, object_set_choices,
+                              protocol_choices, run_command)
 from dexgrasp_env.errors import EXIT_DONE, EXIT_FAILED
+from dexgrasp_env.hand import DEFAULT_HAND
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -63,9 +64,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="kg/m^3 for mesh-folder objects missing from masses.json; default: 500")
     p.add_argument("--object-mass", default="assumed", choices=OBJECT_MASS,
                    help="assumed (the planner is told no mass: it certifies a payload capacity, "
-                        "kg, and prefers the grasp with the larger one; the paper's setting) or "
-                        "known (each observation states the simulator's mass as 'object_mass', "
-                        "kg, as a task giving its payload would)")
+                         "kg, and prefers the grasp with the larger one; the paper's setting) or "
+                         "known (each observation states the simulator's mass as 'object_mass', "
+                         "kg, as a task giving its payload would)")
+    p.add_argument("--hand", default=DEFAULT_HAND, choices=hand_choices(),
+                   help="the hand of the scene and the planners (the registry's, "
+                        "dexgrasp_env.list_hands(); builtin is allegro's former name)")
     p.add_argument("--no-render", action="store_true", help="skip the rendered images")
     p.add_argument("--video", action="store_true",
                    help="also record each planner's first trial per object as a short video")
@@ -89,7 +93,7 @@ def _run(args: argparse.Namespace) -> int:
         backend=args.backend, point_cloud=args.point_cloud, point_noise=args.point_noise,
         n_points=args.points, rejected_trials=args.rejected_trials,
         export_dir=args.export_dexgraspbench, default_density=args.default_density,
-        object_mass=args.object_mass,
+        object_mass=args.object_mass, hand=args.hand,
         render=not args.no_render, video=args.video, progress=not args.no_progress)
     print(format_report(result))
     if result.out_dir is not None:

@@ -41,6 +41,7 @@ from dexgrasp_dataset.io.schema import clouds_table
 from dexgrasp_dataset.io.shards import (clouds_path, publish_shard, remove_stale_temporaries,
                                         safe_name, shard_path)
 from dexgrasp_dataset.seeding import stream_rng
+from dexgrasp_env.hand import DEFAULT_HAND
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.sim.arena import CAMERA_SIZE
 from dexgrasp_env.objects.loader import MESH_DENSITY
@@ -73,7 +74,7 @@ class CloudSettings:
     n_points: int = 1024
     camera_size: tuple[int, int] = CAMERA_SIZE
     point_noise: float = 0.0
-    hand: str = "builtin"
+    hand: str = DEFAULT_HAND
     physics: str = "default"
     mesh_density: float = MESH_DENSITY
 

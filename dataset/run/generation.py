@@ -30,9 +30,10 @@ from dexgrasp_dataset.caches import expand_objects, is_mesh_path
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_dataset.io.manifest import read_manifest, record_shard, shard_problem
-from dexgrasp_dataset.io.schema import SCHEMA_VERSION, records_table
+from dexgrasp_dataset.io.schema import Q_SIZE, SCHEMA_VERSION, records_table
 from dexgrasp_dataset.io.shards import publish_shard, remove_stale_temporaries, safe_name, shard_path
 from dexgrasp_dataset.run.task import ObjectPlan, PoseResult, plan_object, run_pose
+from dexgrasp_env.errors import InvalidArgumentError
 
 
 @dataclass
@@ -52,10 +53,10 @@ class RunSummary:
 
 
 def _info(config: GenerateConfig, objects: list[str]) -> dict[str, Any]:
-    from dexgrasp_env.hand.model import builtin_hand_xml_path
-
+    hand = config.hand_spec
+    model = hand.mjcf.name if hand.mjcf is not None else hand.source
     return {"schema_version": SCHEMA_VERSION, "format": "dexgrasp grasp dataset (parquet shards)",
-            "hand": {"source": config.hand, "model": builtin_hand_xml_path().name},
+            "hand": {"source": hand.name, "name": hand.name, "model": model},
             "objects": objects, "parameters": config.parameters(),
             "seeds": {"run": config.seed, "derivation": "numpy SeedSequence([seed, crc32(object), pose, stream])"},
             "pad_target": "contact - pad_depth * normal",
@@ -113,7 +114,13 @@ def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConf
         config: generation parameters.
         workers: worker processes; backend: ``"process"`` or ``"ray"``.
         progress: show a tqdm bar over the pose tasks.
+
+    Raises:
+        InvalidArgumentError: a hand whose ``q`` the schema cannot store (``Q_SIZE`` entries).
     """
+    if config.hand_spec.nq != Q_SIZE:
+        raise InvalidArgumentError(f"hand {config.hand!r} has {config.hand_spec.nq} joints; the "
+                                   f"dataset schema stores q with {Q_SIZE}")
     t0 = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -93,7 +93,7 @@ def planned_squeeze(physics: Physics, q: np.ndarray, forces: np.ndarray,
     """The squeeze target (22,) ``q + k J(q)^T f`` with the Jacobians at the planned ``q``
     (computed on a scratch copy of the state, as DexGraspBench's ``squeeze_qpos``), clipped to
     the joint limits, and the forces (3, 3) N used (the default squeeze when all zero)."""
-    scratch = Physics(physics.model, mujoco.MjData(physics.model))
+    scratch = Physics(physics.model, mujoco.MjData(physics.model), physics.hand)
     scratch.data.qpos[:] = physics.data.qpos
     scratch.set_hand_q(q)
     if not np.any(forces):

@@ -14,7 +14,6 @@ from dexgrasp_env.execution.episode import Episode
 from dexgrasp_env.execution.phases import FrameCallback, PhaseRunner
 from dexgrasp_env.execution.registry import get_protocol
 from dexgrasp_env.execution.schedule import Segment
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics, validate_q
 from dexgrasp_env.sim.presets import model_preset
 
@@ -29,11 +28,11 @@ def _validate_forces(contact_forces: np.ndarray) -> np.ndarray:
     return forces
 
 
-def _diverged_info(error: Diverged) -> dict:
+def _diverged_info(error: Diverged, grasp_fingers: tuple[str, ...]) -> dict:
     """The outcome terms of a diverged episode: a failure, never a measurement."""
     return {"is_success": False, "lift_height": float("nan"),
             "object_displacement": float("nan"),
-            "finger_contact": {f: False for f in GRASP_FINGERS},
+            "finger_contact": {f: False for f in grasp_fingers},
             "diverged_phase": error.phase}
 
 
@@ -49,7 +48,8 @@ def execute_plan(physics: Physics, q: np.ndarray, contact_forces: np.ndarray, *,
             preset (read from the model) fills the ``None`` fields of ``config``
             (:meth:`~dexgrasp_env.execution.protocol.Protocol.configure`: the preset's gains
             and push mass; the grasp style, docs/protocols.md).
-        q: (22,) planned hand configuration (m, rad); targets outside the joint limits are
+        q: (nq,) planned hand configuration of the scene's hand (``physics.hand``; m, rad);
+            targets outside the joint limits are
             clipped and their names reported in ``info["clipped_joints"]``.
         contact_forces: (3, 3) forces (N, world) the hand applies to the object at (thumb,
             index, middle); all zeros = default squeeze (each pad towards the pads' centroid
@@ -59,7 +59,7 @@ def execute_plan(physics: Physics, q: np.ndarray, contact_forces: np.ndarray, *,
             fc and tabletop tests) are built in.
         frame_callback: called as ``frame_callback(physics, phase)`` about every
             ``callback_every`` sim steps (e.g. to record video frames).
-        pregrasp: (22,) where the hand starts (the plan's pre-grasp); None = the default
+        pregrasp: (nq,) where the hand starts (the plan's pre-grasp); None = the default
             ``pregrasp_configuration(q, config.pregrasp_backoff)``.
         schedule: a list to which every segment run is appended, in order: the hand-target
             schedule the robot pipeline streams (:mod:`~dexgrasp_env.execution.schedule`).
@@ -79,13 +79,13 @@ def execute_plan(physics: Physics, q: np.ndarray, contact_forces: np.ndarray, *,
         {phase: s}, wall_time (s), protocol, physics.
 
     Raises:
-        InvalidArgumentError: q or pregrasp is not a finite (22,) array or contact_forces not
+        InvalidArgumentError: q or pregrasp is not a finite (nq,) array or contact_forces not
             finite (3, 3).
         UnknownNameError: protocol is not registered (the message lists the registered ones).
     """
     chosen = get_protocol(protocol)
-    q, forces = validate_q(q), _validate_forces(contact_forces)
-    pregrasp = None if pregrasp is None else validate_q(pregrasp)
+    q, forces = validate_q(q, physics.hand), _validate_forces(contact_forces)
+    pregrasp = None if pregrasp is None else validate_q(pregrasp, physics.hand)
     preset = model_preset(physics.model)
     config = chosen.configure(config, preset)
     wall = time.perf_counter()
@@ -96,7 +96,7 @@ def execute_plan(physics: Physics, q: np.ndarray, contact_forces: np.ndarray, *,
         info = chosen.run(episode)
         info.update(diverged=False, warnings=[])
     except Diverged as error:
-        info = _diverged_info(error)
+        info = _diverged_info(error, physics.hand.grasp_fingers)
         info.update(diverged=True, warnings=list(error.warnings))
     record = episode.record
     info.update(max_penetration=record.max_penetration,

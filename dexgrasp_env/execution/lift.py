@@ -15,7 +15,6 @@ from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.episode import Episode, Phase, Snapshot
 from dexgrasp_env.execution.protocol import Protocol
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics
 
 MIN_RISE = 0.05
@@ -73,7 +72,7 @@ class LiftProtocol(Protocol):
         rise = float(obj_end[2] - marks["start"].object_pos[2])
         slip = (obj_end - at_lift.object_pos) - np.array([0.0, 0.0, wrist_rise])
         contacts = physics.finger_object_contacts()
-        finger_contact = {f: contacts[f] for f in GRASP_FINGERS}
+        finger_contact = {f: contacts[f] for f in physics.hand.grasp_fingers}
         success = (wrist_rise > 0 and rise >= config.lift_ratio * wrist_rise
                    and not physics.object_table_contact() and all(finger_contact.values()))
         return {"is_success": bool(success), "lift_height": rise, "wrist_rise": wrist_rise,

@@ -26,7 +26,6 @@ from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.episode import Episode, Snapshot
 from dexgrasp_env.execution.phases import PhaseRunner
 from dexgrasp_env.execution.protocol import Protocol
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics
 
 DIRECTIONS = {"-x": (-1, 0, 0), "+x": (1, 0, 0), "-y": (0, -1, 0), "+y": (0, 1, 0),
@@ -104,7 +103,7 @@ class SixDirectionProtocol(Protocol):
         return {"is_success": bool(success), "lift_height": 0.0, "push_mass": notes["push_mass"],
                 "object_displacement": max((r["displacement"] for r in results.values()),
                                            default=0.0),
-                "finger_contact": {f: contacts[f] for f in GRASP_FINGERS},
+                "finger_contact": {f: contacts[f] for f in physics.hand.grasp_fingers},
                 "directions": dict(results),
                 "pregrasp_penetration": notes["pregrasp_penetration"],
                 "pregrasp_rejected": bool(rejected)}

@@ -27,7 +27,6 @@ from dexgrasp_env.execution.bench import admit_pregrasp, floating_object, pose_e
 from dexgrasp_env.execution.config import ExecutionConfig
 from dexgrasp_env.execution.episode import Episode, Phase, Snapshot
 from dexgrasp_env.execution.protocol import Protocol
-from dexgrasp_env.hand.layout import GRASP_FINGERS
 from dexgrasp_env.sim.physics import Physics
 
 
@@ -81,7 +80,7 @@ class TabletopProtocol(Protocol):
                    and turned < config.max_push_rotation)
         return {"is_success": bool(success), "lift_height": float(pos[2] - start.object_pos[2]),
                 "push_mass": notes["push_mass"], "object_displacement": moved, "rotation": turned,
-                "finger_contact": {f: contacts[f] for f in GRASP_FINGERS},
+                "finger_contact": {f: contacts[f] for f in physics.hand.grasp_fingers},
                 "pregrasp_penetration": notes["pregrasp_penetration"],
                 "pregrasp_rejected": bool(rejected)}
 

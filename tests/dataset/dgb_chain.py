@@ -9,7 +9,7 @@ import numpy as np
 from conftest import TINY
 
 from dexgrasp_dataset.caches import cached_model
-from dexgrasp_env.hand.model import hand_spec
+from dexgrasp_env.hand.model import hand_mjspec
 from dexgrasp_env.hand.pose import q_wrist_from_palm_pose
 from dexgrasp_env.rotations import quat_to_mat
 from dexgrasp_env.sim.physics import Physics
@@ -20,7 +20,7 @@ class MenagerieChain:
     MJCF's palm-to-site and palm-to-geom transforms for the finger joints (16,)."""
 
     def __init__(self) -> None:
-        self.model = hand_spec("builtin").compile()
+        self.model = hand_mjspec("allegro").compile()
         self.data = mujoco.MjData(self.model)
         r = np.zeros(9)
         mujoco.mju_quat2Mat(r, np.array([0.0, 1.0, 0.0, 1.0]) / np.sqrt(2.0))
