@@ -147,7 +147,7 @@ class RobotConfig:
         box and the denoising of this config; the planning frame's table top is z = 0 when the
         cloud shows no table."""
         return PerceptionConfig(table_height=self.table_height, table_tolerance=self.table_tolerance,
-                                crop=self.crop, smoothing_neighbours=max(1, self.smoothing_neighbours))
+                                crop=self.crop, smoothing_neighbours=self.smoothing_neighbours)
 
 
 _SECTIONS = {"execution": ExecutionConfig, "limits": SafetyLimits,
