@@ -9,9 +9,9 @@ actuators' torque range, and a sweep of the executor's approach path. Thresholds
 """
 
 from dexgrasp_env.certificate.certify import Certifier, critical_mu
-from dexgrasp_env.certificate.config import LOAD_CASES, CertificateConfig
+from dexgrasp_env.certificate.config import CAPACITY_SEARCHES, LOAD_CASES, CertificateConfig
 from dexgrasp_env.certificate.load import LoadSolution, solve_load
 from dexgrasp_env.certificate.probe import PadContact, ProbeResult, SceneProbe
 
-__all__ = ["LOAD_CASES", "CertificateConfig", "Certifier", "LoadSolution", "PadContact",
+__all__ = ["CAPACITY_SEARCHES", "LOAD_CASES", "CertificateConfig", "Certifier", "LoadSolution", "PadContact",
            "ProbeResult", "SceneProbe", "critical_mu", "solve_load"]

@@ -214,8 +214,12 @@ class Certifier:
             if not failed:
                 failed.extend("capacity" if p == "lift" else "push_capacity" for p in cfg.capacity)
             return None, None
-        ladder = sorted({*cfg.payload_levels, need} | ({start} if start is not None else set()))
-        first = start if start is not None else need if self.mass is not None else ladder[-1]
+        if cfg.capacity_search == "required" and self.mass is not None and not exhaustive:
+            ladder = [need]  # the verdict only: one simulation per protocol
+        else:
+            ladder = sorted({*cfg.payload_levels, need} | ({start} if start is not None else set()))
+        first = need if len(ladder) == 1 else (start if start is not None else
+                                               need if self.mass is not None else ladder[-1])
         pre = plan.pregrasp if plan.pregrasp is not None else self._pregrasp(plan.q, 0.1)
         out: dict[str, Capacity] = {}
         for protocol in cfg.capacity:

@@ -30,6 +30,11 @@ The design payload is the stated mass x ``payload_margin``, or the top of ``payl
 no mass is stated (:meth:`dexgrasp_env.certificate.Certifier.design_mass`)."""
 CHECKS = ("limits", "pad_depth", "pad_offset", "clearance", "support", "wrench", "load", "approach")
 """The certificate's analytic checks (each may gate, :attr:`CertificateConfig.gates`)."""
+CAPACITY_SEARCHES = ("bisect", "required")
+"""How a capacity is searched: ``bisect`` the payload ladder (the capacity to a ladder level:
+calibration, and the planners, which prefer the stronger grasp); ``required`` tests only the
+required payload of a stated mass (one simulation per protocol: the dataset, whose records only
+need the verdict)."""
 DEFAULT_PAYLOADS = (0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0)
 """kg: the payload ladder a capacity is searched on (the dev set's masses span 0.03-0.8 kg)."""
 
@@ -71,6 +76,12 @@ class CertificateConfig:
         payload_levels: the payload ladder (kg) capacities are searched on.
         payload_margin: a stated mass m must be held at ``payload_margin x m`` (the simulator's
             outcome flips for a few percent of grasps between nearby conditions).
+        capacity_search: how many payloads a capacity simulates (see :data:`CAPACITY_SEARCHES`):
+            ``bisect`` the ladder (and the required payload) by bisection; ``required`` only
+            the required payload when a mass is stated (the verdict is the same, the capacity
+            is then the required payload or 0; an exhaustive certification, the calibration
+            data, always bisects). A capacity is always the largest tested
+            payload that held: a lower bound of what the grasp holds.
         formation_mass: the model's mass (kg) while the capacity simulation forms the grasp.
         load: the squeeze QP's analytic load cases (see :data:`LOAD_CASES`), tried in full, then
             without ``lift`` and ``push``, then with none (the squeeze alone).
@@ -103,6 +114,7 @@ class CertificateConfig:
     capacity: tuple[str, ...] = ("lift",)
     payload_levels: tuple[float, ...] = DEFAULT_PAYLOADS
     payload_margin: float = 1.2
+    capacity_search: str = "bisect"
     formation_mass: float = 0.1
     load: tuple[str, ...] = ("lift", "dexgraspbench")
     gates: tuple[str, ...] = ("limits", "support")
@@ -131,6 +143,7 @@ class CertificateConfig:
         _choices("load case", self.load, LOAD_CASES)
         _choices("capacity protocol", self.capacity, CAPACITY_PROTOCOLS)
         _choices("gating check", self.gates, CHECKS)
+        _choices("capacity search", (self.capacity_search,), CAPACITY_SEARCHES)
         levels = [float(x) for x in self.payload_levels]
         if not levels or levels != sorted(set(levels)) or levels[0] <= 0:
             raise InvalidArgumentError(f"payload_levels must be distinct masses > 0 kg in ascending "
@@ -178,4 +191,4 @@ def _choices(kind: str, values: tuple[str, ...], valid: tuple[str, ...]) -> None
         raise InvalidArgumentError(f"unknown {kind} {bad[0]!r}; valid choices: {', '.join(valid)}")
 
 
-__all__ = ["CHECKS", "DEFAULT_PAYLOADS", "LOAD_CASES", "CertificateConfig"]
+__all__ = ["CAPACITY_SEARCHES", "CHECKS", "DEFAULT_PAYLOADS", "LOAD_CASES", "CertificateConfig"]

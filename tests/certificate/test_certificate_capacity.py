@@ -146,3 +146,33 @@ def test_the_hull_over_a_concavity_is_not_supported():
     normals = hull.face_normals[faces[real]]
     gaps = support_gaps(tree, cloud, pts[real] - 0.002 * normals, normals, lateral)
     assert np.mean(gaps <= gap) > 0.97, np.quantile(gaps, [0.5, 0.9, 0.99])
+
+
+def test_required_search_gives_the_bisection_verdict_with_one_simulation(sugar_plans):
+    """The dataset's ``capacity_search="required"`` simulates only the required payload per
+    protocol, and certifies exactly the plans the full bisection certifies (the verdict is
+    capacity >= required either way); its capacities are the required payload or 0."""
+    from dataclasses import replace
+
+    from dexgrasp_dataset.config import dataset_certificate
+
+    asset, pose, plans = sugar_plans
+    required = dataset_certificate()
+    assert required.capacity_search == "required"
+    bisect = replace(required, capacity_search="bisect")
+    mass = 0.1  # kg: four of the five hold it through both protocols, one does not (measured)
+    verdicts = {}
+    for name, config in (("bisect", bisect), ("required", required)):
+        cert = Certifier(asset, pose, config, mass=mass)
+        certs = [cert.certify(p) for p in plans]
+        verdicts[name] = [c.certified for c in certs]
+        tested = [results for _, results in cert.capacity_probe()._memory.values()]
+        if name == "required":
+            need = cert.required_payload
+            assert all(list(r) == [need] for r in tested), tested
+            caps = [cert.certify(p) for p in plans]
+            assert all(c.capacity_kg in (0.0, need) for c in caps)
+        else:
+            assert max(len(r) for r in tested) > 1, tested
+    assert verdicts["bisect"] == verdicts["required"], verdicts
+    assert 0 < sum(verdicts["required"]) < len(plans), verdicts
