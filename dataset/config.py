@@ -16,9 +16,13 @@ def dataset_certificate(hand: str | HandSpec | None = None) -> CertificateConfig
     margin, through the simulated ``lift`` and the ``six_direction`` pushes (a record is replayed
     under every protocol, so it must hold under each); force closure gates too (the pushes come
     from every direction: docs/certificate.md). ``hand`` (default: the default hand) gives the
-    pad band and the squeeze force bounds (:meth:`CertificateConfig.for_hand`)."""
+    pad band and the squeeze force bounds (:meth:`CertificateConfig.for_hand`). Each protocol
+    simulates only the required payload (``capacity_search="required"``: a record needs the
+    verdict, and one simulation per protocol is a third of the bisection's); a ``--no-certify``
+    run, the calibration data, still bisects every capacity."""
     return CertificateConfig.for_hand(hand, capacity=("lift", "six_direction"),
-                                      gates=("limits", "support", "wrench"))
+                                      gates=("limits", "support", "wrench"),
+                                      capacity_search="required")
 
 
 @dataclass(frozen=True)
@@ -51,6 +55,12 @@ class GenerateConfig:
         hand: the hand, a registered name (``dexgrasp_env.list_hands()``; stored as its
             registered name, so ``"builtin"`` becomes ``"allegro"``); physics: scene physics preset.
         mesh_density: density (kg/m^3) given to objects loaded from mesh paths.
+        max_payload_kg: the records' certificate holds the object's true mass, but at most this
+            many kg (each x the certificate's ``payload_margin``): a hand that cannot hold a heavy
+            object at every rest pose still gets that pose's strongest grasp shapes
+            (:meth:`payload_kg`); None: always the true mass. Default 0.1 kg, the payload
+            DexGraspBench's evaluator gives every object; chosen on the training objects
+            (docs/dataset.md, "Coverage").
         min_finger_gap, max_finger_gap: index-middle contact distance bounds (m) of the
             candidate pruning; max_thumb_reach: thumb-finger contact distance bound (m) (None:
             the hand's reach numbers);
@@ -109,6 +119,7 @@ class GenerateConfig:
     hand: str = DEFAULT_HAND
     physics: str = "default"
     mesh_density: float = MESH_DENSITY
+    max_payload_kg: float | None = 0.1
     min_finger_gap: float = 0.015
     max_finger_gap: float | None = None
     max_thumb_reach: float | None = None
@@ -158,7 +169,8 @@ class GenerateConfig:
                 f"pad_band {self.pad_band} m must bracket -pad_depth = {-self.pad_depth} m")
         if not self.reach_bin > 0:
             raise InvalidArgumentError(f"reach_bin must be > 0, got {self.reach_bin}")
-        for name in ("reach_max_distance", "max_ik_attempts", "hopeless_attempts", "max_candidates"):
+        for name in ("reach_max_distance", "max_ik_attempts", "hopeless_attempts", "max_candidates",
+                     "max_payload_kg"):
             value = getattr(self, name)
             if value is not None and not value > 0:
                 raise InvalidArgumentError(f"{name} must be > 0 or None, got {value}")
@@ -178,6 +190,11 @@ class GenerateConfig:
             if name == "hand" or getattr(self, name) is None:
                 object.__setattr__(self, name, value)
         object.__setattr__(self, "pad_band", tuple(float(x) for x in self.pad_band))
+
+    def payload_kg(self, true_mass: float) -> float:
+        """The payload (kg) a record of an object of ``true_mass`` kg is certified to hold (before
+        the certificate's margin): the true mass, at most :attr:`max_payload_kg`."""
+        return float(true_mass if self.max_payload_kg is None else min(true_mass, self.max_payload_kg))
 
     @property
     def hand_spec(self) -> HandSpec:

@@ -2,7 +2,8 @@
 
 Each kinematically feasible record first gets the paper's contact forces (the internal-force QP,
 re-verified from its float32 values). Then :class:`dexgrasp_env.certificate.Certifier` completes
-and certifies it at the task's rest pose, on the true object and its true mass: its forces become
+and certifies it at the task's rest pose, on the true object and its true mass (at most
+``config.max_payload_kg``, :meth:`GenerateConfig.payload_kg`): its forces become
 the squeeze QP's, it gets a pre-grasp whose approach is clear, and every term of its certificate
 (the simulated payload capacities included) is stored with it. With ``config.certify`` only the
 certified records are kept; without, every record is kept with its certificate (``certified``,

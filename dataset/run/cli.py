@@ -48,6 +48,10 @@ def build_parser() -> ArgumentParser:
     g.add_argument("--out", default="data/grasps", help="dataset folder (created; a rerun resumes)")
     g.add_argument("--max-grasps-per-pose", type=int, default=None,
                    help="cap on records per rest pose (a seeded subsample); default: all")
+    g.add_argument("--max-payload-kg", type=_payload, default=GenerateConfig.max_payload_kg,
+                   metavar="KG", help="records are certified to hold the object's true mass, at "
+                                      "most this many kg (x the certificate's margin); 'none': "
+                                      "always the true mass")
     g.add_argument("--mu", type=float, default=d.mu,
                    help="friction coefficient of the wrench-closure test and the force QP")
     g.add_argument("--hand", default=d.hand, choices=hand_choices(),
@@ -66,6 +70,9 @@ def build_parser() -> ArgumentParser:
                         "(clouds-<object>-<pose>.parquet); 0: none")
     g.add_argument("--backend", choices=BACKENDS, default="process",
                    help="worker pool: process (multiprocessing) or ray")
+    g.add_argument("--address", default=None, metavar="HOST:PORT",
+                   help="with --backend ray: the Ray cluster's head (as 'ray start --head' "
+                        "prints it); default: RAY_ADDRESS, else a local Ray instance")
     add_no_progress(g)
     c = sub.add_parser("add-camera-clouds",
                        help="add K camera clouds per rest pose to an existing dataset folder "
@@ -149,14 +156,27 @@ def _check(a: argparse.Namespace) -> int:
     return EXIT_DONE if report.intact else EXIT_BAD_INPUT
 
 
+def _payload(text: str) -> float | None:
+    """``--max-payload-kg``: kg > 0, or ``none``."""
+    if text.strip().lower() == "none":
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a payload > 0 kg or 'none', got {text!r}")
+    return value
+
+
 def _generate(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.run.generation import generate
 
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu, hand=a.hand,
                          max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify,
-                         certificates=not a.no_certificates,
+                         certificates=not a.no_certificates, max_payload_kg=a.max_payload_kg,
                          camera_clouds=a.camera_clouds)
-    s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend,
+    s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend, address=a.address,
                  progress=not a.no_progress)
     for name, why in sorted(s.repaired.items()):
         print(f"regenerated broken shard {name}: {why}", file=sys.stderr)
@@ -166,6 +186,10 @@ def _generate(a: argparse.Namespace) -> int:
         print(f"camera clouds: wrote {len(s.clouds_written)} files, skipped "
               f"{len(s.clouds_skipped)} finished ({a.camera_clouds} per rest pose)")
     print(f"dataset: {Path(a.out).resolve()}  (meta/info.json, shard-*.parquet)")
+    if s.written or s.skipped:
+        from dexgrasp_dataset.run.coverage import format_coverage, pose_coverage
+
+        print(format_coverage(pose_coverage(a.out)))
     for f in s.failures:
         print(f"FAILED {f['object']} pose {f['pose_index']}: {f['error'].strip().splitlines()[-1]}",
               file=sys.stderr)
@@ -186,9 +210,11 @@ def _add_clouds(a: argparse.Namespace) -> int:
 
 
 def _stats(a: argparse.Namespace) -> int:
+    from dexgrasp_dataset.run.coverage import format_coverage, pose_coverage
     from dexgrasp_dataset.run.stats import counts, failures_text, format_counts, stats_png
 
     print(format_counts(counts(a.dir)))
+    print(format_coverage(pose_coverage(a.dir)))
     fails = failures_text(a.dir)
     if fails:
         print(fails)

@@ -102,8 +102,9 @@ def _run_pose(result: PoseResult, pose: dict, cfg: GenerateConfig) -> None:
     kf = KinematicFilter(cached_kinematics(cfg.hand), checker, asset.sdf_mesh, cloud.rotation,
                          position, cfg)
     length = float(np.linalg.norm(asset.extents))
-    certifier = (Certifier(asset, np.r_[position, quat], cfg.certificate, mass=asset.mass,
-                           hand=cfg.hand) if cfg.certify or cfg.certificates else None)
+    certifier = (Certifier(asset, np.r_[position, quat], cfg.certificate,
+                           mass=cfg.payload_kg(asset.mass), hand=cfg.hand)
+                 if cfg.certify or cfg.certificates else None)
     stage = RecordStage(cloud, cfg, length, certifier)
     table = cached_reach(cfg.hand, cfg.reach_samples, cfg.reach_seed)
     t_reach = time.perf_counter()

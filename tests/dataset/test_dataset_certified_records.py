@@ -166,8 +166,9 @@ def test_certified_records_hold_in_mujocos_geometry_and_an_independent_lp(runs):
             moment = sum(np.cross(p - com, f) for p, f in zip(points, forces))
             assert np.linalg.norm(moment) <= 1e-4 * scale, tag  # N m, at 1e-3 x 0.1 m
             assert np.all(-(forces * normals).sum(1) >= cert.f_min * (1 - 1e-4)), tag
-            # every load case, with reactions found by linprog inside the simulators' cones
-            weight = cert.load_factor * mass * (cert.gravity + cert.lift_accel)
+            # every load case, with reactions found by linprog inside the simulators' cones; the
+            # payload is the object's mass, at most the run's max_payload_kg
+            weight = cert.load_factor * CONFIG.payload_kg(mass) * (cert.gravity + cert.lift_accel)
             lift = np.r_[0.0, 0.0, -weight, 0.0, 0.0, 0.0]
             assert _carries(points, normals, forces, com, lift, cert.default_friction, cert.f_max), \
                 f"{tag}: the lift load ({weight:.2f} N) cannot be carried"

@@ -89,7 +89,10 @@ def test_uncertified_records_keep_their_certificates(tmp_path: Path) -> None:
     for k in range(3):  # the first shard (the evaluation pose's, if another, is the second)
         assert rows["certified"][k] == (rows["failed"][k] == "")
         assert np.isfinite(rows["capacity_kg"][k]) and np.isfinite(rows["push_capacity_kg"][k])
-        assert rows["required_kg"][k] > load_sugar_mass()
+        # the true mass, at most max_payload_kg, x the certificate's margin
+        required = cfg.certificate.payload_margin * min(load_sugar_mass(), cfg.max_payload_kg)
+        assert cfg.max_payload_kg < load_sugar_mass()
+        assert abs(rows["required_kg"][k] - required) < 1e-6
         if rows["certified"][k]:
             assert rows["capacity_kg"][k] >= rows["required_kg"][k]
     for check, ok in verify_shard(rows, "sugar_box", cfg).items():
