@@ -1,5 +1,6 @@
 """``meta/``: ``info.json`` (schema version, hand, objects, every parameter and seed), one JSON per
-object (its rest poses), and one JSON per failed task. All written atomically."""
+object (its rest poses), one JSON per finished task (its counts and stage times: where its
+candidates went and why it stopped) and one per failed task. All written atomically."""
 
 from __future__ import annotations
 
@@ -134,6 +135,18 @@ def failure_path(out_dir: Path, object_name: str, pose_index: int | None) -> Pat
     """``meta/failed-<name>[-<pose>].json``: why a task failed (removed once it succeeds)."""
     tag = "" if pose_index is None else f"-{pose_index:02d}"
     return meta_dir(out_dir) / f"failed-{safe_name(object_name)}{tag}.json"
+
+
+def task_report_path(out_dir: Path, object_name: str, pose_index: int) -> Path:
+    """``meta/task-<name>-<pose>.json``: the counts and stage times of the task that wrote the
+    shard of (object, pose): how many candidates, IK attempts and records, where the others were
+    lost, and why it stopped (``stopped_by``)."""
+    return meta_dir(out_dir) / f"task-{safe_name(object_name)}-{pose_index:02d}.json"
+
+
+def list_task_reports(out_dir: Path) -> list[dict[str, Any]]:
+    """Every task report of a dataset folder (``object``, ``pose_index``, ``counts``, ``times``)."""
+    return [read_json(p) for p in sorted(meta_dir(out_dir).glob("task-*.json"))]
 
 
 def list_failures(out_dir: Path) -> list[dict[str, Any]]:

@@ -18,6 +18,7 @@
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -105,14 +106,17 @@ def _fail(out: Path, summary: RunSummary, key: str, pose: int | None, spec: str,
 
 
 def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConfig = GenerateConfig(),
-             *, workers: int = 1, backend: str = "process", progress: bool = True) -> RunSummary:
+             *, workers: int = 1, backend: str = "process", address: str | None = None,
+             progress: bool = True) -> RunSummary:
     """Generate (or resume) a dataset in ``out_dir``; see the module docstring.
 
     Args:
         objects: ``--objects`` text or a list of specs (names, ``ycb:<name>``, paths, set names).
         out_dir: dataset folder (created).
         config: generation parameters.
-        workers: worker processes; backend: ``"process"`` or ``"ray"``.
+        workers: worker processes; backend: ``"process"`` or ``"ray"``; address: the Ray
+            cluster's head (``host:port``; :func:`~dexgrasp_dataset.run.pool.make_pool`). The
+            records do not depend on the backend, the address or the worker count.
         progress: show a tqdm bar over the pose tasks.
 
     Raises:
@@ -132,7 +136,7 @@ def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConf
 
         write_settings(out, _cloud_settings(config).to_json())
     summary = RunSummary(out_dir=out)
-    pool = make_pool(backend, workers)
+    pool = make_pool(backend, workers, address)
     try:
         plans = _plans(pool, specs, config, out, summary)
         jobs = _pose_jobs(plans, config, out, summary)
@@ -207,14 +211,22 @@ def _publish(res: PoseResult, out: Path, summary: RunSummary) -> None:
                           c["point_cloud"], c["q"], c["contacts"], c["normals"], c["forces"],
                           c["assignment"], c["residual"], c.get("certificate"))
     path = shard_path(out, res.name, res.pose_index)
+    report = {"object": res.name, "pose_index": res.pose_index, "times": dict(res.times),
+              "counts": res.counts}
+    # the report first: a run killed between the two regenerates the shard and rewrites it
+    meta.write_json(meta.task_report_path(out, res.name, res.pose_index),
+                    json.loads(json.dumps(report, default=_plain)))
     publish_shard(table, path)
     record_shard(out, path)
     meta.failure_path(out, key, res.pose_index).unlink(missing_ok=True)
     summary.written.append(path)
     summary.records += table.num_rows
-    summary.tasks.append({"object": res.name, "pose_index": res.pose_index,
-                          "times": {**res.times, "write": time.perf_counter() - t0},
-                          "counts": res.counts})
+    report["times"]["write"] = time.perf_counter() - t0
+    summary.tasks.append(report)
+
+def _plain(value: Any) -> Any:
+    """numpy scalars (the task's counts) as plain JSON numbers."""
+    return value.item() if hasattr(value, "item") else str(value)
 
 
 __all__ = ["RunSummary", "generate", "safe_name"]

@@ -112,7 +112,7 @@ class ProcessPool:
         self._executor.shutdown(wait=True, cancel_futures=True)
 
 
-def make_pool(backend: str, workers: int) -> Any:
+def make_pool(backend: str, workers: int, address: str | None = None) -> Any:
     """A pool with ``imap_unordered`` / ``close`` / ``join`` running :func:`init_worker` first.
 
     ``backend="process"`` with one worker runs the tasks in this process (:class:`InProcessPool`).
@@ -120,15 +120,20 @@ def make_pool(backend: str, workers: int) -> Any:
     Args:
         backend: ``"process"`` (multiprocessing, spawn) or ``"ray"``.
         workers: number of worker processes (>= 1).
+        address: with ``"ray"``, the cluster to run on (``host:port`` of its head, as
+            ``ray start --head`` prints it); None: ``RAY_ADDRESS``, else a local instance.
     """
     if workers < 1:
         raise InvalidArgumentError(f"workers must be >= 1, got {workers}")
+    if address is not None and backend != "ray":
+        raise InvalidArgumentError(f"address {address!r} names a Ray cluster; it needs backend "
+                                   f"'ray', got {backend!r}")
     if backend == "process" and workers == 1:
         return InProcessPool()
     if backend == "process":
         return ProcessPool(workers)
     if backend == "ray":
-        return ray_pool(workers)
+        return ray_pool(workers, address)
     raise InvalidArgumentError(f"unknown backend {backend!r}; valid choices: {', '.join(BACKENDS)}")
 
 
@@ -159,9 +164,10 @@ class _RayPool:
             ray.shutdown()
 
 
-def ray_pool(workers: int) -> _RayPool:
-    """A Ray pool of ``workers`` processes: on the cluster ``RAY_ADDRESS`` names, on a Ray
-    already initialised by the caller, or else on a small local instance started here
+def ray_pool(workers: int, address: str | None = None) -> _RayPool:
+    """A Ray pool of ``workers`` processes: on the cluster at ``address`` (else the one
+    ``RAY_ADDRESS`` names), on a Ray already initialised by the caller, or else on a small local
+    instance started here
     (``workers`` CPUs, no dashboard, the workers' ``PYTHONPATH`` this process's ``sys.path``, as
     a spawned worker's) and shut down by ``join``."""
     try:
@@ -173,7 +179,7 @@ def ray_pool(workers: int) -> _RayPool:
         ) from exc
     started = not ray.is_initialized()
     if started:
-        address = os.environ.get("RAY_ADDRESS") or None
+        address = address or os.environ.get("RAY_ADDRESS") or None
         path = os.pathsep.join(p for p in sys.path if p)  # workers import what this process can
         local = {} if address else {"num_cpus": workers,
                                     "runtime_env": {"env_vars": {"PYTHONPATH": path}}}
