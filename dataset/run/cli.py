@@ -48,6 +48,9 @@ def build_parser() -> ArgumentParser:
     g.add_argument("--out", default="data/grasps", help="dataset folder (created; a rerun resumes)")
     g.add_argument("--max-grasps-per-pose", type=int, default=None,
                    help="cap on records per rest pose (a seeded subsample); default: all")
+    g.add_argument("--max-ik-attempts", type=_attempts, default=d.max_ik_attempts, metavar="N",
+                   help="per-task budget of IK attempts (one assignment from one wrist seed); "
+                        "'none': no budget (a task then ends at its cap or its candidates)")
     g.add_argument("--max-payload-kg", type=_payload, default=GenerateConfig.max_payload_kg,
                    metavar="KG", help="records are certified to hold the object's true mass, at "
                                       "most this many kg (x the certificate's margin); 'none': "
@@ -156,6 +159,15 @@ def _check(a: argparse.Namespace) -> int:
     return EXIT_DONE if report.intact else EXIT_BAD_INPUT
 
 
+def _attempts(text: str) -> int | None:
+    """``--max-ik-attempts``: an integer >= 1, or ``none``."""
+    if text.strip().lower() == "none":
+        return None
+    if not text.strip().isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected an attempt count >= 1 or 'none', got {text!r}")
+    return int(text)
+
+
 def _payload(text: str) -> float | None:
     """``--max-payload-kg``: kg > 0, or ``none``."""
     if text.strip().lower() == "none":
@@ -175,6 +187,7 @@ def _generate(a: argparse.Namespace) -> int:
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu, hand=a.hand,
                          max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify,
                          certificates=not a.no_certificates, max_payload_kg=a.max_payload_kg,
+                         max_ik_attempts=a.max_ik_attempts,
                          camera_clouds=a.camera_clouds)
     s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend, address=a.address,
                  progress=not a.no_progress)
