@@ -5,7 +5,8 @@
 
 Rows:
 - reconstruction: mean contact-point error (cm), z = posterior mean, on the held-out rest poses
-  of the checkpoint's split, from the dataset's stored clouds and from the env's 4-camera
+  of the checkpoint's split (or, with ``--test-data DIR``, on every pose of DIR: the records a
+  random split held out), from the dataset's stored clouds and from the env's 4-camera
   clouds of the same rest poses (dataset contacts moved into the env's object pose);
 - surface distance: median distance (cm) of prior-sample points to the true object surface,
   held-out poses (dataset and camera clouds) and the 20 evaluation objects (camera clouds);
@@ -163,9 +164,15 @@ def run(args: argparse.Namespace) -> dict:
     info = model.checkpoint_info
     reader = load(args.data)
     test_keys = [tuple(k) for k in info["split"]["test"]]
+    if args.test_data:  # records never trained on, from the training poses (a random split)
+        reader = load(args.test_data)
+        test_keys = sorted({(o, int(p)) for o, p in zip(
+            *(reader.table(["object", "rest_pose_index"]).column(c).to_pylist()
+              for c in ("object", "rest_pose_index")))})
     rng = np.random.default_rng(args.seed)
     res: dict = {"checkpoint": str(args.checkpoint or "shipped"), "epoch": info["epoch"],
-                 "test_poses": test_keys}
+                 "test_poses": test_keys, "test_data": args.test_data,
+                 "train_records": info.get("train", {}).get("train_records")}
     sets: dict = {}
     if test_keys:  # a checkpoint trained on every pose (--test-per-object 0) has none held out
         rec = reconstruction(model, reader, test_keys, args.max_rows, args.seed)
@@ -203,8 +210,10 @@ def run(args: argparse.Namespace) -> dict:
 
 def table(res: dict) -> str:
     r = res.get("reconstruction_cm")
-    lines = [f"CVAE benchmark: {res['checkpoint']} (epoch {res['epoch']}), held-out poses "
-             f"{res['test_poses'] or 'none (trained on every pose: no held-out rows)'}",
+    held = (f"every pose of {res['test_data']}" if res.get("test_data") else
+            res["test_poses"] or "none (trained on every pose: no held-out rows)")
+    lines = [f"CVAE benchmark: {res['checkpoint']} (epoch {res['epoch']}, trained on "
+             f"{res.get('train_records') or 'unrecorded'} records), held-out: {held}",
              f"{'metric':<58}{'value':>10}{'goal':>10}"]
     if r is not None:
         lines += [f"{'test reconstruction error, dataset clouds (cm/contact)':<58}"
@@ -231,6 +240,10 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--data", required=True, help="the dataset the checkpoint was trained on")
     p.add_argument("--checkpoint", default=None, help="default: the shipped checkpoint")
+    p.add_argument("--test-data", default=None,
+                   help="score reconstruction on every pose of this dataset instead of the "
+                        "checkpoint's held-out poses (the test side of `dexgrasp-dataset subset "
+                        "--rest`: a random split of records)")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-rows", type=int, default=1000, help="grasps per held-out pose")

@@ -201,7 +201,8 @@ def _run(cfg: CVAEConfig, tc: TrainConfig, device: torch.device, dist_info: Dist
     if dist_info.world > 1:
         loss_mod = nn.parallel.DistributedDataParallel(loss_mod)
     split = {"train": [list(shard_key(s)) for s in train_shards],
-             "test": [list(shard_key(s)) for s in test_shards]}
+             "test": [list(shard_key(s)) for s in test_shards],
+             "train_records": shard_rows(train_shards), "test_records": shard_rows(test_shards)}
     steps = shard_rows(train_shards) // tc.batch_size
     bar = _bar(tc, dist_info, steps, first)
     cache = FPSCache(cfg.num_points)
@@ -254,7 +255,9 @@ def _publish(out: Path, model: FingertipCVAE, opt: torch.optim.Optimizer, cfg: C
                                                   model.state_dict().items()},
                "optimizer": opt.state_dict(), "epoch": history[-1]["epoch"],
                "data_fingerprint": fingerprint, "metrics": history[-1], "history": history,
-               "train": tc.result_args() | {"data": str(tc.data)}, "split": split}
+               "train": tc.result_args() | {"data": str(tc.data),
+                                            "train_records": split["train_records"]},
+               "split": split}
     save_checkpoint(out / "last.pt", payload)
     key = "test_loss" if "test_loss" in history[-1] else "train_loss"
     if history[-1][key] <= min(r[key] for r in history):

@@ -96,6 +96,22 @@ def build_parser() -> ArgumentParser:
     s.add_argument("--png", default=None, help="figure path; default: <dir>/stats.png")
     s.add_argument("--no-render", action="store_true",
                    help="skip the rendered example grasps in the figure")
+    u = sub.add_parser("subset", help="write a seeded subset of a dataset's records as a new "
+                                      "dataset (data-size ablations, a random split of records)",
+                       description="Write a seeded subset of a dataset's records as a new dataset "
+                                   "folder (and, with --rest, the other records as another).")
+    u.add_argument("dir", help="source dataset folder")
+    u.add_argument("out", help="the subset's folder (new)")
+    size = u.add_mutually_exclusive_group(required=True)
+    size.add_argument("--records", type=int, default=None,
+                      help="keep this many records in all, every shard in proportion (one of "
+                           "--records / --fraction is required; no default)")
+    size.add_argument("--fraction", type=float, default=None,
+                      help="keep this fraction (0, 1] of every shard's records (no default: "
+                           "one of the two)")
+    u.add_argument("--rest", default=None, help="also write the records not kept to this "
+                                                "folder; default: they are not written")
+    u.add_argument("--seed", type=int, default=0, help="the selection's seed")
     e = sub.add_parser("export-dexgraspbench", help="write DexGraspBench per-grasp .npy files",
                        description="Write DexGraspBench per-grasp .npy files.")
     e.add_argument("dir", help="dataset folder")
@@ -236,6 +252,15 @@ def _stats(a: argparse.Namespace) -> int:
     return 0
 
 
+def _subset(a: argparse.Namespace) -> int:
+    from dexgrasp_dataset.run.subset import subset
+
+    s = subset(a.dir, a.out, records=a.records, fraction=a.fraction, rest=a.rest, seed=a.seed)
+    print(f"kept {sum(s.kept.values())} records in {Path(s.out).resolve()}"
+          + (f"; the other {sum(s.rest.values())} in {Path(s.rest_out).resolve()}" if s.rest_out else ""))
+    return 0
+
+
 def _export(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.io.export import export_dexgraspbench
 
@@ -250,7 +275,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``dexgrasp-dataset`` console script; returns the exit status
     (docs/cli.md: 0 done, 1 ran and failed (a task failed), 2 bad input or bad data)."""
     commands = {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export,
-                "validate": _validate, "add-camera-clouds": _add_clouds, "check": _check}
+                "validate": _validate, "add-camera-clouds": _add_clouds, "check": _check,
+                "subset": _subset}
 
     def command() -> int:
         a = build_parser().parse_args(argv)

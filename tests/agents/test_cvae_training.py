@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import pyarrow.parquet as pq
 import torch
 
 from cvae_testdata import TEST_CFG, make_tiny_dataset, train_config
@@ -94,6 +95,9 @@ def test_training_is_deterministic_and_writes_the_run_folder(data: Path, tmp_pat
     assert [int(r["epoch"]) for r in rows] == [0, 1, 2]
     assert float(rows[-1]["train_loss"]) < float(rows[0]["train_loss"])
     assert wa["split"]["test"] == [list(shard_key(s)) for s in split_shards(load(data).shards)[1]]
+    train_side = split_shards(load(data).shards)[0]
+    learned = sum(len(pq.read_table(s)) for s in train_side)
+    assert wa["train"]["train_records"] == wa["split"]["train_records"] == learned > 0
     c = train(TEST_CFG, train_config(data, tmp_path / "c", seed=1))
     assert c["train_loss"] != a["train_loss"]
     model = load_cvae(tmp_path / "a" / "last.pt")
