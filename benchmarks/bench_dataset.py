@@ -4,6 +4,13 @@ the certified records' normal forces and pad depths.
 
     python benchmarks/bench_dataset.py                      # six training objects, 1 pose each
     python benchmarks/bench_dataset.py --objects cracker_box,gelatin_box --max-grasps 150
+    python benchmarks/bench_dataset.py --max-grasps 40 --variants before,kinematic
+
+``--variants`` also runs, with one worker on the same tasks, ``before``: the dataset certificate as
+it was before issue 22 (every capacity bisected over the payload ladder, the object's true mass
+required; the same records' checks otherwise) and ``kinematic``: the paper's dataset without any
+certificate (``--no-certify --no-certificates``); their rates print beside the default's, measured
+in the same run (the machine is shared: compare ratios, not rates across runs).
 
 Rest poses (the drop simulation, once per object) are computed in a warm-up run and reused, so
 records/min measures the pose tasks. Each worker count generates the same dataset (same seed)
@@ -40,10 +47,21 @@ def _cpu_seconds() -> float:
     return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
 
 
-def _run(objects: str, cfg: GenerateConfig, workers: int, root: Path) -> tuple[RunSummary, float]:
+def _variant(cfg: GenerateConfig, name: str) -> GenerateConfig:
+    """The configuration of a ``--variants`` entry (module docstring)."""
+    if name == "before":
+        return replace(cfg, max_payload_kg=None,
+                       certificate=replace(cfg.certificate, capacity_search="bisect"))
+    if name == "kinematic":
+        return replace(cfg, certify=False, certificates=False)
+    raise SystemExit(f"unknown variant {name!r}; valid choices: before, kinematic")
+
+
+def _run(objects: str, cfg: GenerateConfig, workers: int, root: Path,
+         name: str | None = None) -> tuple[RunSummary, float]:
     """The run's summary and the CPU seconds it used (the machine is shared: wall time includes
     waiting for a core, CPU time does not)."""
-    out = root / f"w{workers}"
+    out = root / (name or f"w{workers}")
     (out / "meta").mkdir(parents=True)
     for f in (root / "warm" / "meta").glob("object-*.json"):  # reuse the rest poses
         shutil.copy(f, out / "meta" / f.name)
@@ -163,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-grasps", type=int, default=150, help="records per rest pose (cap)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--variants", default="", help="comma-separated: before, kinematic (one "
+                   "worker each, same tasks; see the module docstring); default: none")
     p.add_argument("--prune-audit", type=int, default=0, metavar="N",
                    help="also run the first N candidates of each task with and without the reach rule")
     a = p.parse_args(argv)
@@ -175,6 +195,8 @@ def main(argv: list[str] | None = None) -> int:
                  seed=a.seed, max_grasps_per_pose=1), workers=1, progress=False)  # caches, poses
         warm = time.perf_counter() - t0
         timed = {w: _run(a.objects, cfg, w, root) for w in a.workers}
+        variants = {name: _run(a.objects, _variant(cfg, name), 1, root, name)
+                    for name in filter(None, a.variants.split(","))}
         runs = {w: s for w, (s, _) in timed.items()}
         same = len(runs) < 2 or all(_same_records(root / f"w{a.workers[0]}", root / f"w{w}")
                                     for w in a.workers[1:])
@@ -197,7 +219,14 @@ def main(argv: list[str] | None = None) -> int:
               f"{60 * s.records / max(cpu, 1e-9):>17.1f}")
     if 1 in runs and 2 in runs:
         print(f"speedup 2 workers / 1 worker: {runs[1].seconds / runs[2].seconds:.2f}x "
-              f"(goal >= 1.7x); identical records: {same}")
+              f"(goal >= 1.8x); identical records: {same}")
+    for name, (s, cpu) in variants.items():
+        base = runs.get(1)
+        ratio = f"; default / {name}: {(base.records / base.seconds) / (s.records / s.seconds):.2f}x" \
+            if base is not None and s.records else ""
+        print(f"variant {name:<10} 1 worker: {s.records} records in {s.seconds:.1f} s = "
+              f"{60 * s.records / s.seconds:.1f} records/min, {60 * s.records / max(cpu, 1e-9):.1f} "
+              f"per CPU-min{ratio}")
     if audit:
         print("\n" + audit)
     peak_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024

@@ -160,6 +160,12 @@ def _validate(a: argparse.Namespace) -> int:
     div = sum(bool(d) for d in t.column("diverged").to_pylist()) if "diverged" in t.column_names else 0
     n_cert = sum(cert)
     physics = a.physics or replay_settings(a.dir)["physics"]
+    objects = t.column("object").to_pylist() if t.num_rows else []
+    for name in sorted(set(objects)):  # the per-object summary
+        rows = [k for k, o in enumerate(objects) if o == name]
+        held = [k for k in rows if cert[k]]
+        print(f"  {name:<24} {sum(ok[k] for k in rows):>5}/{len(rows):<5} succeeded; certified "
+              f"{sum(ok[k] for k in held)}/{len(held)}")
     print(f"{a.protocol} ({physics}): {sum(ok)}/{len(ok)} records succeeded; certified "
           f"{sum(o for o, c in zip(ok, cert) if c)}/{n_cert}; diverged {div}; wrote {a.out}")
     return 0

@@ -5,6 +5,7 @@ line naming the file, no traceback)."""
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -137,9 +138,12 @@ def test_a_dataset_of_a_mesh_file_replays_with_the_generators_mass(mesh_dataset,
     assert model == {"spec": str(mesh), "mass": pytest.approx(500.0 * 0.06 * 0.04 * 0.12),
                      "mesh_sha256": file_sha256(mesh)}
     assert main(["validate", str(out), "--out", str(tmp_path / "v.parquet"), "--no-progress"]) == 0
-    assert "lift (default):" in capsys.readouterr().out
-    assert pq.read_table(tmp_path / "v.parquet").num_rows == sum(
-        e["rows"] for e in read_manifest(out).values())
+    printed = capsys.readouterr().out
+    assert "lift (default):" in printed
+    rows = pq.read_table(tmp_path / "v.parquet")
+    assert rows.num_rows == sum(e["rows"] for e in read_manifest(out).values())
+    won = sum(rows.column("is_success").to_pylist())  # the per-object summary line
+    assert re.search(rf"block\s+{won}/{rows.num_rows}\s+succeeded; certified \d+/\d+", printed), printed
 
 
 def test_a_changed_or_missing_mesh_file_is_refused(mesh_dataset, tmp_path, capsys):
