@@ -181,13 +181,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-grasps", type=int, default=150, help="records per rest pose (cap)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--parts-per-pose", type=int, default=1,
+                   help="GenerateConfig.parts_per_pose of every run (the records depend on it)")
     p.add_argument("--variants", default="", help="comma-separated: before, kinematic (one "
                    "worker each, same tasks; see the module docstring); default: none")
     p.add_argument("--prune-audit", type=int, default=0, metavar="N",
                    help="also run the first N candidates of each task with and without the reach rule")
     a = p.parse_args(argv)
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed,
-                         max_grasps_per_pose=a.max_grasps)
+                         max_grasps_per_pose=a.max_grasps, parts_per_pose=a.parts_per_pose)
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         t0 = time.perf_counter()
@@ -203,7 +205,7 @@ def main(argv: list[str] | None = None) -> int:
         terms = _record_terms(root / f"w{a.workers[0]}")
         audit = prune_audit(a.objects, cfg, a.prune_audit, root) if a.prune_audit else ""
     print(f"dataset benchmark: objects={a.objects} rest_poses={a.rest_poses} points={a.points} "
-          f"max_grasps_per_pose={a.max_grasps} seed={a.seed}")
+          f"max_grasps_per_pose={a.max_grasps} parts_per_pose={a.parts_per_pose} seed={a.seed}")
     print(f"warm-up (rest poses, caches): {warm:.1f} s, not counted below")
     first = runs[a.workers[0]]
     print(f"\nper rest pose, {a.workers[0]} worker(s) (seconds per stage; 'collision' includes the "

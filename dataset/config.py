@@ -78,6 +78,10 @@ class GenerateConfig:
             rule, docs/dataset.md; None keeps all); reach_bin: within each chunk of ``reach_chunk`` assignments
             of the seeded order, assignments go to the IK by distance bins of this width (nearest
             first, the seeded order within a bin).
+        parts_per_pose: each (object, rest pose) runs as this many tasks, each on its share of
+            the candidate order's chunks, of the cap and of the budgets, merged into the pose's
+            one shard (:mod:`dexgrasp_dataset.run.parts`): more tasks than workers keep every
+            worker busy to the end. The records depend on it, never on the worker count.
         max_ik_attempts: per-task budget of IK attempts (one assignment from one wrist seed);
             a task that spends it stops with the reason recorded in its counts (None: no
             budget); hopeless_attempts: a task that has kept no record after this many IK
@@ -133,6 +137,7 @@ class GenerateConfig:
     reach_max_distance: float | None = 4.0
     reach_bin: float = 1.0
     reach_chunk: int = 16384
+    parts_per_pose: int = 1
     max_ik_attempts: int | None = 12000
     hopeless_attempts: int | None = 4000
     max_candidates: int | None = None
@@ -153,7 +158,7 @@ class GenerateConfig:
             raise InvalidArgumentError(
                 f"certificate must be a CertificateConfig or its dict, got {type(self.certificate).__name__}")
         for name in ("rest_poses", "n_drops", "ik_iters", "seeds_per_grasp", "batch",
-                     "reach_samples", "reach_chunk"):
+                     "reach_samples", "reach_chunk", "parts_per_pose"):
             if int(getattr(self, name)) < 1:
                 raise InvalidArgumentError(f"{name} must be >= 1, got {getattr(self, name)}")
         if self.points < 8:

@@ -53,7 +53,7 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
     """Write ``meta/info.json``; on resume the generation parameters must match the stored ones."""
     path = meta_dir(out_dir) / "info.json"
     if path.exists():
-        old = _canonical_hand(read_info(out_dir)["parameters"])
+        old = _canonical_hand({**_BEFORE_FIELDS, **read_info(out_dir)["parameters"]})
         new = _canonical_hand(info.get("parameters", {}))
         diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         if diff:
@@ -67,6 +67,11 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
         models = {**merged.get("object_models", {}), **info.get("object_models", {})}
         info = {**info, "objects": merged["objects"], "object_models": models}
     write_json(path, info)
+
+
+_BEFORE_FIELDS = {"parts_per_pose": 1}
+"""Parameters added later, with the value every dataset written before them was made with (so
+that such a dataset resumes)."""
 
 
 def _canonical_hand(params: dict[str, Any]) -> dict[str, Any]:

@@ -48,6 +48,9 @@ def build_parser() -> ArgumentParser:
     g.add_argument("--out", default="data/grasps", help="dataset folder (created; a rerun resumes)")
     g.add_argument("--max-grasps-per-pose", type=int, default=None,
                    help="cap on records per rest pose (a seeded subsample); default: all")
+    g.add_argument("--parts-per-pose", type=int, default=d.parts_per_pose, metavar="P",
+                   help="run each rest pose as P tasks merged into its shard, so that every "
+                        "worker stays busy to the end (the records depend on P, not on --workers)")
     g.add_argument("--max-ik-attempts", type=_attempts, default=d.max_ik_attempts, metavar="N",
                    help="per-task budget of IK attempts (one assignment from one wrist seed); "
                         "'none': no budget (a task then ends at its cap or its candidates)")
@@ -209,7 +212,7 @@ def _generate(a: argparse.Namespace) -> int:
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu, hand=a.hand,
                          max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify,
                          certificates=not a.no_certificates, max_payload_kg=a.max_payload_kg,
-                         max_ik_attempts=a.max_ik_attempts,
+                         max_ik_attempts=a.max_ik_attempts, parts_per_pose=a.parts_per_pose,
                          camera_clouds=a.camera_clouds)
     s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend, address=a.address,
                  progress=not a.no_progress)

@@ -5,7 +5,9 @@
 2. Objects without ``meta/object-<name>.json`` get their rest poses (one task per object); the
    mass each was simulated with (and its mesh file's hash) goes to ``info.json``'s
    ``object_models``, so that the records can be replayed faithfully.
-3. Every (object, rest pose) without an intact published shard becomes one task: a shard on disk
+3. Every (object, rest pose) without an intact published shard becomes one task (or
+   ``config.parts_per_pose`` tasks, merged into its one shard: :mod:`dexgrasp_dataset.run.parts`;
+   a pose's parts are published together, so resume works per pose): a shard on disk
    is skipped only if its footer reads and its row count and content hash are those of
    ``meta/manifest.json`` (:mod:`dexgrasp_dataset.io.manifest`); a broken one is deleted and
    regenerated (``RunSummary.repaired``), an unlisted readable one adopted. Its records come back
@@ -29,6 +31,7 @@ from tqdm import tqdm
 from dexgrasp_dataset.io import meta
 from dexgrasp_dataset.caches import expand_objects, is_mesh_path
 from dexgrasp_dataset.config import GenerateConfig
+from dexgrasp_dataset.run.parts import merge_parts
 from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_dataset.io.manifest import read_manifest, record_shard, shard_problem
 from dexgrasp_dataset.io.schema import Q_SIZE, SCHEMA_VERSION, records_table
@@ -95,7 +98,7 @@ def _plan_task(args: tuple[str, GenerateConfig]) -> ObjectPlan:
     return plan_object(*args)
 
 
-def _pose_task(args: tuple[str, int, dict, GenerateConfig]) -> PoseResult:
+def _pose_task(args: tuple[str, int, dict, GenerateConfig, int]) -> PoseResult:
     return run_pose(*args)
 
 
@@ -140,9 +143,14 @@ def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConf
     try:
         plans = _plans(pool, specs, config, out, summary)
         jobs = _pose_jobs(plans, config, out, summary)
-        bar = tqdm(total=len(jobs), desc="rest poses", unit="pose", disable=not progress)
+        unit = "pose" if config.parts_per_pose == 1 else "part"
+        bar = tqdm(total=len(jobs), desc="rest poses", unit=unit, disable=not progress)
+        parts: dict[tuple[str, int], list[PoseResult]] = {}
         for res in pool.imap_unordered(_pose_task, jobs):
-            _publish(res, out, summary)
+            done = parts.setdefault((res.spec, res.pose_index), [])
+            done.append(res)
+            if len(done) == config.parts_per_pose:  # the pose's last part: one shard
+                _publish(merge_parts(parts.pop((res.spec, res.pose_index))), out, summary)
             bar.update(1)
             bar.set_postfix(records=summary.records)
         bar.close()
@@ -173,7 +181,8 @@ def _camera_clouds(pool: Any, out: Path, config: GenerateConfig, summary: RunSum
 
 
 def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path,
-               summary: RunSummary) -> list[tuple[str, int, dict, GenerateConfig]]:
+               summary: RunSummary) -> list[tuple[str, int, dict, GenerateConfig, int]]:
+    """One job per part of every pose without an intact shard."""
     jobs = []
     listed = read_manifest(out)
     for plan in plans:
@@ -183,7 +192,7 @@ def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path,
             if path.exists() and _intact(out, path, listed.get(path.name), summary):
                 summary.skipped.append(path)
             else:
-                jobs.append((plan.spec, i, pose, config))
+                jobs += [(plan.spec, i, pose, config, part) for part in range(config.parts_per_pose)]
     return jobs
 
 

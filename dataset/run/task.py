@@ -24,6 +24,8 @@ from dexgrasp_dataset.pipeline.order import reach_chunks
 from dexgrasp_dataset.pipeline.sampling import PoseCloud, pose_cloud
 from dexgrasp_dataset.seeding import stream_rng
 from dexgrasp_dataset.pipeline.certify import RecordStage
+from dexgrasp_dataset.run.parts import Limits, part_candidates, part_limits
+from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.certificate import Certifier
 
 
@@ -43,11 +45,13 @@ class ObjectPlan:
 
 @dataclass
 class PoseResult:
-    """Result of :func:`run_pose`: the shard's columns (or the error), stage times and counts."""
+    """Result of :func:`run_pose`: the shard's columns (or the error), stage times and counts;
+    ``part``: which part of the pose task (:mod:`dexgrasp_dataset.run.parts`)."""
 
     spec: str
     name: str
     pose_index: int
+    part: int = 0
     columns: dict[str, np.ndarray] | None = None
     times: dict[str, float] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
@@ -75,9 +79,14 @@ def plan_object(spec: str, config: GenerateConfig) -> ObjectPlan:
         return ObjectPlan(spec=spec, error=traceback.format_exc())
 
 
-def run_pose(spec: str, pose_index: int, pose: dict, config: GenerateConfig) -> PoseResult:
-    """All verified records of one (object, rest pose); see the package docstring for the stages."""
-    result = PoseResult(spec=spec, name="", pose_index=pose_index)
+def run_pose(spec: str, pose_index: int, pose: dict, config: GenerateConfig,
+             part: int = 0) -> PoseResult:
+    """The verified records of one (object, rest pose), or of its part ``part`` of
+    ``config.parts_per_pose`` (:mod:`dexgrasp_dataset.run.parts`); see the package docstring for
+    the stages."""
+    if not 0 <= part < config.parts_per_pose:
+        raise InvalidArgumentError(f"part must be in [0, {config.parts_per_pose}), got {part}")
+    result = PoseResult(spec=spec, name="", pose_index=pose_index, part=part)
     try:
         _run_pose(result, pose, config)
     except Exception:  # noqa: BLE001 - reported per task, the run continues
@@ -95,7 +104,7 @@ def _run_pose(result: PoseResult, pose: dict, cfg: GenerateConfig) -> None:
     t1 = time.perf_counter()
     rng = stream_rng(cfg.seed, asset.name, result.pose_index, "order")
     asg, n_tri = candidate_assignments(cloud.points, cloud.normals, cloud.tangents, cfg, rng)
-    asg = asg[:cfg.max_candidates]
+    asg = part_candidates(asg[:cfg.max_candidates], cfg.reach_chunk, result.part, cfg.parts_per_pose)
     t2 = time.perf_counter()
     checker = CollisionChecker(cached_model(result.spec, cfg.mesh_density, cfg.hand, cfg.physics))
     checker.set_object(position, quat)
@@ -108,7 +117,9 @@ def _run_pose(result: PoseResult, pose: dict, cfg: GenerateConfig) -> None:
     stage = RecordStage(cloud, cfg, length, certifier)
     table = cached_reach(cfg.hand, cfg.reach_samples, cfg.reach_seed)
     t_reach = time.perf_counter()
-    loop = _solve_in_batches(kf, cloud, asg, cfg, stage, table)
+    limits = part_limits(cfg.max_grasps_per_pose, cfg.max_ik_attempts, cfg.hopeless_attempts,
+                         result.part, cfg.parts_per_pose)
+    loop = _solve_in_batches(kf, cloud, asg, cfg, stage, table, limits)
     t3 = time.perf_counter()
     result.columns = {"object": np.array(asset.name), "rest_pose": np.r_[position, quat],
                       "rest_pose_index": np.array(result.pose_index), "point_cloud": cloud.points,
@@ -134,14 +145,14 @@ STOP_REASONS = ("cap", "no_record_in_budget", "ik_attempt_budget", "candidates_e
 
 
 def _solve_in_batches(kf: KinematicFilter, cloud: PoseCloud, asg: np.ndarray,
-                      cfg: GenerateConfig, stage: RecordStage, table) -> dict:
+                      cfg: GenerateConfig, stage: RecordStage, table, limits: Limits) -> dict:
     """Run the candidates through the reach order, IK and the record stage until the cap or the
     budget; returns the loop's counts (the kept records are in ``stage.rows``, in IK order).
 
     Candidates go in blocks of ``cfg.batch`` (smaller while a cap is close: 16 per missing
     record, at least 64); block sizes depend only on the task's own progress, so the result
     does not depend on the worker count."""
-    cap, budget, hopeless = cfg.max_grasps_per_pose, cfg.max_ik_attempts, cfg.hopeless_attempts
+    cap, budget, hopeless = limits.cap, limits.budget, limits.hopeless
     out = {"reach_scored": 0, "pruned_by_reach": 0, "ik_candidates": 0, "kinematic_records": 0,
            "stopped_by": "candidates_exhausted", "attempts_to_first_record": -1,
            "reach_seconds": 0.0}
