@@ -58,7 +58,7 @@ def _pre_ok(row: dict, closure: float | None = None, support: float | None = Non
 def _closure_mu() -> float:
     from dexgrasp_dataset.config import dataset_certificate
 
-    return dataset_certificate().mu
+    return dataset_certificate().pyramid_mu
 
 
 _MU = _closure_mu()  # the pyramid coefficient the wrench screen's closure ratio multiplies

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -30,9 +31,12 @@ class GenerateConfig:
         n_drops: drops simulated per object to find rest poses.
         points: Poisson-disk candidate contacts per rest pose (before table removal).
         table_tol: a point with world z <= this (m) touches the table and is removed.
-        mu: friction coefficient of the wrench-closure test and force QP.
-        f_min: minimum normal force (N).
-        pad_depth: IK target depth of the pad site below the contact, along -normal (m); None:
+        mu: the paper's friction pyramid coefficient of the exhaustive wrench-closure test and
+            the internal-force QP (unitless; the certificate has its own, ``pyramid_mu``).
+        f_min: the internal-force QP's minimum normal force (N, pushing into the object; the
+            certificate's squeeze bounds are ``squeeze_min`` / ``squeeze_max``).
+        pad_depth: IK target depth of the pad site below the contact, along -normal (m, positive
+            inside); None:
             the hand's (Allegro 4 mm: keeps the pad capsule itself, deeper than its site when
             tilted, in the band).
         pad_band: accepted pad signed distance [d_min, d_max] (m, negative inside); None: the
@@ -82,7 +86,9 @@ class GenerateConfig:
             ``certify`` False) stores the bare kinematic records with their internal-force QP
             forces, without simulating anything.
         certificate: the certificate's thresholds (also accepted as a dict, as stored in
-            ``meta/info.json``); default :func:`dataset_certificate` of the hand.
+            ``meta/info.json``, including one stored before issue 21 with its old names:
+            :meth:`CertificateConfig.from_parameters`); default :func:`dataset_certificate` of
+            the hand.
         camera_clouds: fused 4-camera clouds rendered per (object, rest pose) the way
             DexGrasp-v0 observes, under seeded yaws and shifts (``clouds-<object>-<pose>.parquet``,
             :mod:`dexgrasp_dataset.run.camera_clouds`); 0 = none. They do not change the grasp
@@ -132,9 +138,8 @@ class GenerateConfig:
 
     def __post_init__(self) -> None:
         self._hand_defaults()
-        if isinstance(self.certificate, dict):
-            fields = {k: tuple(v) if isinstance(v, list) else v for k, v in self.certificate.items()}
-            object.__setattr__(self, "certificate", CertificateConfig(**fields))
+        if isinstance(self.certificate, Mapping):
+            object.__setattr__(self, "certificate", CertificateConfig.from_parameters(self.certificate))
         if self.certify and not self.certificates:
             raise InvalidArgumentError("certify=True needs certificates=True (a record is kept "
                                        "only when its certificate holds)")

@@ -40,16 +40,18 @@ class Certificate:
         torque_ratio: ``|sum p_i x f_i| / mean |p_i x f_i| * 100`` (percent).
         signed_distances: (3,) signed distance of each pad site to the object (m, negative
             inside), thumb, index, middle; the paper's band is [-6.8, -3.2] mm.
-        pad_depths: (3,) deepest penetration (m, positive inside) of each grasping pad geom.
+        pad_penetrations: (3,) deepest penetration (m, positive inside) of each grasping pad
+            geom (the ``pad_penetration`` check; stored as the dataset's ``pad_depths`` column).
         pad_offsets: (3,) distance (m) from each pad geom's deepest point to its planned contact.
         hand_clearance: smallest signed distance (m) of any non-pad hand geom to the object or
             the table, and of any pad geom to the table, at the grasp.
         approach_clearance: smallest signed distance (m) of the hand to the object and the table
             along the approach path (pads excluded from the object over the last part of the
             close segment, where they are meant to touch).
-        mu: friction coefficient the wrench and load checks used (an inscribed pyramid of the
-            simulator's elliptic cone).
-        critical_mu: the smallest mu at which the three contacts are still wrench-feasible.
+        pyramid_mu: the pyramid friction coefficient the wrench and load checks used
+            (``CertificateConfig.pyramid_mu``: a pyramid inscribed in the simulator's cone).
+        critical_mu: the smallest pyramid coefficient at which the three contacts are still
+            wrench-feasible.
         load: the analytic load cases of the squeeze QP (e.g. ``("lift", "dexgraspbench")``).
         assumed_mass: the stated payload (kg) the plan was certified for; NaN when the mass was
             unknown (the plan is then certified for ``required_kg``).
@@ -75,11 +77,11 @@ class Certificate:
     force_ratio: float = float("nan")
     torque_ratio: float = float("nan")
     signed_distances: tuple[float, float, float] = (float("nan"),) * 3
-    pad_depths: tuple[float, float, float] = (float("nan"),) * 3
+    pad_penetrations: tuple[float, float, float] = (float("nan"),) * 3
     pad_offsets: tuple[float, float, float] = (float("nan"),) * 3
     hand_clearance: float = float("nan")
     approach_clearance: float = float("nan")
-    mu: float = float("nan")
+    pyramid_mu: float = float("nan")
     critical_mu: float = float("nan")
     load: tuple[str, ...] = ()
     assumed_mass: float = float("nan")

@@ -74,8 +74,12 @@ class TrialResult:
 
     @property
     def certificate(self) -> dict[str, Any]:
-        """The executed plan's certificate dict (empty without a plan)."""
-        return dict((self.plan or {}).get("certificate") or {})
+        """The executed plan's certificate dict (empty without a plan), under today's names
+        (a trial file written before issue 21 says ``mu`` and ``pad_depths``:
+        :func:`~dexgrasp_env.certificate.current_terms`)."""
+        from dexgrasp_env.certificate.config import current_terms
+
+        return current_terms((self.plan or {}).get("certificate") or {})
 
     @property
     def metadata(self) -> dict[str, Any]:

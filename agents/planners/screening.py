@@ -9,8 +9,8 @@ middle), and on the batch's IK seeds:
 - ``mu_ratio``: the smallest of ``ScreenConfig.mu_ratios`` at which ``(P', n)`` is
   wrench-feasible at ``ratio x closure_mu`` (the exact batched test
   :func:`~dexgrasp_env.grasp.feasibility.is_wrench_feasible`; ``closure_mu`` is the friction
-  the certificate's ``wrench`` check grants, ``closure_margin x mu``). A placement not feasible
-  even at ``max_mu_ratio x closure_mu`` is rejected before its IK; the refinement moves contacts
+  the certificate's ``wrench`` check grants, ``closure_margin x pyramid_mu``). A placement not
+  feasible even at ``max_mu_ratio x closure_mu`` is rejected before its IK; the refinement moves contacts
   by millimetres to centimetres, so placements somewhat above ``closure_mu`` are kept;
 - ``kinematic``: whether an IK seed of the placement passes every kinematic check of
   :class:`~dexgrasp_agents.planners.seeding.Seeds` (residual, limits, MuJoCo collisions, band),
@@ -51,7 +51,7 @@ class ScreenConfig:
     Attributes:
         max_mu_ratio: reject a placement whose projected contacts are not wrench-feasible at
             this multiple (unitless) of the certificate's closure friction
-            (``closure_margin x mu``); how 3.0 was chosen: docs/planners.md, "Calibration
+            (``closure_margin x pyramid_mu``); how 3.0 was chosen: docs/planners.md, "Calibration
             notes".
         mu_ratios: the ratios ``mu_ratio`` is resolved to (ascending; the largest should be
             ``max_mu_ratio``).
@@ -146,7 +146,7 @@ class PlacementScreen:
     def __init__(self, certifier: Any, seeder: Any, config: ScreenConfig = ScreenConfig()) -> None:
         self.certifier, self.seeder, self.config = certifier, seeder, config
         cert = certifier.config
-        self.closure_mu = float(cert.closure_margin * cert.mu)
+        self.closure_mu = float(cert.closure_margin * cert.pyramid_mu)
         self.rejected = 0  # placements rejected by this screen so far
         self.screened = 0  # placements screened so far
 

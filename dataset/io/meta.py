@@ -52,8 +52,8 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
     """Write ``meta/info.json``; on resume the generation parameters must match the stored ones."""
     path = meta_dir(out_dir) / "info.json"
     if path.exists():
-        old = _canonical_hand(read_info(out_dir)["parameters"])
-        new = _canonical_hand(info.get("parameters", {}))
+        old = _canonical(read_info(out_dir)["parameters"])
+        new = _canonical(info.get("parameters", {}))
         diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         if diff:
             changes = ", ".join(f"{k}: {old.get(k)!r} -> {new.get(k)!r}" for k in diff)
@@ -68,16 +68,22 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
     write_json(path, info)
 
 
-def _canonical_hand(params: dict[str, Any]) -> dict[str, Any]:
-    """``params`` with its hand under its registered name (``"builtin"``, as datasets written
-    before the hand registry say, is the Allegro's alias), so such a dataset resumes."""
+def _canonical(params: dict[str, Any]) -> dict[str, Any]:
+    """``params`` under today's names, so that a dataset written before a rename resumes: its
+    hand under its registered name (``"builtin"``, as datasets written before the hand registry
+    say, is the Allegro's alias) and its certificate's fields and gates under today's names
+    (:func:`~dexgrasp_env.certificate.current_parameters`: ``f_min`` -> ``squeeze_min`` ...)."""
+    from dexgrasp_env.certificate import current_parameters
     from dexgrasp_env.errors import UnknownNameError
     from dexgrasp_env.hand import HANDS
 
+    out = dict(params)
+    if isinstance(out.get("certificate"), dict):
+        out["certificate"] = current_parameters(out["certificate"])
     try:
-        return {**params, "hand": HANDS.canonical(str(params["hand"]))} if "hand" in params else params
+        return {**out, "hand": HANDS.canonical(str(out["hand"]))} if "hand" in out else out
     except UnknownNameError:
-        return params
+        return out
 
 
 def record_object_models(out_dir: Path, models: dict[str, dict[str, Any]]) -> None:

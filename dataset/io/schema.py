@@ -19,7 +19,7 @@ CERTIFICATE_COLUMNS: Final = {
     "pregrasp_q": (pa.float32(), Q_SIZE),
     "pad_contacts": (pa.float32(), 9),
     "pad_normals": (pa.float32(), 9),
-    "pad_depths": (pa.float32(), 3),
+    "pad_depths": (pa.float32(), 3),  # Certificate.pad_penetrations (schema 3 named it so)
     "pad_offsets": (pa.float32(), 3),
     "support_gaps": (pa.float32(), 3),
     "hand_clearance": (pa.float32(), None),

@@ -48,7 +48,7 @@ def filter_mu(cfg: GenerateConfig) -> float:
     real contacts, which lie within millimetres of the planned ones, at that mu; filtering the
     planned contacts with it first removed most records the certificate rejects as ``wrench``
     before paying for their IK."""
-    return min(cfg.mu, cfg.certificate.mu) if cfg.certify else cfg.mu
+    return min(cfg.mu, cfg.certificate.pyramid_mu) if cfg.certify else cfg.mu
 
 
 def candidate_assignments(points: np.ndarray, normals: np.ndarray, tangents: np.ndarray,

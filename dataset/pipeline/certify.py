@@ -110,7 +110,7 @@ class RecordStage:
         if squeezed:
             row.update(forces=plan.forces, residual=cert.residual)
         row.update(certified=cert.certified, failed=",".join(cert.failed), squeezed=squeezed,
-                   pregrasp_q=plan.pregrasp, pad_depths=np.array(cert.pad_depths),
+                   pregrasp_q=plan.pregrasp, pad_depths=np.array(cert.pad_penetrations),
                    pad_contacts=np.stack([p.point for p in probe.pads]),
                    pad_normals=np.stack([p.normal for p in probe.pads]),
                    **{k: np.array(getattr(cert, k)) for k in _TERMS})

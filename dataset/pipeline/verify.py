@@ -6,7 +6,8 @@ For each record (float32 values as stored):
 - ``cone``: ``-f_i . n_i >= f_min (1 - rel)`` and ``|f_i . t_ij| <= mu (-f_i . n_i) + rel sum |f|``,
   the tangents being the object-fixed ones rotated by the stored rest pose; a record whose forces
   are its certificate's squeeze (``squeezed``) is checked at the pads' real contacts instead, with
-  the certificate's pyramid and a third of its ``f_min`` (the squeeze's smallest fallback);
+  the certificate's ``pyramid_mu`` and a third of its ``squeeze_min`` (the squeeze's smallest
+  fallback);
 - ``ik``: FK of ``q`` puts each pad within ``ik_tol`` of its target ``p_i - pad_depth n_i``;
 - ``band``: each pad's signed distance to the object lies in ``pad_band``;
 - ``limits``: ``q`` within the joint limits;
@@ -57,7 +58,7 @@ def verify_shard(rows: dict[str, Any], spec: str, config: GenerateConfig,
         pc, nc = _as(rows, "pad_contacts", (3, 3)), _as(rows, "pad_normals", (3, 3))
         nc = nc / np.linalg.norm(nc, axis=2, keepdims=True)
         cert = mechanics(pc, nc, f, None, config, float(np.linalg.norm(asset.extents)) / 2.0, 1e-4,
-                         mu=config.certificate.mu, f_min=config.certificate.f_min / 3.0)
+                         mu=config.certificate.pyramid_mu, f_min=config.certificate.squeeze_min / 3.0)
         for key in ("wrench", "cone"):
             out[key] = np.where(squeezed, cert[key], out[key])
     out["approach"] = _approach_ok(rows, q, certified, asset, pose, config)

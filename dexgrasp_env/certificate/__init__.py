@@ -9,9 +9,11 @@ actuators' torque range, and a sweep of the executor's approach path. Thresholds
 """
 
 from dexgrasp_env.certificate.certify import Certifier, critical_mu
-from dexgrasp_env.certificate.config import LOAD_CASES, CertificateConfig
+from dexgrasp_env.certificate.config import (LOAD_CASES, CertificateConfig, current_parameters,
+                                             current_terms)
 from dexgrasp_env.certificate.load import LoadSolution, solve_load
 from dexgrasp_env.certificate.probe import PadContact, ProbeResult, SceneProbe
 
 __all__ = ["LOAD_CASES", "CertificateConfig", "Certifier", "LoadSolution", "PadContact",
-           "ProbeResult", "SceneProbe", "critical_mu", "solve_load"]
+           "ProbeResult", "SceneProbe", "critical_mu", "current_parameters", "current_terms",
+           "solve_load"]

@@ -7,7 +7,8 @@ re-checks a plan exactly as given. Checks, cheapest first; a failed check is nam
 ``Certificate.warnings`` otherwise:
 
 - ``limits``: ``q`` within the joint limits;
-- ``pad_depth``: each grasping pad geom penetrates the object by ``pad_depth`` (the compliant band),
+- ``pad_penetration``: each grasping pad geom penetrates the object by ``pad_penetration`` (the
+  compliant band, m, positive inside),
   as MuJoCo's narrow phase measures it on the geom; ``pad_offset``: its deepest point within
   ``max_pad_offset`` of the planned contact (a non-finite planned contact fails);
 - ``clearance``: every other hand geom at least ``clearance`` from the object and the table, the
@@ -15,9 +16,9 @@ re-checks a plan exactly as given. Checks, cheapest first; a failed check is nam
 - ``support`` (observed models only): the cloud shows surface under each pad's contact (within
   ``support_gap`` along its normal, :mod:`.support`), so that no pad rests on model surface the
   cloud does not show (a convex hull bridging a concavity);
-- ``wrench``: the three real contacts are force-closed at ``closure_margin x mu`` (exact test)
+- ``wrench``: the three real contacts are force-closed at ``closure_margin x pyramid_mu`` (exact test)
   and the squeeze is balanced (zero net wrench) inside the pyramids with normal forces in
-  ``[f_min, f_max]``;
+  ``[squeeze_min, squeeze_max]``;
 - ``load``: the squeeze QP carries every analytic load case (at the design payload);
 - ``approach``: the executor's path from the plan's pre-grasp is clear (:mod:`.approach`);
 - ``capacity`` / ``push_capacity`` (always gating): the simulated payload capacity through ``lift`` /
@@ -145,7 +146,7 @@ class Certifier:
             checked.append("support")  # NaN (a pad without contact) fails too
         order = [plan.fingers.index(f) for f in self.hand.grasp_fingers]
         forces = np.asarray(plan.forces, float)[order]
-        terms = force_terms(points, normals, forces, checked, self.config.closure_margin * self.config.mu,
+        terms = force_terms(points, normals, forces, checked, self.config.closure_margin * self.config.pyramid_mu,
                             self.length)
         load = self.load(plan.q, points, normals, forces) if np.isfinite(points).all() else None
         if load is not None and not load.feasible:
@@ -161,10 +162,10 @@ class Certifier:
         return Certificate(
             certified=not failed, failed=tuple(dict.fromkeys(failed)),
             warnings=tuple(dict.fromkeys(f for f in checked if f not in failed)), **terms,
-            signed_distances=NAN3, pad_depths=tuple(float(p.depth) for p in probe.pads),
+            signed_distances=NAN3, pad_penetrations=tuple(float(p.depth) for p in probe.pads),
             pad_offsets=tuple(self._offsets(plan, probe)),
             hand_clearance=min(probe.object_clearance, probe.table_clearance),
-            approach_clearance=approach, mu=self.config.mu, load=tuple(self.config.load),
+            approach_clearance=approach, pyramid_mu=self.config.pyramid_mu, load=tuple(self.config.load),
             assumed_mass=float("nan") if self.mass is None else self.mass,
             max_normal_force=load.max_normal_force if load is not None else float("nan"),
             max_joint_torque=load.max_joint_torque if load is not None else float("nan"),
@@ -250,8 +251,8 @@ class Certifier:
         if np.any(plan.q < self.lower - 1e-9) or np.any(plan.q > self.upper + 1e-9):
             failed.append("limits")
         depths = np.array([p.depth for p in probe.pads])
-        if not np.all((depths >= cfg.pad_depth[0]) & (depths <= cfg.pad_depth[1])):
-            failed.append("pad_depth")
+        if not np.all((depths >= cfg.pad_penetration[0]) & (depths <= cfg.pad_penetration[1])):
+            failed.append("pad_penetration")
         offsets = np.array(self._offsets(plan, probe))
         if not np.all(offsets <= cfg.max_pad_offset):  # NaN (unknown or non-finite contact) fails
             failed.append("pad_offset")
@@ -277,9 +278,9 @@ class Certifier:
 
     def load(self, q: np.ndarray, points: np.ndarray, normals: np.ndarray,
              fixed: np.ndarray | None = None, cases: tuple[str, ...] | None = None,
-             f_min: float | None = None) -> LoadSolution:
+             squeeze_min: float | None = None) -> LoadSolution:
         """The squeeze QP at :attr:`design_mass` (:meth:`.loads.LoadModel.load`)."""
-        return self.loads.load(q, points, normals, self.design_mass, fixed, cases, f_min)
+        return self.loads.load(q, points, normals, self.design_mass, fixed, cases, squeeze_min)
 
 
 __all__ = ["Certifier", "critical_mu"]

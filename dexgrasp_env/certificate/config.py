@@ -7,7 +7,9 @@ constant comes from"); none was chosen on the evaluation objects.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, replace
+from dataclasses import fields as dataclass_fields
 from typing import Any
 
 from dexgrasp_env.certificate.capacity import CAPACITY_PROTOCOLS
@@ -28,8 +30,16 @@ LOAD_CASES = ("lift", "push", "dexgraspbench")
 
 The design payload is the stated mass x ``payload_margin``, or the top of ``payload_levels`` when
 no mass is stated (:meth:`dexgrasp_env.certificate.Certifier.design_mass`)."""
-CHECKS = ("limits", "pad_depth", "pad_offset", "clearance", "support", "wrench", "load", "approach")
+CHECKS = ("limits", "pad_penetration", "pad_offset", "clearance", "support", "wrench", "load", "approach")
 """The certificate's analytic checks (each may gate, :attr:`CertificateConfig.gates`)."""
+LEGACY_FIELDS = {"f_min": "squeeze_min", "f_max": "squeeze_max", "pad_depth": "pad_penetration"}
+"""Field names of stored certificate dicts written before issue 21 -> today's names (``f_min`` /
+``f_max`` were the squeeze's bounds, ``pad_depth`` the penetration band; docs/conventions.md)."""
+LEGACY_CHECKS = {"pad_depth": "pad_penetration"}
+"""Check names of stored gates and certificates written before issue 21 -> today's names."""
+LEGACY_TERMS = {"mu": "pyramid_mu", "pad_depths": "pad_penetrations"}
+"""Term names of stored :class:`~dexgrasp_env.Certificate` dicts (benchmark trial files) written
+before issue 21 -> today's names."""
 DEFAULT_PAYLOADS = (0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0)
 """kg: the payload ladder a capacity is searched on (the dev set's masses span 0.03-0.8 kg)."""
 
@@ -38,24 +48,28 @@ DEFAULT_PAYLOADS = (0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0)
 class CertificateConfig:
     """Thresholds of :class:`dexgrasp_env.certificate.Certifier` (SI units).
 
-    The defaults are the Allegro hand's; :meth:`for_hand` gives another hand's ``pad_depth``
-    (its pad band) and ``f_min`` / ``f_max`` (the squeeze its servos deliver).
+    The defaults are the Allegro hand's; :meth:`for_hand` gives another hand's
+    ``pad_penetration`` (its pad band, negated) and ``squeeze_min`` / ``squeeze_max`` (the squeeze
+    its servos deliver). A dict stored before issue 21 (``f_min``, ``f_max``, ``pad_depth``) is
+    read by :meth:`from_parameters`.
 
     Attributes:
         default_friction, dexgraspbench_friction: the tangential friction of the simulators'
             elliptic cones (default: what the ``default`` and ``dexgraspbench`` physics presets
             set, 1.0 and 0.6).
         friction_margin: the squeeze QP uses the square pyramid inscribed in each simulator's
-            cone (``mu = friction / sqrt(2)``) shrunk by this factor.
+            cone (``friction / sqrt(2)``) shrunk by this factor (:meth:`inscribed_mu`;
+            :attr:`pyramid_mu` is the smallest over the simulators the load cases name).
         closure_margin: the ``wrench`` screen asks the three contacts to be force-closed (exact
-            test) at ``closure_margin x mu``; a cheap, permissive screen in front of the
+            test) at ``closure_margin x pyramid_mu``; a cheap, permissive screen in front of the
             simulated capacity, which decides.
-        f_min, f_max: normal force bounds (N) of the commanded squeeze (the hand's
-            :attr:`~dexgrasp_env.hand.HandSpec.squeeze_force`).
+        squeeze_min, squeeze_max: normal force bounds (N, pushing into the object) of the
+            commanded squeeze (the hand's :attr:`~dexgrasp_env.hand.HandSpec.squeeze_force`).
         torque_margin: fraction of each finger actuator's force range that the squeeze QP's
             joint torques ``J^T f`` may use (the executor scales the squeeze up to the range).
-        pad_depth: accepted penetration [min, max] (m, positive inside) of each grasping pad geom
-            into the object: the compliant pad band (the hand's ``pad_band``, negated).
+        pad_penetration: accepted penetration [min, max] (m, positive inside) of each grasping
+            pad geom into the object (the ``pad_penetration`` check): the compliant pad band (the
+            hand's ``pad_band``, which is negative inside, negated).
         max_pad_offset: largest distance (m) from a pad geom's deepest point to its planned
             contact point.
         clearance: smallest distance (m) every other hand geom keeps from the object and the
@@ -91,10 +105,10 @@ class CertificateConfig:
     dexgraspbench_friction: float = field(default_factory=lambda: preset_friction("dexgraspbench"))
     friction_margin: float = 0.9
     closure_margin: float = 1.0
-    f_min: float = 3.0
-    f_max: float = 15.0
+    squeeze_min: float = 3.0
+    squeeze_max: float = 15.0
     torque_margin: float = 1.0
-    pad_depth: tuple[float, float] = (-PAD_BAND[1], -PAD_BAND[0])
+    pad_penetration: tuple[float, float] = (-PAD_BAND[1], -PAD_BAND[0])
     max_pad_offset: float = 0.012
     clearance: float = 0.0
     approach_clearance: float = 0.002
@@ -117,17 +131,19 @@ class CertificateConfig:
 
     def __post_init__(self) -> None:
         for name in ("default_friction", "dexgraspbench_friction", "friction_margin",
-                     "closure_margin", "f_min", "f_max", "torque_margin", "max_pad_offset",
+                     "closure_margin", "squeeze_min", "squeeze_max", "torque_margin", "max_pad_offset",
                      "support_lateral", "support_gap", "payload_margin", "formation_mass", "gravity",
                      "load_factor", "push_accel", "dexgraspbench_mass"):
             check_positive(name, getattr(self, name))
         check_positive("lift_accel", self.lift_accel, allow_zero=True)
         check_positive("path_samples", self.path_samples, integer=True)
-        if self.f_min >= self.f_max:
-            raise InvalidArgumentError(f"f_min {self.f_min} N must be below f_max {self.f_max} N")
-        lo, hi = self.pad_depth
+        if self.squeeze_min >= self.squeeze_max:
+            raise InvalidArgumentError(f"squeeze_min {self.squeeze_min} N must be below squeeze_max "
+                                       f"{self.squeeze_max} N")
+        lo, hi = self.pad_penetration
         if not 0.0 <= lo < hi:
-            raise InvalidArgumentError(f"pad_depth must be [min, max] with 0 <= min < max m, got {self.pad_depth}")
+            raise InvalidArgumentError(f"pad_penetration must be [min, max] m, positive inside, with "
+                                       f"0 <= min < max, got {self.pad_penetration}")
         _choices("load case", self.load, LOAD_CASES)
         _choices("capacity protocol", self.capacity, CAPACITY_PROTOCOLS)
         _choices("gating check", self.gates, CHECKS)
@@ -145,22 +161,43 @@ class CertificateConfig:
         then ``overrides``; for the Allegro hand the defaults themselves."""
         spec = resolve_hand(hand)
         lo, hi = spec.pad_band
-        fields = {"pad_depth": (-hi, -lo), "f_min": spec.squeeze_force[0], "f_max": spec.squeeze_force[1]}
+        fields = {"pad_penetration": (-hi, -lo), "squeeze_min": spec.squeeze_force[0],
+                  "squeeze_max": spec.squeeze_force[1]}
         return replace(base or cls(), **{**fields, **overrides})
 
-    def pyramid_mu(self, friction: float) -> float:
-        """The pyramid coefficient used inside an elliptic cone of ``friction``."""
+    @classmethod
+    def from_parameters(cls, params: Mapping[str, Any]) -> CertificateConfig:
+        """The config of a stored dict (:meth:`parameters`, e.g. ``meta/info.json``'s
+        ``certificate``): lists become tuples, and the names stored before issue 21
+        (:data:`LEGACY_FIELDS`, :data:`LEGACY_CHECKS`) today's (:func:`current_parameters`).
+
+        Raises:
+            InvalidArgumentError: an old and a new name of one field both given, or an unknown
+                field (naming the valid ones).
+        """
+        fields = current_parameters(params)
+        valid = sorted(f.name for f in dataclass_fields(cls))
+        unknown = sorted(set(fields) - set(valid))
+        if unknown:
+            raise InvalidArgumentError(f"unknown certificate field(s) {unknown}; valid fields: "
+                                       f"{', '.join(valid)}")
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in fields.items()})
+
+    def inscribed_mu(self, friction: float) -> float:
+        """The pyramid coefficient used inside an elliptic cone of ``friction``:
+        ``friction_margin x friction / sqrt(2)``."""
         return self.friction_margin * friction / math.sqrt(2.0)
 
     @property
-    def mu(self) -> float:
-        """The pyramid coefficient of the squeeze and the wrench screen: the smallest of the
-        simulators the load cases name (the default physics', and DexGraspBench's with the
-        ``dexgraspbench`` case: a plan is exported to its evaluator too)."""
+    def pyramid_mu(self) -> float:
+        """The certificate's pyramid coefficient, of the squeeze and the wrench screen: the
+        smallest :meth:`inscribed_mu` of the simulators the load cases name (the default
+        physics', and DexGraspBench's with the ``dexgraspbench`` case: a plan is exported to its
+        evaluator too); 0.38 by default."""
         frictions = [self.default_friction]
         if "dexgraspbench" in self.load:
             frictions.append(self.dexgraspbench_friction)
-        return self.pyramid_mu(min(frictions))
+        return self.inscribed_mu(min(frictions))
 
     @property
     def min_payload(self) -> float:
@@ -172,10 +209,48 @@ class CertificateConfig:
         return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
 
 
+def current_parameters(params: Mapping[str, Any]) -> dict[str, Any]:
+    """``params`` (a stored certificate dict) under today's names: the keys of
+    :data:`LEGACY_FIELDS` renamed and the check names of :data:`LEGACY_CHECKS` in ``gates``;
+    nothing else changes (values, missing and unknown keys), so two stored dicts compare equal
+    exactly when they name the same thresholds.
+
+    Raises:
+        InvalidArgumentError: an old name and its new name both given.
+    """
+    out = dict(params)
+    for old, new in LEGACY_FIELDS.items():
+        if old in out:
+            if new in out:
+                raise InvalidArgumentError(f"certificate parameters give both {old!r} (the name "
+                                           f"before issue 21) and {new!r}; give only {new!r}")
+            out[new] = out.pop(old)
+    if isinstance(out.get("gates"), (list, tuple)):
+        gates = [LEGACY_CHECKS.get(g, g) for g in out["gates"]]
+        out["gates"] = gates if isinstance(out["gates"], list) else tuple(gates)
+    return out
+
+
+def current_terms(certificate: Mapping[str, Any]) -> dict[str, Any]:
+    """A stored :class:`~dexgrasp_env.Certificate` dict (e.g. a benchmark trial file's
+    ``plan["certificate"]``) under today's names: the keys of :data:`LEGACY_TERMS` renamed (when
+    the new one is absent) and the check names of :data:`LEGACY_CHECKS` in ``failed`` and
+    ``warnings``."""
+    out = dict(certificate)
+    for old, new in LEGACY_TERMS.items():
+        if old in out and new not in out:
+            out[new] = out.pop(old)
+    for key in ("failed", "warnings"):
+        if isinstance(out.get(key), (list, tuple)):
+            out[key] = [LEGACY_CHECKS.get(c, c) for c in out[key]]
+    return out
+
+
 def _choices(kind: str, values: tuple[str, ...], valid: tuple[str, ...]) -> None:
     bad = [v for v in values if v not in valid]
     if bad:
         raise InvalidArgumentError(f"unknown {kind} {bad[0]!r}; valid choices: {', '.join(valid)}")
 
 
-__all__ = ["CHECKS", "DEFAULT_PAYLOADS", "LOAD_CASES", "CertificateConfig"]
+__all__ = ["CHECKS", "DEFAULT_PAYLOADS", "LEGACY_CHECKS", "LEGACY_FIELDS", "LEGACY_TERMS",
+           "LOAD_CASES", "CertificateConfig", "current_parameters", "current_terms"]

@@ -4,11 +4,12 @@ For contacts ``p_i`` with outward normals ``n_i`` (thumb, index, middle; world f
 commanded contact forces ``f`` (3, 3) (applied by the hand on the object) such that
 
 - ``G f = 0``: the squeeze alone is in equilibrium (the paper's lower level, residual 0), each
-  normal force ``-n_i . f_i`` in ``[f_min, f_max]`` and ``f_i`` inside the friction pyramid;
+  normal force ``-n_i . f_i`` in ``[squeeze_min, squeeze_max]`` and ``f_i`` inside the friction
+  pyramid (``pyramid_mu``);
 - for every load case ``c`` with external wrench ``w_c`` on the object, the contacts' extra
   forces are the smallest that balance it, ``d_c = -G^+ w_c`` (no internal part: the squeeze is
   what the hand commands, the load adds only what equilibrium needs), and every total
-  ``f + d_c`` is inside that case's pyramids with normal forces in ``[0, f_max]``;
+  ``f + d_c`` is inside that case's pyramids with normal forces in ``[0, squeeze_max]``;
 - every finger joint torque ``|J_i^T f_i|`` and ``|J_i^T (f_i + d_ci)|`` within its limit,
 
 minimising ``|f|^2`` (the smallest squeeze that carries the loads; the classic internal-force
@@ -89,8 +90,9 @@ def _torque_rows(jacobians: np.ndarray, finger_cols: list[np.ndarray]) -> np.nda
     return np.array(rows)
 
 
-def solve_load(points: np.ndarray, normals: np.ndarray, wrenches: np.ndarray, *, mu: float,
-               case_mu: np.ndarray, f_min: float, f_max: float, length: float, jacobians: np.ndarray,
+def solve_load(points: np.ndarray, normals: np.ndarray, wrenches: np.ndarray, *, pyramid_mu: float,
+               case_mu: np.ndarray, squeeze_min: float, squeeze_max: float, length: float,
+               jacobians: np.ndarray,
                finger_cols: list[np.ndarray], torque_limits: list[np.ndarray],
                fixed_forces: np.ndarray | None = None) -> LoadSolution:
     """Solve the load QP of the module docstring.
@@ -98,8 +100,9 @@ def solve_load(points: np.ndarray, normals: np.ndarray, wrenches: np.ndarray, *,
     Args:
         points, normals: (3, 3) contact points (m) and outward unit normals, world frame.
         wrenches: (C, 6) external wrenches of the load cases (:func:`load_wrench`, same length).
-        mu: pyramid friction coefficient of the squeeze; case_mu: (C,) that of each load case's
-            totals; f_min, f_max: normal force bounds (N).
+        pyramid_mu: pyramid friction coefficient of the squeeze; case_mu: (C,) that of each load
+            case's totals; squeeze_min, squeeze_max: the squeeze's normal force bounds (N,
+            pushing into the object).
         length: moment scaling (m). jacobians: (3, 3, 22) d contact point / d q.
         finger_cols: per contact, the q indices of its finger's joints; torque_limits: per
             contact, the matching joint torque limits (N m).
@@ -109,7 +112,7 @@ def solve_load(points: np.ndarray, normals: np.ndarray, wrenches: np.ndarray, *,
     """
     g = grasp_matrix(points, length)
     reactions = -(np.linalg.pinv(g) @ np.asarray(wrenches, float).reshape(-1, 6).T).T  # (C, 9)
-    pyr, nrm = _force_rows(normals, mu)
+    pyr, nrm = _force_rows(normals, pyramid_mu)
     tau = _torque_rows(jacobians, finger_cols)
     tau_lim = np.concatenate(torque_limits)
     rows, up, lo, sense = [], [], [], []
@@ -126,12 +129,12 @@ def solve_load(points: np.ndarray, normals: np.ndarray, wrenches: np.ndarray, *,
         pinned = np.asarray(fixed_forces, float).reshape(9)
         add(np.eye(9), pinned + PIN_TOL, pinned - PIN_TOL)
     add(pyr, 0.0, -1e30)  # the squeeze alone (object resting on the table)
-    add(nrm, f_max, f_min)
+    add(nrm, squeeze_max, squeeze_min)
     add(tau, tau_lim, -tau_lim)
     for d, m in zip(reactions, np.broadcast_to(case_mu, len(reactions))):
         case_pyr = _force_rows(normals, float(m))[0]  # totals f + d inside the case's pyramid
         add(case_pyr, -case_pyr @ d, -1e30)
-        add(nrm, f_max - nrm @ d, -nrm @ d)
+        add(nrm, squeeze_max - nrm @ d, -nrm @ d)
         add(tau, tau_lim - tau @ d, -tau_lim - tau @ d)
     x, _, flag, _ = daqp.solve(np.eye(9) * 2.0, np.zeros(9), np.vstack(rows), np.concatenate(up),
                                np.concatenate(lo), np.concatenate(sense))

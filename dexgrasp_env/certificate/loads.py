@@ -43,7 +43,7 @@ class LoadModel:
         cfg = self.config
         cases = cfg.load if cases is None else cases
         forces, mus = [], []
-        default_mu, dgb_mu = cfg.pyramid_mu(cfg.default_friction), cfg.pyramid_mu(cfg.dexgraspbench_friction)
+        default_mu, dgb_mu = cfg.inscribed_mu(cfg.default_friction), cfg.inscribed_mu(cfg.dexgraspbench_friction)
         if "lift" in cases:
             forces.append([0.0, 0.0, -design_mass * (cfg.gravity + cfg.lift_accel)])
             mus.append(default_mu)
@@ -59,20 +59,21 @@ class LoadModel:
 
     def load(self, q: np.ndarray, points: np.ndarray, normals: np.ndarray, design_mass: float,
              fixed: np.ndarray | None = None, cases: tuple[str, ...] | None = None,
-             f_min: float | None = None) -> LoadSolution:
+             squeeze_min: float | None = None) -> LoadSolution:
         """The squeeze QP for hand configuration ``q`` (22,) rad with contacts (3, 3) m and
         outward normals (3, 3), world frame: the smallest squeeze carrying the analytic load
         ``cases`` (default ``config.load``) inside the pyramids and the finger torque limits,
-        with normal forces of at least ``f_min`` N (default ``config.f_min``); ``fixed`` (3, 3)
+        with normal forces of at least ``squeeze_min`` N (default ``config.squeeze_min``) and at
+        most ``config.squeeze_max``; ``fixed`` (3, 3)
         N tests a given squeeze instead of finding one."""
         forces, mus = self.load_cases(design_mass, cases)
         com, centroid = self.pose[:3], points.mean(axis=0)  # the object's origin is its COM
         wrenches = np.array([load_wrench(f, com, centroid, self.length) for f in forces]).reshape(-1, 6)
         jac = self.probe.pad_jacobians(q, points)
         cfg = self.config
-        f_min = cfg.f_min if f_min is None else float(f_min)
-        return solve_load(points, normals, wrenches, mu=cfg.mu, case_mu=mus, f_min=f_min,
-                          f_max=cfg.f_max, length=self.length, jacobians=jac,
+        low = cfg.squeeze_min if squeeze_min is None else float(squeeze_min)
+        return solve_load(points, normals, wrenches, pyramid_mu=cfg.pyramid_mu, case_mu=mus,
+                          squeeze_min=low, squeeze_max=cfg.squeeze_max, length=self.length, jacobians=jac,
                           finger_cols=self.cols, torque_limits=self.tau, fixed_forces=fixed)
 
     def analytic_capacity(self, q: np.ndarray, points: np.ndarray, normals: np.ndarray,
@@ -85,7 +86,7 @@ class LoadModel:
         hi = 2.0 * float(self.config.payload_levels[-1])
 
         def carries(m: float) -> bool:
-            return self.load(q, points, normals, m, None, ("lift",), self.config.f_min / 3.0).feasible
+            return self.load(q, points, normals, m, None, ("lift",), self.config.squeeze_min / 3.0).feasible
 
         if not carries(1e-6):
             return 0.0
@@ -99,13 +100,13 @@ class LoadModel:
                 design_mass: float) -> LoadSolution:
         """The squeeze to command: the load QP with ``config.load``, else without the
         mass-dependent cases (``lift``, ``push``), else with none (the balanced squeeze alone),
-        else that with a third of ``f_min`` (the executor scales the squeeze up to the finger
+        else that with a third of ``squeeze_min`` (the executor scales the squeeze up to the finger
         actuators' range: its direction is what matters)."""
         full = tuple(self.config.load)
         tries = [(c, None) for c in dict.fromkeys([full, tuple(c for c in full if c == "dexgraspbench"), ()])]
         solution = None
-        for cases, f_min in [*tries, ((), self.config.f_min / 3.0)]:
-            solution = self.load(q, points, normals, design_mass, None, cases, f_min)
+        for cases, low in [*tries, ((), self.config.squeeze_min / 3.0)]:
+            solution = self.load(q, points, normals, design_mass, None, cases, low)
             if solution.feasible:
                 return solution
         return solution

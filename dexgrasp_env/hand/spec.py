@@ -67,11 +67,14 @@ class HandSpec:
         open_fingers: all finger joints (rad, ``q[6:]`` order) of the open hand (pre-grasps).
         park_fingers: finger joints of the parked hand; park_wrist: its wrist position (m, world).
         idle_fingers: per non-grasping finger, its joints' fixed pose that keeps it clear.
-        pad_band: [d_min, d_max] (m, negative inside): a pad site on the surface it presses.
-        pad_depth: IK target depth (m) of a pad site below its contact (inside ``pad_band``).
+        pad_band: [d_min, d_max] (m, signed distance of a pad site, negative inside): a pad site
+            on the surface it presses (the certificate's ``pad_penetration`` is this band
+            negated).
+        pad_depth: IK target depth (m, positive inside) of a pad site below its contact, along
+            the inward normal (``-pad_depth`` inside ``pad_band``).
         ik_tol: accepted pad-to-target distance (m) of the grasp IK (within the band's reach).
-        squeeze_force: (f_min, f_max) normal force bounds (N) of a commanded squeeze that the
-            servos can deliver at the fingertips.
+        squeeze_force: (squeeze_min, squeeze_max) normal force bounds (N) of a commanded
+            squeeze that the servos can deliver at the fingertips (the certificate's).
         max_finger_gap, max_thumb_reach: largest index-middle and thumb-finger contact
             distances (m) worth trying.
         servo: the finger servos' nominal numbers.
@@ -135,7 +138,8 @@ class HandSpec:
             raise InvalidArgumentError(f"hand {self.name!r}: pad_band {self.pad_band} m must bracket "
                                        f"-pad_depth = {-self.pad_depth} m")
         if not 0 < self.squeeze_force[0] < self.squeeze_force[1]:
-            raise InvalidArgumentError(f"hand {self.name!r}: squeeze_force must be 0 < f_min < f_max N, "
+            raise InvalidArgumentError(f"hand {self.name!r}: squeeze_force must be (squeeze_min, squeeze_max) "
+                                       f"with 0 < squeeze_min < squeeze_max N, "
                                        f"got {self.squeeze_force}")
 
     # --- the q layout -------------------------------------------------------------------------

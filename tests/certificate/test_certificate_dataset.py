@@ -32,7 +32,7 @@ def test_records_are_certified_and_reverify(certified):
     assert all(rows["certified"])
     for check, ok in verify_shard(rows, "gelatin_box", CONFIG).items():
         assert ok.all(), f"{check} fails for rows {np.flatnonzero(~ok)}"
-    lo, hi = CONFIG.certificate.pad_depth
+    lo, hi = CONFIG.certificate.pad_penetration
     depths = np.asarray(rows["pad_depths"])
     assert ((depths >= lo) & (depths <= hi)).all()
     task = summary.tasks[0]["counts"]
@@ -91,11 +91,11 @@ def test_the_wrench_check_keeps_the_closure_friction_margin(certified):
     rows, _ = certified
     cfg = CONFIG.certificate
     crit = np.asarray(rows["critical_mu"], float)
-    assert np.all(crit <= cfg.closure_margin * cfg.mu * (1 + 1e-3)), (crit, cfg.closure_margin * cfg.mu)
+    assert np.all(crit <= cfg.closure_margin * cfg.pyramid_mu * (1 + 1e-3)), (crit, cfg.closure_margin * cfg.pyramid_mu)
     k = int(np.argmax(crit))
     assert crit[k] > 0.01, "need a record that uses friction to close"
     plan = _plan(rows, k)
-    strict = _certifier(rows, replace(cfg, closure_margin=0.9 * crit[k] / cfg.mu))
+    strict = _certifier(rows, replace(cfg, closure_margin=0.9 * crit[k] / cfg.pyramid_mu))
     assert "wrench" in strict.certify(plan, simulate=False).failed
-    loose = _certifier(rows, replace(cfg, closure_margin=1.1 * crit[k] / cfg.mu))
+    loose = _certifier(rows, replace(cfg, closure_margin=1.1 * crit[k] / cfg.pyramid_mu))
     assert "wrench" not in loose.certify(plan, simulate=False).failed

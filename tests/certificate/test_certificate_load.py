@@ -14,12 +14,12 @@ NORMALS = np.array([[-1.0, 0, 0], [1.0, 0, 0], [1.0, 0, 0]])  # outward
 COLS = [np.arange(18, 22), np.arange(6, 10), np.arange(10, 14)]
 
 
-def _solve(weight: float, mu: float = 0.5, f_min: float = 1.0, f_max: float = 15.0,
+def _solve(weight: float, mu: float = 0.5, squeeze_min: float = 1.0, squeeze_max: float = 15.0,
            torque: float = 100.0, jac: np.ndarray | None = None):
     w = load_wrench(np.array([0.0, 0.0, -weight]), POINTS.mean(0), POINTS.mean(0), L)
     jac = np.zeros((3, 3, 22)) if jac is None else jac
-    return solve_load(POINTS, NORMALS, w[None], mu=mu, case_mu=np.array([mu]), f_min=f_min,
-                      f_max=f_max, length=L, jacobians=jac, finger_cols=COLS,
+    return solve_load(POINTS, NORMALS, w[None], pyramid_mu=mu, case_mu=np.array([mu]), squeeze_min=squeeze_min,
+                      squeeze_max=squeeze_max, length=L, jacobians=jac, finger_cols=COLS,
                       torque_limits=[np.full(4, torque)] * 3)
 
 
@@ -35,7 +35,7 @@ def test_grasp_matrix_is_net_force_and_scaled_moment():
 @pytest.mark.parametrize("weight, mu", [(0.5, 0.5), (3.0, 0.5), (9.0, 0.5), (6.0, 0.8)])
 def test_smallest_squeeze_matches_closed_form(weight, mu):
     """Each contact carries weight / 3 by friction, so each finger needs a normal force
-    max(f_min, weight / (3 mu)) and the thumb, balancing both, twice that."""
+    max(squeeze_min, weight / (3 mu)) and the thumb, balancing both, twice that."""
     sol = _solve(weight, mu)
     assert sol.feasible
     normal = -(sol.forces * NORMALS).sum(1)
@@ -47,8 +47,8 @@ def test_smallest_squeeze_matches_closed_form(weight, mu):
 
 
 def test_force_budget_and_torque_limits_make_it_infeasible():
-    assert not _solve(12.0, 0.5).feasible  # thumb would need 16 N > f_max = 15 N
-    assert _solve(12.0, 0.5, f_max=17.0).feasible
+    assert not _solve(12.0, 0.5).feasible  # thumb would need 16 N > squeeze_max = 15 N
+    assert _solve(12.0, 0.5, squeeze_max=17.0).feasible
     jac = np.zeros((3, 3, 22))
     for i, cols in enumerate(COLS):
         jac[i][:, cols[1]] = [0.1, 0.0, 0.0]  # 0.1 m lever along the normal direction
@@ -59,7 +59,7 @@ def test_force_budget_and_torque_limits_make_it_infeasible():
 def test_a_pinned_squeeze_is_verified_not_replaced():
     sol = _solve(3.0)
     w = load_wrench(np.array([0.0, 0.0, -3.0]), POINTS.mean(0), POINTS.mean(0), L)
-    kw = dict(mu=0.5, case_mu=np.array([0.5]), f_min=1.0, f_max=15.0, length=L,
+    kw = dict(pyramid_mu=0.5, case_mu=np.array([0.5]), squeeze_min=1.0, squeeze_max=15.0, length=L,
               jacobians=np.zeros((3, 3, 22)), finger_cols=COLS, torque_limits=[np.full(4, 100.0)] * 3)
     assert solve_load(POINTS, NORMALS, w[None], fixed_forces=sol.forces, **kw).feasible
     assert not solve_load(POINTS, NORMALS, w[None], fixed_forces=0.5 * sol.forces, **kw).feasible

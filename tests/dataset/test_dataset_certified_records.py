@@ -11,7 +11,7 @@ contacts; ``scipy.optimize.linprog`` then decides, for every load case the certi
 (the lift and DexGraspBench's six 1 N pushes), whether reactions exist that keep the stored
 squeeze plus the reaction inside each contact's friction cone (a 16-sided pyramid inscribed in
 the simulator's cone, which contains the certificate's own square pyramid at 0.9 of the
-friction) with normal forces at most ``f_max``.
+friction) with normal forces at most ``squeeze_max``.
 """
 
 from __future__ import annotations
@@ -104,10 +104,10 @@ def _tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t1, np.cross(n, t1)
 
 
-def _carries(points, normals, forces, com, load, mu, f_max) -> bool:
+def _carries(points, normals, forces, com, load, mu, squeeze_max) -> bool:
     """linprog: reactions d (3, 3) with sum d = -F, sum (p - com) x d = -M (``load`` = (F, M) on
     the object), each ``f + d`` inside the EDGES-sided pyramid inscribed in the cone of ``mu``
-    and its normal force (pushing into the object) at most ``f_max``."""
+    and its normal force (pushing into the object) at most ``squeeze_max``."""
     a_eq = np.zeros((6, 9))
     for i in range(3):
         a_eq[:3, 3 * i:3 * i + 3] = np.eye(3)
@@ -128,8 +128,8 @@ def _carries(points, normals, forces, com, load, mu, f_max) -> bool:
             rhs.append(-(tk - mu * half * inward) @ forces[i])
         row = np.zeros(9)
         row[3 * i:3 * i + 3] = inward
-        rows.append(row)  # inward . total <= f_max
-        rhs.append(f_max - inward @ forces[i])
+        rows.append(row)  # inward . total <= squeeze_max
+        rhs.append(squeeze_max - inward @ forces[i])
     res = linprog(np.zeros(9), A_ub=np.array(rows), b_ub=np.array(rhs), A_eq=a_eq, b_eq=b_eq,
                   bounds=[(None, None)] * 9, method="highs")
     return res.status == 0
@@ -153,23 +153,23 @@ def test_certified_records_hold_in_mujocos_geometry_and_an_independent_lp(runs):
             np.testing.assert_allclose(points, np.reshape(r["pad_contacts"], (3, 3)), atol=1e-5)
             np.testing.assert_allclose(normals, np.reshape(r["pad_normals"], (3, 3)), atol=1e-4)
             np.testing.assert_allclose(depths, r["pad_depths"], atol=1e-6)
-            lo, hi = cert.pad_depth
+            lo, hi = cert.pad_penetration
             assert np.all((depths >= lo - 1e-6) & (depths <= hi + 1e-6)), (tag, depths)
             # MuJoCo's pad sites sit at the planned contacts pushed in by pad_depth (the IK claim)
             targets = (np.reshape(r["contacts"], (3, 3))
                        - CONFIG.pad_depth * np.reshape(r["normals"], (3, 3)))
             assert np.linalg.norm(sites - targets, axis=1).max() <= CONFIG.ik_tol + 1e-5, tag
             forces = np.reshape(r["forces"], (3, 3)).astype(float)
-            # the squeeze: in equilibrium and pressing with at least f_min along every normal
+            # the squeeze: in equilibrium and pressing with at least squeeze_min along every normal
             scale = np.abs(forces).sum()
             assert np.linalg.norm(forces.sum(0)) <= 1e-4 * scale, tag
             moment = sum(np.cross(p - com, f) for p, f in zip(points, forces))
             assert np.linalg.norm(moment) <= 1e-4 * scale, tag  # N m, at 1e-3 x 0.1 m
-            assert np.all(-(forces * normals).sum(1) >= cert.f_min * (1 - 1e-4)), tag
+            assert np.all(-(forces * normals).sum(1) >= cert.squeeze_min * (1 - 1e-4)), tag
             # every load case, with reactions found by linprog inside the simulators' cones
             weight = cert.load_factor * mass * (cert.gravity + cert.lift_accel)
             lift = np.r_[0.0, 0.0, -weight, 0.0, 0.0, 0.0]
-            assert _carries(points, normals, forces, com, lift, cert.default_friction, cert.f_max), \
+            assert _carries(points, normals, forces, com, lift, cert.default_friction, cert.squeeze_max), \
                 f"{tag}: the lift load ({weight:.2f} N) cannot be carried"
             push = cert.load_factor * cert.dexgraspbench_mass * cert.push_accel
             for axis in range(3):
@@ -177,7 +177,7 @@ def test_certified_records_hold_in_mujocos_geometry_and_an_independent_lp(runs):
                     load = np.zeros(6)
                     load[axis] = sign * push
                     assert _carries(points, normals, forces, com, load,
-                                    cert.dexgraspbench_friction, cert.f_max), \
+                                    cert.dexgraspbench_friction, cert.squeeze_max), \
                         f"{tag}: DexGraspBench's push {sign * push:+.1f} N along axis {axis}"
             checked += 1
     assert checked >= 4

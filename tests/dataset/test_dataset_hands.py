@@ -32,7 +32,7 @@ def test_a_hand_registered_in_a_test_generates_and_validates(tmp_path: Path) -> 
     with HANDS.registered(COPY):
         config = _tiny("allegro_test")
         assert (config.pad_band, config.pad_depth) == (COPY.pad_band, COPY.pad_depth)
-        assert config.certificate.pad_depth == (0.0030, 0.0070)
+        assert config.certificate.pad_penetration == (0.0030, 0.0070)
         summary = generate("sugar_box", out, config, workers=1, progress=False)
         assert not summary.failures and summary.records > 0, summary
         info = json.loads((out / "meta" / "info.json").read_text())
@@ -51,7 +51,7 @@ def test_the_default_hand_keeps_the_allegro_parameters() -> None:
     assert config.hand == "allegro" and GenerateConfig(hand="builtin").hand == "allegro"
     assert (config.pad_depth, config.pad_band, config.ik_tol) == (0.004, (-0.0068, -0.0032), 1e-3)
     assert (config.max_finger_gap, config.max_thumb_reach) == (0.24, 0.32)
-    assert (config.certificate.f_min, config.certificate.f_max) == (3.0, 15.0)
+    assert (config.certificate.squeeze_min, config.certificate.squeeze_max) == (3.0, 15.0)
 
 
 def test_an_unknown_hand_is_refused_by_the_generator() -> None:

@@ -20,7 +20,7 @@ def test_generate_with_the_leap_hand_and_validate(tmp_path: Path, monkeypatch, c
     params = info["parameters"]
     assert params["hand"] == "leap" and params["pad_band"] == [-0.0011, -0.0001]
     assert params["pad_depth"] == 0.0005 and params["ik_tol"] == 0.0004
-    assert (params["certificate"]["f_min"], params["certificate"]["f_max"]) == (0.6, 3.0)
+    assert (params["certificate"]["squeeze_min"], params["certificate"]["squeeze_max"]) == (0.6, 3.0)
     assert "wrote" in capsys.readouterr().out
     hands = []
     replay = validate_module.replay_shard

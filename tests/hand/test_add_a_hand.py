@@ -53,7 +53,7 @@ def test_step_4_the_env_the_generator_and_the_planners_take_it(folder: Path) -> 
         finally:
             env.close()
         config = GenerateConfig(hand="my_hand")
-        assert config.pad_band == (-0.0011, -0.0001) and config.certificate.f_max == 3.0
+        assert config.pad_band == (-0.0011, -0.0001) and config.certificate.squeeze_max == 3.0
         planner = make_planner("bilevel", hand="my_hand", warm_up=False)
         assert planner.options.hand == "my_hand"
     with pytest.raises(UnknownNameError, match="unknown hand 'my_hand'"):

@@ -25,7 +25,8 @@ class RefineConfig:
     Attributes:
         band: [d_min, d_max] (m) of each grasping pad site's signed distance to the object
             (negative inside): the hand's pad band (default the Allegro's ``PAD_BAND``, 3.2-6.8 mm
-            deep), the compliant pad band the certificate checks as ``pad_depth``.
+            deep), the compliant pad band the certificate checks, negated, as
+            ``pad_penetration``.
         clearance: margin (m) every other hand sphere keeps from the object, and every sphere
             (pads included) from the table. The spheres round the hand's boxes at their edges
             (see :mod:`~dexgrasp_agents.planners.bilevel.collision`); 1 mm by default.
@@ -38,8 +39,10 @@ class RefineConfig:
             clearance grown by it (m), so that a solution is strictly inside what ``success``
             checks (round-off, the certificate's own geometry).
         tol: J(q) <= tol (N^2) is the wrench condition (J = 0 has no interior and stalls SQP).
-        mu: friction pyramid coefficient of the lower level (default the certificate's, 0.38).
-        f_min: smallest normal force (N) of the lower level; J scales with f_min^2.
+        pyramid_mu: friction pyramid coefficient of the lower level (default the certificate's
+            ``CertificateConfig.pyramid_mu``, 0.38; the planner's: ``closure_margin`` x it).
+        f_min: the lower level's minimum normal force (N), the internal-force QP's as
+            ``GenerateConfig.f_min``; J scales with f_min^2.
         max_iter: solver iteration limit.
         solver: ``"slsqp"`` (scipy, default) or ``"snopt"`` (pydrake; the optional extra
             ``snopt``: ``pip install drake``).
@@ -72,7 +75,7 @@ class RefineConfig:
     self_clearance: float = 0.0
     inner_margin: float = 1e-4
     tol: float = 1e-6
-    mu: float = field(default_factory=lambda: CertificateConfig().mu)
+    pyramid_mu: float = field(default_factory=lambda: CertificateConfig().pyramid_mu)
     f_min: float = 1.0
     max_iter: int = 100
     solver: str = "slsqp"
@@ -91,7 +94,7 @@ class RefineConfig:
             raise InvalidArgumentError(f"band must be (d_min, d_max) with d_min < d_max m, got {self.band}")
         if hi - lo <= 2 * self.inner_margin:
             raise InvalidArgumentError(f"inner_margin {self.inner_margin} m leaves no band inside {self.band}")
-        for name in ("tol", "mu", "f_min"):
+        for name in ("tol", "pyramid_mu", "f_min"):
             check_positive(name, getattr(self, name))
         for name in ("clearance", "self_clearance", "inner_margin", "objective_weight", "feasibility_tol",
                      "load_margin"):
@@ -152,12 +155,13 @@ def planner_refine_config(certificate: CertificateConfig,
                           hand: str | HandSpec | None = None) -> RefineConfig:
     """The bilevel planner's refinement settings for ``certificate``'s thresholds: the lower
     level asks for equilibrium at the friction the certificate's ``wrench`` check grants
-    (``closure_margin x mu``), 3 mm clearance, 5 mm between fingers, a quarter more than the
+    (``closure_margin x pyramid_mu``), 3 mm clearance, 5 mm between fingers, a quarter more than the
     load cases, 40 SQP iterations and 10 LM iterations (docs/planners.md, "The bilevel planner's
     defaults"); the pad band is ``hand``'s (default: the default hand's)."""
     return RefineConfig(band=tuple(resolve_hand(hand).pad_band), max_iter=40, lm_iters=10,
                         clearance=0.003, self_clearance=0.005,
-                        mu=certificate.closure_margin * certificate.mu, load_margin=0.25)
+                        pyramid_mu=certificate.closure_margin * certificate.pyramid_mu,
+                        load_margin=0.25)
 
 
 __all__ = ["CONTACTS", "SOLVERS", "RefineConfig", "RefineResult", "planner_refine_config"]

@@ -57,7 +57,7 @@ class RowSettings:
     band: tuple[float, float]
     clearance: float
     tol: float
-    mu: float
+    pyramid_mu: float
     f_min: float
     lower_level: str
     table_height: float
@@ -170,7 +170,7 @@ class RowModel:
         dist = np.maximum(np.linalg.norm(diff, axis=-1), 1e-12)
         d_self = dist - sph.radius[i] - sph.radius[j] - s.self_clearance
         points, normals, dcdp, dndp, jcon = self._contacts(pq, cq, d_obj, jp, jc, b, k)
-        ll = lower_level(points, normals, s.mu, s.f_min, s.lower_level)
+        ll = lower_level(points, normals, s.pyramid_mu, s.f_min, s.lower_level)
         dj_dp = (np.einsum("bix,bixy->biy", ll.d_points, dcdp)
                  + np.einsum("bix,bixy->biy", ll.d_normals, dndp))
         dj_dq = np.einsum("biy,biyq->bq", dj_dp, jcon)

@@ -1,11 +1,11 @@
 """The load capacity C(q): how much of the certificate's load cases a grasp carries, with its gradient.
 
 The certificate's ``load`` check (:mod:`dexgrasp_env.certificate.load`) asks for a squeeze ``f``
-(3 x 3 N, applied by the hand on the object) with ``G f = 0``, inside the squeeze pyramid (``mu``),
-normal forces in ``[f_min, f_max]`` and finger joint torques ``|J_i^T f_i|`` within the limits,
+(3 x 3 N, applied by the hand on the object) with ``G f = 0``, inside the squeeze pyramid
+(``pyramid_mu``), normal forces in ``[squeeze_min, squeeze_max]`` and finger joint torques ``|J_i^T f_i|`` within the limits,
 such that for every load case ``c`` (external force ``F_c`` at the centre of mass, wrench
 ``w_c``) the total ``f + d_c``, ``d_c = -G^+ w_c``, is inside that case's pyramid, with normal
-forces in ``[0, f_max]`` and the torques within the limits. Its answer is yes or no; the
+forces in ``[0, squeeze_max]`` and the torques within the limits. Its answer is yes or no; the
 refinement needs a number that moves with q. Here every load is scaled by ``s`` and
 
     C = max_{f, s} s - (eps / 2)(|f|^2 + s^2)   over those constraints with ``s d_c`` for ``d_c``,
@@ -51,9 +51,10 @@ class LoadCases:
 
     Attributes:
         forces: (C, 3) external forces (N) at ``com`` of the load cases (load factor included).
-        case_mu: (C,) pyramid coefficient of each case's totals. mu: the squeeze's.
+        case_mu: (C,) pyramid coefficient of each case's totals. pyramid_mu: the squeeze's
+            (``CertificateConfig.pyramid_mu``).
         com: (3,) the assumed centre of mass (m). length: the moment scale of ``G`` (m).
-        f_min, f_max: normal force bounds (N).
+        squeeze_min, squeeze_max: the squeeze's normal force bounds (N, pushing into the object).
         finger_cols: per contact (th, ff, mf), the q indices (22-vector) of its finger's joints.
         torque_limits: per contact, the matching joint torque limits (N m, margin included).
     """
@@ -62,9 +63,9 @@ class LoadCases:
     case_mu: np.ndarray
     com: np.ndarray
     length: float
-    mu: float
-    f_min: float
-    f_max: float
+    pyramid_mu: float
+    squeeze_min: float
+    squeeze_max: float
     finger_cols: tuple[np.ndarray, ...]
     torque_limits: tuple[np.ndarray, ...]
 
@@ -75,9 +76,10 @@ class LoadCases:
             raise InvalidArgumentError(f"case_mu has {len(self.case_mu)} entries for {len(self.forces)} load cases")
         if len(self.finger_cols) != 3 or len(self.torque_limits) != 3:
             raise InvalidArgumentError("finger_cols and torque_limits need one entry per grasping finger (3)")
-        if not self.length > 0 or not 0 < self.f_min < self.f_max:
-            raise InvalidArgumentError(f"need length > 0 and 0 < f_min < f_max, got length {self.length}, "
-                                       f"f_min {self.f_min}, f_max {self.f_max}")
+        if not self.length > 0 or not 0 < self.squeeze_min < self.squeeze_max:
+            raise InvalidArgumentError(f"need length > 0 m and 0 < squeeze_min < squeeze_max N, got length "
+                                       f"{self.length}, squeeze_min {self.squeeze_min}, squeeze_max "
+                                       f"{self.squeeze_max}")
 
     @classmethod
     def from_certifier(cls, certifier) -> LoadCases:
@@ -87,7 +89,8 @@ class LoadCases:
         cfg = certifier.config
         return cls(forces=np.asarray(forces, float), case_mu=np.asarray(mus, float),
                    com=np.asarray(certifier.pose[:3], float), length=float(certifier.length),
-                   mu=float(cfg.mu), f_min=float(cfg.f_min), f_max=float(cfg.f_max),
+                   pyramid_mu=float(cfg.pyramid_mu), squeeze_min=float(cfg.squeeze_min),
+                   squeeze_max=float(cfg.squeeze_max),
                    finger_cols=tuple(np.asarray(c, np.int64) for c in certifier.finger_columns),
                    torque_limits=tuple(np.asarray(t, float) for t in certifier.torque_limits))
 
@@ -153,7 +156,7 @@ def _lagrangian(points: torch.Tensor, normals: torch.Tensor, jac: torch.Tensor, 
     at = 0
     out = (lam_t[:, :6] * (g @ x_t[:, :9, None])[..., 0]).sum()
     at = 6
-    coefs = {m: _pyramid_coef(normals, m) for m in {float(m) for m in cases.case_mu} | {cases.mu}}
+    coefs = {m: _pyramid_coef(normals, m) for m in {float(m) for m in cases.case_mu} | {cases.pyramid_mu}}
 
     def forces(force: torch.Tensor, coef: torch.Tensor, start: int) -> tuple[torch.Tensor, int]:
         """Pyramid, normal and torque rows on (B, 3, 3) ``force`` from row ``start``."""
@@ -163,7 +166,7 @@ def _lagrangian(points: torch.Tensor, normals: torch.Tensor, jac: torch.Tensor, 
         value = torch.cat([pyr, nrm, tau], 1)
         return (lam_t[:, start:start + 15 + k] * value).sum(), start + 15 + k
 
-    part, at = forces(f, coefs[float(cases.mu)], at)
+    part, at = forces(f, coefs[float(cases.pyramid_mu)], at)
     out = out + part
     for c, m in enumerate(cases.case_mu):
         part, at = forces(total[:, c], coefs[float(m)], at)
@@ -190,8 +193,8 @@ def _matrix(points: torch.Tensor, normals: torch.Tensor, jac: torch.Tensor, case
     tau = _blocks(jac[:, contact, :, joint].transpose(0, 1), contact)  # (B, K, 9): J_i[:, j] . f_i
     tau_lim = np.concatenate(cases.torque_limits)
     n_case = len(cases.case_mu)
-    pyramids = {m: _pyramid(normals, m) for m in sorted({float(m) for m in cases.case_mu} | {cases.mu})}
-    squeeze = torch.cat([g, pyramids[float(cases.mu)], nrm, tau], 1)  # (B, 21 + K, 9)
+    pyramids = {m: _pyramid(normals, m) for m in sorted({float(m) for m in cases.case_mu} | {cases.pyramid_mu})}
+    squeeze = torch.cat([g, pyramids[float(cases.pyramid_mu)], nrm, tau], 1)  # (B, 21 + K, 9)
     per_case = [torch.cat([pyramids[float(m)], nrm, tau], 1) for m in cases.case_mu]  # (B, R, 9)
     rows_f = torch.stack(per_case, 1)  # (B, C, R, 9)
     s_col = (rows_f @ d[..., None])[..., 0]  # (B, C, R): the load rows' coefficient of s
@@ -200,11 +203,11 @@ def _matrix(points: torch.Tensor, normals: torch.Tensor, jac: torch.Tensor, case
                      torch.ones(bsz, 1, dtype=dt)], 1)
     a = torch.cat([a_f, a_s[..., None]], 2)
     big = 1e30
-    case_up = np.concatenate([np.zeros(12), np.full(3, cases.f_max), tau_lim])
+    case_up = np.concatenate([np.zeros(12), np.full(3, cases.squeeze_max), tau_lim])
     case_lo = np.concatenate([np.full(12, -big), np.zeros(3), -tau_lim])
-    up = np.concatenate([np.zeros(6), np.zeros(12), np.full(3, cases.f_max), tau_lim,
+    up = np.concatenate([np.zeros(6), np.zeros(12), np.full(3, cases.squeeze_max), tau_lim,
                          np.tile(case_up, n_case), [S_CAP]])
-    lo = np.concatenate([np.zeros(6), np.full(12, -big), np.full(3, cases.f_min), -tau_lim,
+    lo = np.concatenate([np.zeros(6), np.full(12, -big), np.full(3, cases.squeeze_min), -tau_lim,
                          np.tile(case_lo, n_case), [-S_CAP]])
     sense = np.zeros(len(up), np.int32)
     sense[:6] = EQUALITY

@@ -47,7 +47,7 @@ def row_models(surface: MeshSurface, kinematics: HandKinematics, config: RefineC
 
     def settings(shrink: float, lower: str) -> RowSettings:
         return RowSettings(band=(lo + shrink, hi - shrink), clearance=config.clearance + shrink,
-                           tol=config.tol, mu=config.mu, f_min=config.f_min,
+                           tol=config.tol, pyramid_mu=config.pyramid_mu, f_min=config.f_min,
                            lower_level=lower, table_height=float(table_height),
                            contact=config.contact,
                            self_clearance=config.self_clearance + shrink,

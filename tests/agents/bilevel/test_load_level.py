@@ -51,7 +51,8 @@ def tripod(kin):
 
 def _certificate_feasible(points, normals, jac, c: LoadCases) -> bool:
     w = np.array([load_wrench(f, c.com, points.mean(0), c.length) for f in c.forces])
-    return solve_load(points, normals, w, mu=c.mu, case_mu=c.case_mu, f_min=c.f_min, f_max=c.f_max,
+    return solve_load(points, normals, w, pyramid_mu=c.pyramid_mu, case_mu=c.case_mu, squeeze_min=c.squeeze_min,
+                      squeeze_max=c.squeeze_max,
                       length=c.length, jacobians=jac, finger_cols=list(c.finger_cols),
                       torque_limits=list(c.torque_limits)).feasible
 
@@ -128,8 +129,8 @@ def test_refinement_with_the_load_row_judges_the_load(kin, tripod):
 def test_load_cases_validate_their_shapes():
     good = cases(0.3)
     with pytest.raises(InvalidArgumentError, match="case_mu"):
-        LoadCases(good.forces, good.case_mu[:2], good.com, good.length, good.mu, good.f_min,
-                  good.f_max, good.finger_cols, good.torque_limits)
+        LoadCases(good.forces, good.case_mu[:2], good.com, good.length, good.pyramid_mu, good.squeeze_min,
+                  good.squeeze_max, good.finger_cols, good.torque_limits)
     with pytest.raises(InvalidArgumentError, match="load must be LoadCases"):
         RefineConfig(load="lift")
 

@@ -59,7 +59,7 @@ def _check_certified(res, surface, kin, probe) -> None:
     depth = -surface.signed_distance(points)
     assert np.all(depth >= 0.0) and np.all(depth <= -lo / 2 + 1e-9), depth
     np.testing.assert_allclose(surface.closest(points)[1], normals, atol=1e-9)
-    j = wrench_residual_envelope(torch.as_tensor(points[None]), normals[None], CONFIG.mu,
+    j = wrench_residual_envelope(torch.as_tensor(points[None]), normals[None], CONFIG.pyramid_mu,
                                  CONFIG.f_min).numpy()[0]
     assert j <= CONFIG.tol * (1 + ftol) and abs(j - res.residual) < 1e-12
     low, up = kin.lower.numpy(), kin.upper.numpy()
@@ -230,7 +230,7 @@ def test_the_lm_pass_alone_solves_near_seeds(kin, scene):
         pads = kin.fingertips(res.q).numpy()[0, [3, 0, 1]]  # th, ff, mf
         d = surface.signed_distance(pads)
         assert np.all(d >= lo - config.feasibility_tol) and np.all(d <= hi + config.feasibility_tol), d
-        j = wrench_residual_envelope(torch.as_tensor(res.points[None]), res.normals[None], config.mu,
+        j = wrench_residual_envelope(torch.as_tensor(res.points[None]), res.normals[None], config.pyramid_mu,
                                      config.f_min).numpy()[0]
         assert j <= config.tol * (1 + config.feasibility_tol), j
         assert np.all(res.q >= kin.lower.numpy()) and np.all(res.q <= kin.upper.numpy())

@@ -37,8 +37,8 @@ def test_a_rejected_plan_is_where_the_failed_refinement_stopped(observation):
 
 def _nothing_certifies() -> SceneOptions:
     """Pads 10 mm deep, gating: no IK seed (aimed 4 mm deep) passes the certificate's pad band."""
-    return SceneOptions(certificate=CertificateConfig(pad_depth=(0.0100, 0.0101),
-                                                      gates=("limits", "support", "pad_depth")))
+    return SceneOptions(certificate=CertificateConfig(pad_penetration=(0.0100, 0.0101),
+                                                      gates=("limits", "support", "pad_penetration")))
 
 
 def test_without_execute_rejected_the_same_budget_is_infeasible(observation):

@@ -25,12 +25,12 @@ def test_a_hand_registered_in_a_test_plans(observation) -> None:
         planner = make_planner("bilevel", hand="allegro_test", budget=LatentBudget(8, 32, 60.0))
         assert planner.options.hand == "allegro_test"
         cert = planner.options.certificate
-        assert (cert.pad_depth, cert.f_min, cert.f_max) == ((0.0030, 0.0070), 2.5, 14.0)
+        assert (cert.pad_penetration, cert.squeeze_min, cert.squeeze_max) == ((0.0030, 0.0070), 2.5, 14.0)
         assert planner.refine_config.band == COPY.pad_band
         plan = planner.plan(observation, np.random.default_rng([0, 0]))
         assert planner.models.kinematics.hand is COPY
     assert plan.certificate.certified
-    assert all(0.0030 <= d <= 0.0070 for d in plan.certificate.pad_depths)
+    assert all(0.0030 <= d <= 0.0070 for d in plan.certificate.pad_penetrations)
 
 
 @pytest.mark.parametrize("name", ["bilevel", "cvae_kinematics", "cvae_only", "hardcoded"])
@@ -52,7 +52,7 @@ def test_the_bilevel_planner_plans_for_the_leap_hand() -> None:
         obs, _ = env.reset(seed=0)
         planner = make_planner("bilevel", hand="leap", budget=LatentBudget(8, 32, 60.0))
         cert = planner.options.certificate
-        assert (cert.pad_depth, cert.f_min, cert.f_max) == ((0.0001, 0.0011), 0.6, 3.0)
+        assert (cert.pad_penetration, cert.squeeze_min, cert.squeeze_max) == ((0.0001, 0.0011), 0.6, 3.0)
         assert planner.refine_config.band == (-0.0011, -0.0001)
         plan = planner.plan(obs, np.random.default_rng([0, 0]))
         info = env.step(plan.action())[4]

@@ -62,7 +62,7 @@ def test_bilevel_plan_is_certified_and_recertifies_from_scratch(bilevel_plan, ob
     plan = bilevel_plan
     cert = plan.certificate
     assert cert.certified and not cert.failed and plan.planner == "bilevel"
-    assert np.all(np.linalg.norm(plan.forces, axis=1) >= 1.0 - 1e-6)  # f_min, or a third of it
+    assert np.all(np.linalg.norm(plan.forces, axis=1) >= 1.0 - 1e-6)  # squeeze_min (3 N), or a third of it
     assert cert.capacity_kg >= cert.required_kg > 0  # simulated on the observed model
     assert plan.metadata["latents_tried"] >= 1 and plan.metadata["refined"]
     assert set(plan.metadata["timings"]) >= {"cvae", "ik", "refine", "total"}
@@ -128,7 +128,7 @@ def test_bilevel_refines_at_the_certificates_closure_friction():
 
     for cert in (CertificateConfig(), CertificateConfig(closure_margin=0.8)):
         planner = BilevelPlanner(SceneOptions(certificate=cert))
-        assert planner.refine_config.mu == pytest.approx(cert.closure_margin * cert.mu)
+        assert planner.refine_config.pyramid_mu == pytest.approx(cert.closure_margin * cert.pyramid_mu)
         assert planner.refine_config.contact == "pad_geom"
 
 

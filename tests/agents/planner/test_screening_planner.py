@@ -88,7 +88,7 @@ def test_scene_builds_its_screen_on_its_certifier_and_seeder(scene):
     assert isinstance(scene.screen, PlacementScreen) and scene.screen.certifier is scene.certifier
     assert scene.screen.seeder is scene.seeder
     assert scene.screen.closure_mu == pytest.approx(
-        scene.certifier.config.closure_margin * scene.certifier.config.mu)
+        scene.certifier.config.closure_margin * scene.certifier.config.pyramid_mu)
 
 
 def test_screen_rejects_the_placement_no_friction_closes_and_primes_the_seeder(scene):
