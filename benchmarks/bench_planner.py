@@ -222,7 +222,8 @@ def main() -> None:
                    help="object of the figure (default: the certified plan whose contacts moved most)")
     p.add_argument("--json", default=None, help="write every record here")
     p.add_argument("--bilevel-kw", default="{}",
-                   help='JSON of extra BilevelPlanner keywords (studies), e.g. \'{"load_row": false}\'')
+                   help='JSON of extra bilevel keywords for make_planner (BilevelConfig / BilevelStudy '
+                        'fields), e.g. \'{"load_row": "always", "probes": 1}\'')
     args = p.parse_args()
     from dexgrasp_agents.benchmark.objects import resolve_objects
 

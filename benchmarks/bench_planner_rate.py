@@ -15,7 +15,7 @@ Run: ``python benchmarks/bench_planner_rate.py [--objects seen,familiar,novel] [
   certified counts, time to the certified plan (s, median / p25 / p75 over each variant's
   certified objects, and the per-object ratio on the objects both certified), latents drawn and
   the placements the screen rejected. ``--clock cpu``: the planners' stage times and their
-  ``max_seconds`` budget in the planning thread's CPU seconds (``StageClock(timer=...)``), so that a
+  ``max_seconds`` budget in the planning thread's CPU seconds (``BilevelPlanner(timer=...)``), so that a
   machine shared with other jobs does not change which latents fit the budget.
 - ``--mode rate``: per object, ``--rate-latents`` latents in batches of ``--latents-per-batch``,
   every placement solved as the bilevel planner would (its best ``seeds_per_latent`` IK seeds
@@ -35,7 +35,6 @@ import json
 import os
 import time
 from dataclasses import replace
-from functools import partial
 from unittest import mock
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -52,13 +51,15 @@ def _observe(env, name: str, seed: int) -> dict:
 
 def compare(args, names: list[str]) -> list[dict]:
     """Screen off / on, one plan each per object."""
-    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+    from dexgrasp_agents.planners.registry import make_planner
     from dexgrasp_agents.planners.sampling import LatentBudget
     from dexgrasp_agents.benchmark.worker import with_known_mass
     from dexgrasp_agents.planners.screening import PlacementScreen
 
     budget = LatentBudget(args.latents_per_batch, args.max_latents, args.max_seconds)
-    planners = {v: BilevelPlanner(budget=budget, **_variant(json.loads(kw)))
+    # the planners' clocks read this timer (BilevelPlanner(timer=...): each plan's StageClock)
+    timer = time.thread_time if args.clock == "cpu" else time.perf_counter
+    planners = {v: make_planner("bilevel", budget=budget, timer=timer, **_variant(json.loads(kw)))
                 for v, kw in (("off", args.off_kw), ("on", args.on_kw))}
     select = PlacementScreen.select
     stats = {"sampled": 0, "rejected": 0}
@@ -73,15 +74,7 @@ def compare(args, names: list[str]) -> list[dict]:
 
     env = gym.make("DexGrasp-v0", object_name=names[0], protocol="lift")
     records = []
-    from dexgrasp_agents.planners.context import StageClock
-
-    timer = time.thread_time if args.clock == "cpu" else time.perf_counter
-    # BilevelPlanner makes its per-plan StageClock itself and takes no timer yet: its module's
-    # name is bound to clocks reading this timer (each StageClock keeps its own; nothing else
-    # in the process changes)
-    with mock.patch.object(PlacementScreen, "select", counting), \
-            mock.patch("dexgrasp_agents.planners.bilevel.planner.StageClock",
-                       partial(StageClock, timer=timer)):
+    with mock.patch.object(PlacementScreen, "select", counting):
         for i, (name, seed) in enumerate((n, args.seed + t) for n in names for t in range(args.trials)):
             obs = _observe(env, name, seed)
             if args.object_mass == "known":
@@ -110,9 +103,11 @@ def compare(args, names: list[str]) -> list[dict]:
 
 
 def _variant(kw: dict) -> dict:
-    """BilevelPlanner keywords from JSON: ``"screen": {...}`` (or null) becomes a ScreenConfig,
-    ``"seeds": {...}`` the planner's IK seeding (``BILEVEL_SEEDS``) with these fields replaced,
-    ``"refine": {...}`` its refinement settings (``planner_refine_config``) likewise."""
+    """``make_planner("bilevel", ...)`` keywords from JSON (flat ``BilevelConfig`` /
+    ``BilevelStudy`` / ``SceneOptions`` fields): ``"screen": {...}`` (or null) becomes a
+    ScreenConfig, ``"seeds": {...}`` the planner's IK seeding (``BILEVEL_SEEDS``) with these
+    fields replaced, ``"refine": {...}`` its refinement settings (``planner_refine_config``)
+    likewise (``"refine": false`` is the method's switch, as in ``BilevelConfig``)."""
     from dataclasses import replace
 
     from dexgrasp_agents.planners.bilevel.config import planner_refine_config
@@ -162,12 +157,12 @@ def rate(args, names: list[str]) -> list[dict]:
             scene = PlanningScene.from_observation(obs, planner.options, kin, rng)
             generator = torch_generator(rng)
             config = planner.refine_config
-            if getattr(planner, "load_row", False):  # the planner's load-aware refinement
+            if planner.study.load_row == "always":  # the planner's load-aware refinement
                 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 
                 config = replace(config, load=LoadCases.from_certifier(scene.certifier))
-            quick = replace(config, max_iter=max(1, planner.quick_sqp_iters))
-            quick_sqp = planner.quick_sqp_iters > 0  # 0: the quick pass is the LM pass alone
+            quick = replace(config, max_iter=max(1, planner.study.quick_sqp_iters))
+            quick_sqp = planner.study.quick_sqp_iters > 0  # 0: the quick pass is the LM pass alone
             drawn = audit[name] if audit else args.rate_latents
             for bi in range(int(np.ceil(drawn / args.latents_per_batch))):
                 t0 = now()
@@ -183,8 +178,8 @@ def rate(args, names: list[str]) -> list[dict]:
                 for b in range(len(batch)):
                     if audit and result.passed[b]:
                         continue
-                    ks = [int(k) for k in seeds.order(b) if seeds.residual[b, k] <= planner.seed_max_residual]
-                    todo = [seeds.q[b, k] for k in ks[: planner.seeds_per_latent]]
+                    ks = [int(k) for k in seeds.order(b) if seeds.residual[b, k] <= planner.config.seed_max_residual]
+                    todo = [seeds.q[b, k] for k in ks[: planner.config.seeds_per_latent]]
                     t0 = now()
                     certified = 0
                     # the full SQP from where the planner's starts it: where the quick pass

@@ -14,7 +14,8 @@ failed the checks.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Mapping
+import time
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -23,7 +24,7 @@ from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOption
                                               scene_options, single_threaded)
 from dexgrasp_agents.planners.cvae_only import kinematic_plan
 from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
-from dexgrasp_agents.planners.warm_up import warm_up_observation, warm_up_planner
+from dexgrasp_agents.planners.warm_up import WARM_UP_BUDGET, warm_up_observation, warm_up_planner
 from dexgrasp_env.plan import GraspPlan
 
 
@@ -49,15 +50,19 @@ class CVAEKinematicsPlanner:
         cvae_path: CVAE checkpoint (None: the shipped one).
         warm_up: plan once on a synthetic box before the first plan (untimed, result discarded;
             :mod:`dexgrasp_agents.planners.warm_up`).
+        timer: the clock (s) each plan's stage times and ``budget.max_seconds`` read (wall time
+            by default; :class:`~dexgrasp_agents.planners.context.StageClock`).
     """
 
     name = "cvae_kinematics"
 
     def __init__(self, options: SceneOptions | None = None, budget: LatentBudget | None = None, *,
                  execute_rejected: bool = False, cvae_path: str | None = None,
-                 warm_up: bool = True, **scene: Any) -> None:
+                 warm_up: bool = True, timer: Callable[[], float] = time.perf_counter,
+                 **scene: Any) -> None:
         self.execute_rejected = bool(execute_rejected)
         self.warm_up, self._warm = bool(warm_up), False
+        self.timer = timer
         # unscreened by default: the placement screen's wrench test is a dynamics check, the part
         # of the method this ablation leaves out (pass screen=ScreenConfig() to study it)
         self.options = scene_options(options, {"screen": None}, scene)
@@ -72,7 +77,7 @@ class CVAEKinematicsPlanner:
         """
         if self.warm_up and not self._warm:
             self._warm_up()
-        clock = StageClock()
+        clock = StageClock(self.timer)
         latents = n_seeds = 0
         reasons: Counter[str] = Counter()
         with single_threaded():
@@ -104,6 +109,7 @@ class CVAEKinematicsPlanner:
     def _warm_up(self) -> None:
         """One small plan on a synthetic box, untimed (:mod:`dexgrasp_agents.planners.warm_up`)."""
         self._warm = True
-        warm_up_planner(self, lambda: self.plan(warm_up_observation(), np.random.default_rng(0)))
+        warm_up_planner(self, lambda: self.plan(warm_up_observation(), np.random.default_rng(0)),
+                        budget=WARM_UP_BUDGET)
 
 __all__ = ["CVAEKinematicsPlanner", "seed_rejections"]

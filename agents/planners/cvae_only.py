@@ -11,7 +11,8 @@ signed distances to the observed model (the certifier leaves them unset).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import time
+from collections.abc import Callable, Mapping
 from dataclasses import replace
 from typing import Any
 
@@ -46,18 +47,21 @@ class CVAEOnlyPlanner:
     Args:
         options: scene modelling (model source, density, IK seeding, certificate).
         cvae_path: CVAE checkpoint (None: the shipped one).
+        timer: the clock (s) each plan's stage times read (wall time by default;
+            :class:`~dexgrasp_agents.planners.context.StageClock`).
     """
 
     name = "cvae_only"
 
     def __init__(self, options: SceneOptions | None = None, *, cvae_path: str | None = None,
-                 **scene: Any) -> None:
+                 timer: Callable[[], float] = time.perf_counter, **scene: Any) -> None:
         self.options = scene_options(options, {}, scene)
         self.models = Models(cvae_path, self.options.hand)
+        self.timer = timer
 
     def plan(self, observation: Mapping[str, np.ndarray], rng: np.random.Generator) -> GraspPlan:
         """Plan from ``observation["point_cloud"]`` (N, 3) world (m); ``rng`` seeds the latent."""
-        clock = StageClock()
+        clock = StageClock(self.timer)
         with single_threaded():
             with clock("model"):
                 scene = PlanningScene.from_observation(observation, self.options,

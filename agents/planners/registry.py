@@ -84,15 +84,20 @@ def _cvae_kinematics(**kwargs: Any) -> Any:
 
 
 def _bilevel(**kwargs: Any) -> Any:
-    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+    """``BilevelPlanner`` from flat keywords: each ``BilevelConfig`` / ``BilevelStudy`` field is
+    routed to its dataclass (:func:`~dexgrasp_agents.planners.bilevel.settings.planner_arguments`;
+    an unknown name is an ``InvalidArgumentError`` listing the valid ones)."""
+    from dataclasses import fields
 
-    return BilevelPlanner(**kwargs)
+    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+    from dexgrasp_agents.planners.bilevel.settings import planner_arguments
+    from dexgrasp_agents.planners.context import SceneOptions
+
+    return BilevelPlanner(**planner_arguments(kwargs, tuple(f.name for f in fields(SceneOptions))))
 
 
 def _bilevel_unrefined(**kwargs: Any) -> Any:
-    from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
-
-    return BilevelPlanner(refine=False, **kwargs)
+    return _bilevel(**kwargs, refine=False)
 
 
 PLANNERS = PlannerRegistry({"hardcoded": _hardcoded, "cvae_only": _cvae_only,

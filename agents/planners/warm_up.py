@@ -20,6 +20,8 @@ from dexgrasp_agents.planners.sampling import LatentBudget
 from dexgrasp_env.errors import InfeasibleError
 
 BOX_SIZE = (0.06, 0.09, 0.12)  # m: a small upright box, graspable by the Allegro tripod
+WARM_UP_BUDGET = LatentBudget(2, 2, 600.0)
+"""The warm-up plan's budget: one batch of 2 latents (untimed in effect)."""
 TABLE_HALF_WIDTH = 0.2  # m
 
 
@@ -40,16 +42,16 @@ def warm_up_observation(seed: int = 0, n_object: int = 600, n_table: int = 400) 
 
 def warm_up_planner(planner: Any, run: Callable[[], Any], **overrides: Any) -> None:
     """Call ``run()`` (one plan on :func:`warm_up_observation`, result discarded) with the
-    planner's ``budget`` set to one batch of 2 latents, its ``options`` (if any) on the convex
-    hull model (the box has no catalog name for a privileged one), and any attribute
-    ``overrides``, restoring them afterwards; ``InfeasibleError`` is expected and ignored (the kernels ran)."""
+    planner's attributes ``overrides`` set (its budget cut to :data:`WARM_UP_BUDGET`: the
+    caller names the attribute, e.g. ``budget=WARM_UP_BUDGET``) and its ``options`` (if any) on
+    the convex hull model (the box has no catalog name for a privileged one), restoring them
+    afterwards; ``InfeasibleError`` is expected and ignored (the kernels ran)."""
     options = getattr(planner, "options", None)
     if options is not None and options.model_source != "convex_hull":
         # the synthetic box is only a cloud: a privileged planner warms up on its hull
         overrides = {"options": replace(options, model_source="convex_hull"), **overrides}
-    names = ["budget", *overrides]
-    saved = {n: getattr(planner, n) for n in names}
-    for n, v in {"budget": LatentBudget(2, 2, 600.0), **overrides}.items():
+    saved = {n: getattr(planner, n) for n in overrides}
+    for n, v in overrides.items():
         setattr(planner, n, v)
     try:
         run()
@@ -60,4 +62,4 @@ def warm_up_planner(planner: Any, run: Callable[[], Any], **overrides: Any) -> N
             setattr(planner, n, v)
 
 
-__all__ = ["warm_up_observation", "warm_up_planner"]
+__all__ = ["WARM_UP_BUDGET", "warm_up_observation", "warm_up_planner"]

@@ -11,14 +11,18 @@ Per batch of latents (:mod:`dexgrasp_agents.planners.sampling`, screened by
 the time) are spent, on all the rest, nearest first. The first certified plan is returned;
 ``InfeasibleError`` (with its rejection counts) when the budget runs out. ``plan.metadata``:
 latents and IK seeds tried, stage times, the model source and mass, the before/after contacts
-(Fig. 2c-d). With ``execute_rejected=True``, ``plan`` returns the first rejected plan instead:
+(Fig. 2c-d). The method's settings are a :class:`~.settings.BilevelConfig`, the study knobs
+(``quick_sqp_iters``, ``quick_share``, ``probes``, ``load_row``, rejected plans) a
+:class:`~.settings.BilevelStudy`. With ``BilevelStudy(execute_rejected=True)``, ``plan`` returns
+the first rejected plan instead:
 where a refinement that failed stopped (``metadata["refined"]`` False: the paper's "reported
 infeasible by BO") or a refined plan the certificate rejected (True).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import time
+from collections.abc import Callable, Mapping
 from dataclasses import replace
 from typing import Any
 
@@ -31,94 +35,72 @@ from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.refine import refine_batch
 from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
                                               scene_options, single_threaded)
-from dexgrasp_agents.planners.sampling import LatentBudget, exhausted, latent_batches
+from dexgrasp_agents.planners.bilevel.settings import (CONFIG_FIELDS, LOAD_ROW, STUDY_FIELDS,
+                                                       BilevelConfig, BilevelStudy)
+from dexgrasp_agents.planners.sampling import exhausted, latent_batches
 from dexgrasp_agents.planners.seeding import SeedConfig
-from dexgrasp_agents.planners.warm_up import warm_up_observation, warm_up_planner
-from dexgrasp_env.errors import SolverError, unknown_name
+from dexgrasp_agents.planners.warm_up import WARM_UP_BUDGET, warm_up_observation, warm_up_planner
+from dexgrasp_env.errors import InvalidArgumentError, SolverError
 from dexgrasp_env.plan import GraspPlan
-from dexgrasp_env.validation import check_positive
 
-
-LOAD_ROW = ("off", "always")
 BILEVEL_SEEDS = SeedConfig(ik_iters=15)
 
 
 class BilevelPlanner:
     """CVAE + IK + bilevel refinement + certificate, rejection sampling over latents.
 
-    Args (the measurements behind each default: docs/planners.md, "The bilevel planner's
-    defaults"):
+    Args:
         options: scene modelling; default ``SceneOptions(seeds=BILEVEL_SEEDS, **scene)``: IK
             seeds from 15 LM iterations (the refinement finishes what they leave).
-        budget: latents per batch, latents and seconds at most.
-        refine_config: the refinement's settings; default
-            :func:`~dexgrasp_agents.planners.bilevel.config.planner_refine_config` of
-            ``options.certificate``.
-        seeds_per_latent: IK seeds refined per placement (best first).
-        seed_max_residual: IK seeds farther than this (m) from their targets are not refined.
-        keep_rejected: how many rejected plans :meth:`attempt` keeps (studies; a failed
-            refinement kept is certified, and returned if the certificate holds).
-        execute_rejected: ``plan`` returns the first rejected plan (by the refinement or by the
-            certificate) instead of a certified one.
-        quick_sqp_iters: SQP iterations of the quick first refinement pass after its LM pass
-            (0: the LM pass alone; the final pass then starts from the IK seeds).
-        quick_share: fraction of ``budget.max_seconds`` after which no new batch of latents
-            starts and the full SQP pass begins (>= 1: every latent gets its quick pass first).
-        probes: after each batch the quick pass certified nothing of, the full SQP on this many
-            seeds left infeasible so far, nearest to feasible first (0: none before the end).
-        load_row: ``"always"`` refines every seed with the ``load`` row at the certificate's
-            analytic load cases (``LoadCases.from_certifier``: the design payload); ``"off"``
-            (default) never (the simulated capacity decides, docs/planners.md).
-        cvae_path: CVAE checkpoint (None: the shipped one).
-        warm_up: plan once on a synthetic box before the first plan (untimed, discarded), so
-            that compilation does not eat its budget (:mod:`~dexgrasp_agents.planners.warm_up`).
-        refine: False skips the bilevel refinement (each IK seed goes straight to the
-            certificate; the resampling stays): the ablation that measures what the refinement
-            contributes (``make_planner("bilevel_unrefined")``).
-        capacity_goal: with the object's mass unknown, a certified plan whose simulated
-            capacity reaches this (kg; None: the certificate's top payload level) ends the
-            search; weaker certified plans are kept, and the strongest is returned once
-            ``capacity_patience`` s have passed since the first (or the budget ends). With a
-            stated mass the first certified plan (it holds that mass) is returned. 3 s was
-            chosen on the development set (docs/planners.md: 58/72 against 56/72 at 1 s, and
-            52 of 68 certified plans reaching the true mass against 42 of 67).
+        config: the method's settings (:class:`~.settings.BilevelConfig`: budget, refinement,
+            seeds per latent, capacity goal, ...); default ``BilevelConfig()``.
+        study: study and diagnostic knobs (:class:`~.settings.BilevelStudy`: rejected plans
+            kept or executed, the quick pass's schedule, the load row, probes); default
+            ``BilevelStudy()``, the method's.
+        timer: the clock (s) each plan's :class:`~dexgrasp_agents.planners.context.StageClock`
+            reads, so its stage times and ``config.budget.max_seconds``: wall time by default;
+            e.g. ``time.thread_time`` (CPU seconds) for a benchmark on a shared machine.
+        scene: ``SceneOptions`` fields, when ``options`` is None.
+
+    ``make_planner("bilevel", **kwargs)`` also takes every field of the two dataclasses as a
+    flat keyword (:func:`~.settings.planner_arguments`).
     """
 
     name = "bilevel"
 
-    def __init__(self, options: SceneOptions | None = None, budget: LatentBudget | None = None,
-                 refine_config: RefineConfig | None = None, *, seeds_per_latent: int = 2,
-                 seed_max_residual: float = 0.01, keep_rejected: int = 0,
-                 execute_rejected: bool = False, quick_sqp_iters: int = 0, quick_share: float = 0.5,
-                 load_row: str = "off", probes: int = 0,
-                 cvae_path: str | None = None, warm_up: bool = True,
-                 capacity_goal: float | None = None, capacity_patience: float = 3.0,
-                 refine: bool = True, **scene: Any) -> None:
+    def __init__(self, options: SceneOptions | None = None, config: BilevelConfig | None = None,
+                 study: BilevelStudy | None = None, *,
+                 timer: Callable[[], float] = time.perf_counter, **scene: Any) -> None:
+        misplaced = [k for k in scene if k in CONFIG_FIELDS or k in STUDY_FIELDS]
+        if misplaced:
+            raise InvalidArgumentError(
+                f"{misplaced[0]!r} is a setting of BilevelConfig or BilevelStudy, not of the scene: "
+                f"pass config=BilevelConfig(...) / study=BilevelStudy(...), or the flat keyword to "
+                f"make_planner('bilevel', ...)")
         self.options = scene_options(options, {"seeds": BILEVEL_SEEDS}, scene)
-        self.budget = budget or LatentBudget()
-        self.refine_config = refine_config or planner_refine_config(self.options.certificate,
-                                                                    self.options.hand)
-        check_positive("seeds_per_latent", seeds_per_latent, integer=True)
-        check_positive("seed_max_residual", seed_max_residual)
-        self.seeds_per_latent, self.seed_max_residual = int(seeds_per_latent), float(seed_max_residual)
-        self.execute_rejected = bool(execute_rejected)
-        self.quick_sqp_iters = int(check_positive("quick_sqp_iters", quick_sqp_iters, integer=True,
-                                                  allow_zero=True))
-        self.quick_share = float(check_positive("quick_share", quick_share))
-        self.probes = int(check_positive("probes", probes, integer=True, allow_zero=True))
-        if load_row not in LOAD_ROW:
-            raise unknown_name("load_row", load_row, LOAD_ROW)
-        self.load_row = load_row
-        self.keep_rejected = max(int(keep_rejected), int(self.execute_rejected))
-        self.models = Models(cvae_path, self.options.hand)
-        self.capacity_goal = None if capacity_goal is None else float(check_positive("capacity_goal", capacity_goal))
-        self.capacity_patience = float(check_positive("capacity_patience", capacity_patience, allow_zero=True))
+        config = BilevelConfig() if config is None else config
+        study = BilevelStudy() if study is None else study
+        for key, value, cls in (("config", config, BilevelConfig), ("study", study, BilevelStudy)):
+            if not isinstance(value, cls):
+                raise InvalidArgumentError(f"{key} must be a {cls.__name__}, got {type(value).__name__}")
+        if not callable(timer):
+            raise InvalidArgumentError(f"timer must be a callable returning seconds, got {timer!r}")
+        refine_config = config.refine_config or planner_refine_config(self.options.certificate,
+                                                                      self.options.hand)
+        self.config, self.study = replace(config, refine_config=refine_config), study
+        self.timer = timer
+        self.models = Models(config.cvae_path, self.options.hand)
         self._goal: float | None = None
-        self.refine = bool(refine)
-        if not self.refine:
+        if not config.refine:
             self.name = "bilevel_unrefined"
         self._spheres = None
-        self.warm_up, self._warm = bool(warm_up), False
+        self._warm = False
+
+    @property
+    def refine_config(self) -> RefineConfig:
+        """The refinement's settings (``config.refine_config``, resolved)."""
+        assert self.config.refine_config is not None
+        return self.config.refine_config
 
     def plan(self, observation: Mapping[str, np.ndarray], rng: np.random.Generator) -> GraspPlan:
         """The first certified plan for ``observation["point_cloud"]``; ``rng`` seeds the latents.
@@ -127,10 +109,10 @@ class BilevelPlanner:
             InfeasibleError: no latent within the budget gave a certified plan.
         """
         out, clock = self.attempt(observation, rng)
-        if self.execute_rejected and out.rejected:
+        if self.study.execute_rejected and out.rejected:
             return out.rejected[0]
         if out.plan is None:
-            raise exhausted(self.name, out.latents, out.seeds, clock.elapsed(), self.budget,
+            raise exhausted(self.name, out.latents, out.seeds, clock.elapsed(), self.config.budget,
                             dict(out.reasons))
         return out.plan
 
@@ -152,24 +134,24 @@ class BilevelPlanner:
                 from dexgrasp_agents.planners.bilevel.collision import hand_spheres
 
                 self._spheres = hand_spheres(kin)
-            if self.warm_up and not self._warm:
+            if self.config.warm_up and not self._warm:
                 self._warm_up()
-            clock = StageClock()  # per-plan stages; the one-time loading above is not counted
+            clock = StageClock(self.timer)  # per-plan stages; the one-time loading above is not counted
             with clock("model"):
                 scene = PlanningScene.from_observation(observation, self.options, kin, rng)
             self._goal = self._capacity_goal(scene)
             config = self.refine_config
-            if self.load_row == "always":
+            if self.study.load_row == "always":
                 config = replace(config, load=LoadCases.from_certifier(scene.certifier))
             pending: list[Pending] = []
             found = False
             for batch in latent_batches(self.models.cvae, scene.cloud, scene.surface,
-                                        self.budget, rng, clock, scene.screen):
+                                        self.config.budget, rng, clock, scene.screen):
                 found = self._quick_batch(scene, batch, clock, out, pending, config)
-                if not found and self.probes:
-                    found = self._final_pass(scene, pending, clock, out, config, self.probes)
+                if not found and self.study.probes:
+                    found = self._final_pass(scene, pending, clock, out, config, self.study.probes)
                 if found or self._out_of_time(clock, out) or \
-                        clock.elapsed() >= self.quick_share * self.budget.max_seconds:
+                        clock.elapsed() >= self.study.quick_share * self.config.budget.max_seconds:
                     break
             if not found and not self._out_of_time(clock, out):
                 self._final_pass(scene, pending, clock, out, config)
@@ -183,16 +165,18 @@ class BilevelPlanner:
         if scene.certifier.mass is not None:
             return None
         levels = scene.certifier.config.payload_levels
-        return float(levels[-1]) if self.capacity_goal is None else self.capacity_goal
+        goal = self.config.capacity_goal
+        return float(levels[-1]) if goal is None else float(goal)
 
     def _out_of_time(self, clock: StageClock, out: Attempts) -> bool:
         """The budget is spent, or the search for a stronger plan than ``out.best`` is over."""
-        return clock.elapsed() >= min(self.budget.max_seconds, out.deadline)
+        return clock.elapsed() >= min(self.config.budget.max_seconds, out.deadline)
 
     def _warm_up(self) -> None:
         self._warm = True
         warm_up_planner(self, lambda: self.attempt(warm_up_observation(), np.random.default_rng(0)),
-                        keep_rejected=0)
+                        config=replace(self.config, budget=WARM_UP_BUDGET),
+                        study=replace(self.study, keep_rejected=0, execute_rejected=False))
 
     # --- the two passes -----------------------------------------------------------------------
     def _quick_batch(self, scene: PlanningScene, batch, clock: StageClock, out: Attempts,
@@ -206,9 +190,9 @@ class BilevelPlanner:
         with clock("ik"):
             seeds = scene.seeder.solve(batch.contacts, batch.normals)
         k_all = seeds.q.shape[1]
-        pairs = best_seeds(seeds, self.seeds_per_latent, self.seed_max_residual)
+        pairs = best_seeds(seeds, self.config.seeds_per_latent, self.config.seed_max_residual)
         out.reasons["not_refined"] += len(batch) * k_all - len(pairs)
-        quick = replace(config, max_iter=max(1, self.quick_sqp_iters))
+        quick = replace(config, max_iter=max(1, self.study.quick_sqp_iters))
         for b in range(len(batch)):
             items = [(k, seeds.q[b, k]) for bb, k in pairs if bb == b]
             if self._out_of_time(clock, out):
@@ -217,7 +201,7 @@ class BilevelPlanner:
             if items:
                 found, left = self._latent(scene, batch, seeds, b, items, quick, False, clock, out)
                 pending.extend(Pending(res.violation, len(pending), batch, seeds, b, k,
-                                       res.q if self.quick_sqp_iters else seeds.q[b, k])
+                                       res.q if self.study.quick_sqp_iters else seeds.q[b, k])
                                for k, res in left)
                 if found:
                     self._count(out, b + 1, k_all)
@@ -253,7 +237,7 @@ class BilevelPlanner:
             try:
                 results = refine_batch(q0s, scene.surface, scene.seeder.kin, config,
                                        table_height=self._table_height(), spheres=self._spheres,
-                                       sqp=final or self.quick_sqp_iters > 0) if self.refine \
+                                       sqp=final or self.study.quick_sqp_iters > 0) if self.config.refine \
                     else [unrefined(q, batch, b) for q in q0s]
             except SolverError:  # a lower-level QP the solver could not finish: reject the seeds
                 out.refined += len(ks)
@@ -265,9 +249,9 @@ class BilevelPlanner:
             out.refined += 1
             if not res.success and not final:
                 left.append((k, res))
-                if len(out.rejected) >= self.keep_rejected:  # studies keep (or execute) it
+                if len(out.rejected) >= self.study.kept:  # studies keep (or execute) it
                     continue
-            if not res.success and len(out.rejected) >= self.keep_rejected:
+            if not res.success and len(out.rejected) >= self.study.kept:
                 out.reasons["refine"] += 1  # a failed refinement is only certified for studies
                 continue
             beat = out.best.certificate.capacity_kg if out.best is not None else None
@@ -276,15 +260,16 @@ class BilevelPlanner:
                 out.reasons["weaker"] += 1
                 continue
             if plan.certificate.certified:
-                if out.offer(plan, self._goal, clock.elapsed(), self.capacity_patience):
+                if out.offer(plan, self._goal, clock.elapsed(),
+                             self.config.capacity_patience):
                     return True, left
                 continue
             out.reasons["refine" if not res.success else "certificate"] += 1
             out.reasons.update(f"certificate:{f}" for f in plan.certificate.failed)
-            if len(out.rejected) < self.keep_rejected:
+            if len(out.rejected) < self.study.kept:
                 out.rejected.append(plan)
                 plan.metadata["timings"] = clock.report()
-                if self.execute_rejected:
+                if self.study.execute_rejected:
                     return True, left
         return False, left
 
@@ -296,4 +281,4 @@ class BilevelPlanner:
         return certify_refined(scene, self.name, batch, seeds, b, k, res, clock, beat)
 
 
-__all__ = ["BILEVEL_SEEDS", "LOAD_ROW", "Attempts", "BilevelPlanner"]
+__all__ = ["BILEVEL_SEEDS", "LOAD_ROW", "Attempts", "BilevelConfig", "BilevelPlanner", "BilevelStudy"]

@@ -8,7 +8,7 @@ import pytest
 
 import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
 from dexgrasp_agents.planners.bilevel.attempts import Pending, take_nearest
-from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+from dexgrasp_agents.planners.bilevel.planner import BilevelConfig, BilevelPlanner, BilevelStudy
 from dexgrasp_agents.planners.sampling import LatentBudget
 from dexgrasp_env.errors import InvalidArgumentError
 
@@ -30,7 +30,8 @@ def test_probes_run_the_full_sqp_after_each_fruitless_batch(monkeypatch, probes,
     env = gym.make("DexGrasp-v0", object_name="sugar_box")
     obs, _ = env.reset(seed=0)
     env.close()
-    planner = BilevelPlanner(budget=LatentBudget(2, 4, 600.0), probes=probes, warm_up=False)
+    planner = BilevelPlanner(config=BilevelConfig(budget=LatentBudget(2, 4, 600.0), warm_up=False),
+                             study=BilevelStudy(probes=probes))
     seen = []
     monkeypatch.setattr(BilevelPlanner, "_quick_batch", lambda self, *a: False)  # none certify
 
@@ -47,4 +48,4 @@ def test_probes_run_the_full_sqp_after_each_fruitless_batch(monkeypatch, probes,
 
 def test_probes_must_be_a_count():
     with pytest.raises(InvalidArgumentError, match="probes"):
-        BilevelPlanner(probes=-1)
+        BilevelStudy(probes=-1)

@@ -136,13 +136,13 @@ def test_load_cases_validate_their_shapes():
 
 
 def test_planner_names_its_load_row_modes():
-    from dexgrasp_agents.planners.bilevel.planner import LOAD_ROW, BilevelPlanner
+    from dexgrasp_agents.planners.bilevel.planner import LOAD_ROW, BilevelPlanner, BilevelStudy
     from dexgrasp_env.errors import UnknownNameError
 
     with pytest.raises(UnknownNameError, match="always"):
-        BilevelPlanner(load_row="sometimes")
+        BilevelStudy(load_row="sometimes")
     planner = BilevelPlanner()
-    assert planner.load_row == LOAD_ROW[0] == "off"
+    assert planner.study.load_row == LOAD_ROW[0] == "off"
     assert planner.refine_config.load is None and planner.refine_config.load_margin > 0
 
 

@@ -11,11 +11,16 @@ import pytest
 
 import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
 from dexgrasp_agents.planners.bilevel.config import planner_refine_config
-from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+from dexgrasp_agents.planners.bilevel.planner import BilevelConfig, BilevelPlanner, BilevelStudy
 from dexgrasp_agents.planners.context import SceneOptions
 from dexgrasp_agents.planners.sampling import LatentBudget
 from dexgrasp_env.certificate.config import CertificateConfig
 from dexgrasp_env.errors import InfeasibleError
+
+
+def _config() -> BilevelConfig:
+    """One batch of 2 latents, 30 s, the unreachable refinement, no warm-up."""
+    return BilevelConfig(budget=LatentBudget(2, 2, 30.0), refine_config=_unreachable(), warm_up=False)
 
 
 def _unreachable():
@@ -25,8 +30,7 @@ def _unreachable():
 
 
 def test_a_rejected_plan_is_where_the_failed_refinement_stopped(observation):
-    planner = BilevelPlanner(_nothing_certifies(), budget=LatentBudget(2, 2, 30.0), refine_config=_unreachable(),
-                             execute_rejected=True, warm_up=False)
+    planner = BilevelPlanner(_nothing_certifies(), _config(), BilevelStudy(execute_rejected=True))
     plan = planner.plan(observation, np.random.default_rng(0))
     assert plan.metadata["refined"] is False
     assert plan.metadata["refine_message"].startswith("LM: infeasible after 0 iterations")
@@ -42,15 +46,13 @@ def _nothing_certifies() -> SceneOptions:
 
 
 def test_without_execute_rejected_the_same_budget_is_infeasible(observation):
-    planner = BilevelPlanner(_nothing_certifies(), budget=LatentBudget(2, 2, 30.0),
-                             refine_config=_unreachable(), warm_up=False)
+    planner = BilevelPlanner(_nothing_certifies(), _config())
     with pytest.raises(InfeasibleError):
         planner.plan(observation, np.random.default_rng(0))
 
 
 def test_attempt_keeps_what_the_refinement_rejected(observation):
-    planner = BilevelPlanner(_nothing_certifies(), budget=LatentBudget(2, 2, 30.0),
-                             refine_config=_unreachable(), keep_rejected=2, warm_up=False)
+    planner = BilevelPlanner(_nothing_certifies(), _config(), BilevelStudy(keep_rejected=2))
     out, _ = planner.attempt(observation, np.random.default_rng(0))
     assert out.plan is None and len(out.rejected) == 2
     assert all(p.metadata["refined"] is False and not p.certificate.certified for p in out.rejected)

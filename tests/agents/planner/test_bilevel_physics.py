@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
-from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+from dexgrasp_agents.planners.bilevel.planner import BilevelConfig, BilevelPlanner
 from dexgrasp_agents.planners.sampling import LatentBudget
 from dexgrasp_env.errors import InfeasibleError
 from dexgrasp_env.objects.dev_set import FAMILIES
@@ -40,7 +40,7 @@ def _trial(path: str, seed: int, stated: bool):
         obs, _ = env.reset(seed=seed)
         if stated:
             obs = {**obs, "object_mass": MASS}
-        planner = BilevelPlanner(budget=LatentBudget(8, 32, 40.0), warm_up=False)
+        planner = BilevelPlanner(config=BilevelConfig(budget=LatentBudget(8, 32, 40.0), warm_up=False))
         plan = planner.plan(obs, np.random.default_rng(seed))
         return plan, env.step(plan.action())[4]
     finally:
@@ -73,7 +73,7 @@ def test_certified_plans_lift_catalog_objects(name, seed):
     try:
         obs, _ = env.reset(seed=seed)
         obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
-        plan = BilevelPlanner(budget=LatentBudget(8, 32, 40.0), warm_up=False).plan(
+        plan = BilevelPlanner(config=BilevelConfig(budget=LatentBudget(8, 32, 40.0), warm_up=False)).plan(
             obs, np.random.default_rng(seed))
         assert plan.certificate.certified
         info = env.step(plan.action())[4]
@@ -91,13 +91,15 @@ def test_the_refinement_moves_the_seed_and_saves_latents():
     obs, _ = env.reset(seed=1)
     obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
     budget = LatentBudget(8, 64, 60.0)
-    refined = BilevelPlanner(budget=budget, warm_up=False).plan(obs, np.random.default_rng(1))
+    refined = BilevelPlanner(config=BilevelConfig(budget=budget, warm_up=False)).plan(
+        obs, np.random.default_rng(1))
     moved = np.abs(refined.q - np.asarray(refined.metadata["seed_q"])).max()
     assert refined.metadata["refined"] and moved > 0.01, moved
     assert refined.metadata["latents_tried"] <= 8
     info = env.step(refined.action())[4]
     env.close()
     assert info["is_success"]
-    plain = BilevelPlanner(budget=replace(budget, max_latents=16), refine=False, warm_up=False)
+    plain = BilevelPlanner(config=BilevelConfig(budget=replace(budget, max_latents=16), refine=False,
+                                               warm_up=False))
     with pytest.raises(InfeasibleError):
         plain.plan(obs, np.random.default_rng(1))

@@ -9,7 +9,7 @@ import pytest
 import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
 from dexgrasp_agents.perception import build_model, segment_object
 from dexgrasp_agents.planners import GraspPlanner, make_planner
-from dexgrasp_agents.planners.bilevel.planner import BilevelPlanner
+from dexgrasp_agents.planners.bilevel.planner import BilevelConfig, BilevelPlanner
 from dexgrasp_agents.planners.cvae_kinematics import CVAEKinematicsPlanner
 from dexgrasp_agents.planners.cvae_only import CVAEOnlyPlanner
 from dexgrasp_agents.planners.sampling import LatentBudget
@@ -23,7 +23,7 @@ NAMES = {"cvae_only": CVAEOnlyPlanner, "cvae_kinematics": CVAEKinematicsPlanner,
 
 @pytest.fixture(scope="module")
 def bilevel():
-    return BilevelPlanner(budget=LatentBudget(8, 32, 60.0))
+    return BilevelPlanner(config=BilevelConfig(budget=LatentBudget(8, 32, 60.0)))
 
 
 @pytest.fixture(scope="module")
@@ -98,9 +98,9 @@ def test_bilevel_is_deterministic_given_its_rng(bilevel, bilevel_plan, observati
     assert np.array_equal(again.forces, bilevel_plan.forces)
 
 
-@pytest.mark.parametrize("cls", [BilevelPlanner, CVAEKinematicsPlanner])
-def test_budget_exhaustion_raises(cls, observation):
-    planner = cls(budget=LatentBudget(max_seconds=1e-6))
+@pytest.mark.parametrize("name", ["bilevel", "cvae_kinematics"])
+def test_budget_exhaustion_raises(name, observation):
+    planner = make_planner(name, budget=LatentBudget(max_seconds=1e-6))
     with pytest.raises(InfeasibleError, match="max_seconds"):
         planner.plan(observation, np.random.default_rng(0))
 

@@ -23,15 +23,16 @@ def test_bilevel_warms_up_once_before_the_first_plan(monkeypatch):
     real = BilevelPlanner.attempt
 
     def spy(self, observation, rng):
-        seen.append((len(observation["point_cloud"]), self.budget.max_latents))
+        seen.append((len(observation["point_cloud"]), self.config.budget.max_latents))
         return real(self, observation, rng)
 
     monkeypatch.setattr(BilevelPlanner, "attempt", spy)
     planner.attempt(warm_up_observation(seed=1), np.random.default_rng(0))
     planner.attempt(warm_up_observation(seed=1), np.random.default_rng(1))
     # the first call ran the warm-up (2 latents) inside it; the budget is restored after
-    assert [m for _, m in seen] == [planner.budget.max_latents, 2, planner.budget.max_latents]
-    assert planner.budget.max_latents != 2
+    budget = planner.config.budget
+    assert [m for _, m in seen] == [budget.max_latents, 2, budget.max_latents]
+    assert budget.max_latents != 2
 
 
 def test_a_privileged_planner_warms_up_on_the_hull(monkeypatch):
