@@ -84,7 +84,7 @@ def _dataset_rows(t: dict, envs, k: int) -> dict:
 
 
 def _planner_row(t: dict, envs, k: int, config) -> dict:
-    from dexgrasp_agents.perception import build_model, segment_object
+    from dexgrasp_env.perception import build_model, segment_object
     from dexgrasp_agents.planners.context import observed_cloud
     from dexgrasp_env.certificate import Certifier
     from dexgrasp_env.plan import GraspPlan

@@ -12,7 +12,7 @@ the observed object model in DexGrasp-v0, twice:
 
 The trajectory that passed is the one the pipeline sends: the gate validates exactly the motion
 the robot receives. The scene holds the observed model (an
-:class:`~dexgrasp_agents.perception.ObjectModel`, written as a mesh file and placed at its
+:class:`~dexgrasp_env.perception.ObjectModel`, written as a mesh file and placed at its
 observed pose) with the assumed mass, on the env's table.
 """
 

@@ -2,7 +2,7 @@
 
 1. ``observation``: one ``get_observation()``; the cloud is mapped into the planning frame.
 2. ``segmentation`` and 3. ``object_model``: one call of the perception pipeline,
-   :func:`dexgrasp_agents.perception.perceive` (table plane, segmentation, denoising, the convex
+   :func:`dexgrasp_env.perception.perceive` (table plane, segmentation, denoising, the convex
    hull completed down to the table), its model written to ``DIR/observed_object.obj``
    (planning frame) and named by its ``model_digest``.
 4. Up to ``max_plans`` times: ``plan`` (the planner on that same model, handed over as
@@ -82,10 +82,10 @@ def _summary(points: np.ndarray) -> dict[str, Any]:
 def perceive(obs: dict, config: RobotConfig, out: Path, mass: float | None, log: DecisionLog,
              rng: np.random.Generator) -> tuple[np.ndarray, Any, Path]:
     """Steps 1-3: the observed cloud in the planning frame through the one perception pipeline
-    (:func:`dexgrasp_agents.perception.perceive` with ``config.perception``); returns the object
+    (:func:`dexgrasp_env.perception.perceive` with ``config.perception``); returns the object
     points (planning frame), the :class:`ObjectModel` (which the planner and the gate both use)
     and its mesh file."""
-    from dexgrasp_agents.perception import perceive as perceive_cloud
+    from dexgrasp_env.perception import perceive as perceive_cloud
 
     cloud = transform_points(invert(config.T_base_world), obs["point_cloud"])
     log.write("observation", **_summary(cloud), frame="world",

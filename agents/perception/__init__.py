@@ -1,17 +1,12 @@
-"""Perception for the planners: segmenting an object from a raw cloud, and the object model.
+"""The perception pipeline, as the planners and the robot use it: a re-export of
+:mod:`dexgrasp_env.perception`, where it lives since issue 21 (so that the dataset's camera
+clouds go through the same ``perceive`` as the planners; the layers are dexgrasp_env <-
+dexgrasp_dataset <- dexgrasp_agents). Import from either; there is one implementation."""
 
-``perceive(cloud, config, rng, mass=None)`` is the one pipeline every consumer calls, once per
-observation (:mod:`dexgrasp_agents.perception.pipeline`): the table plane, ``segment_object``
-(the paper's scene observation: table, crop box, outliers), denoising, and ``build_model``, an
-:class:`ObjectModel` (a watertight world-frame mesh, its completion down to the table, an asset
-for the certificate and a ``digest`` that names it).
-"""
-
-from dexgrasp_agents.perception.model import (MODEL_SOURCES, NOMINAL_MASS, ObjectModel,
-                                              build_model, convex_hull_model, privileged_model)
-from dexgrasp_agents.perception.pipeline import Perceived, PerceptionConfig, perceive
-from dexgrasp_agents.perception.segment import (TablePlane, fit_table_plane, remove_outliers,
-                                                segment_object)
+from dexgrasp_env.perception import (MODEL_SOURCES, NOMINAL_MASS, ObjectModel, Perceived,
+                                     PerceptionConfig, TablePlane, build_model, convex_hull_model,
+                                     fit_table_plane, perceive, privileged_model, remove_outliers,
+                                     segment_object)
 
 __all__ = ["MODEL_SOURCES", "NOMINAL_MASS", "ObjectModel", "Perceived", "PerceptionConfig",
            "TablePlane", "build_model", "convex_hull_model", "fit_table_plane", "perceive",

@@ -2,7 +2,7 @@
 single-threaded section.
 
 ``PlanningScene.from_observation`` takes the observation's model (``"object_model"``) or
-perceives its cloud (:func:`dexgrasp_agents.perception.perceive`: segmentation, the model of the chosen source),
+perceives its cloud (:func:`dexgrasp_env.perception.perceive`: segmentation, the model of the chosen source),
 the IK seeder on it and the :class:`~dexgrasp_env.certificate.Certifier` on the same model and the
 same cloud (its payload: ``observation["object_mass"]`` when the task states one, else unknown:
 the certificate then states the capacity it found), once per ``plan`` call. ``single_threaded`` runs the planning with one numba and one
@@ -20,7 +20,6 @@ from typing import Any
 
 import numpy as np
 
-from dexgrasp_agents.perception import ObjectModel, PerceptionConfig, perceive
 from dexgrasp_agents.planners.bilevel.surface import MeshSurface
 from dexgrasp_agents.planners.screening import PlacementScreen, ScreenConfig
 from dexgrasp_agents.planners.seeding import GraspSeeder, SeedConfig
@@ -28,6 +27,7 @@ from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.errors import InvalidArgumentError
 from dexgrasp_env.grasp.mesh_distance import serial_queries
 from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, hand_name, resolve_hand
+from dexgrasp_env.perception import ObjectModel, PerceptionConfig, perceive
 
 
 @contextmanager
@@ -136,7 +136,7 @@ def observation_model(observation: Mapping[str, Any], options: SceneOptions,
                       rng: np.random.Generator) -> tuple[ObjectModel, np.ndarray]:
     """The model and the object's observed points (N, 3) m: ``observation["object_model"]``
     when given (an :class:`ObjectModel` with its cloud), else what
-    :func:`~dexgrasp_agents.perception.perceive` builds from ``observation["point_cloud"]``
+    :func:`~dexgrasp_env.perception.perceive` builds from ``observation["point_cloud"]``
     (with the stated ``"object_mass"``, and ``"object"`` / ``"object_pose"`` for the
     privileged source)."""
     given = observation.get("object_model")
@@ -144,7 +144,7 @@ def observation_model(observation: Mapping[str, Any], options: SceneOptions,
         if not isinstance(given, ObjectModel) or len(given.cloud) < 16:
             raise InvalidArgumentError(
                 "observation['object_model'] must be an ObjectModel built from an observed cloud "
-                f"(dexgrasp_agents.perception.perceive), got {type(given).__name__}"
+                f"(dexgrasp_env.perception.perceive), got {type(given).__name__}"
                 + (f" with {len(given.cloud)} cloud points" if isinstance(given, ObjectModel) else ""))
         return given, given.cloud
     pose = observation.get("object_pose")
@@ -172,7 +172,7 @@ class PlanningScene:
                          rng: np.random.Generator) -> PlanningScene:
         """The scene of ``observation``: its ``"object_model"`` (an :class:`ObjectModel` a caller
         already perceived, e.g. the robot pipeline, whose simulation gate runs on the same
-        model) or else :func:`~dexgrasp_agents.perception.perceive` of its ``"point_cloud"``."""
+        model) or else :func:`~dexgrasp_env.perception.perceive` of its ``"point_cloud"``."""
         model, cloud = observation_model(observation, options, rng)
         surface = MeshSurface(model.mesh)
         seeder = GraspSeeder(model, surface, kinematics, options.seeds, hand=options.hand)

@@ -120,7 +120,7 @@ class GraspSeeder:
     """IK seeds on one object model (a MuJoCo scene of its asset for the collision checks).
 
     Args:
-        model: the :class:`dexgrasp_agents.perception.ObjectModel`.
+        model: the :class:`dexgrasp_env.perception.ObjectModel`.
         surface: its :class:`~dexgrasp_agents.planners.bilevel.surface.MeshSurface`.
         kinematics: the hand (float64); its :class:`HandSpec` is the collision scene's hand.
         config: seeding parameters (the fields left None from the hand, :meth:`SeedConfig.for_hand`).

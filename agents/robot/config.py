@@ -16,12 +16,12 @@ from typing import Any
 
 import numpy as np
 
-from dexgrasp_agents.perception.pipeline import PerceptionConfig
 from dexgrasp_agents.robot.frames import as_transform
 from dexgrasp_agents.robot.safety import SafetyLimits
 from dexgrasp_env.env.assets import OBJECT_MASS_RANGE
 from dexgrasp_env.errors import AssetError, InvalidArgumentError, unknown_name
 from dexgrasp_env.execution import ExecutionConfig, list_protocols
+from dexgrasp_env.perception import PerceptionConfig
 from dexgrasp_env.validation import check_positive
 
 Box = tuple[tuple[float, float, float], tuple[float, float, float]]
@@ -83,7 +83,7 @@ class RobotConfig:
             ``segment_object``'s default left 1,300 table points scattered over the crop box
             (tomato soup can, seed 0) and the model spanned the box; the object's lowest
             centimetre that goes with them is restored by the table footprint
-            (:func:`dexgrasp_agents.perception.perceive`).
+            (:func:`dexgrasp_env.perception.perceive`).
         assumed_object_mass: kg: the object's mass when the task knows it (the planner then
             certifies for it and the simulation gate lifts it); None = unknown: the planner
             states the capacity its plan holds and the gate lifts that.
@@ -94,7 +94,7 @@ class RobotConfig:
             motion (transfer, approach) aborts with TrackingError.
         max_cloud_points: the fused cloud is subsampled to at most this many points.
         smoothing_neighbours: k of the neighbour-mean denoising of the segmented cloud
-            (:mod:`dexgrasp_agents.perception.denoise`); 0 or 1 = off.
+            (:mod:`dexgrasp_env.perception.denoise`); 0 or 1 = off.
         franka_allegro: the real adapter's links.
     """
 

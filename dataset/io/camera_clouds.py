@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pyarrow as pa
 import pyarrow.parquet as pq
 
 from dexgrasp_dataset.io.meta import meta_dir, read_json, write_json
@@ -29,12 +30,20 @@ class PoseClouds:
     Attributes:
         rest_pose: (7,) the dataset's rest pose (position m, quaternion w, x, y, z; world).
         object_poses: (K, 7) the pose each cloud was rendered at (same layout).
-        clouds: K arrays (n_k, 3), world frame, m.
+        clouds: K arrays (n_k, 3), world frame, m: the fused camera clouds as observed.
+        model_clouds: K arrays (m_k, 3), world frame, m: what the planners' perception
+            (:func:`dexgrasp_env.perception.perceive`) kept of each, the cloud the planner's CVAE
+            receives ((0, 3) where perception refused it); None for files written before the
+            clouds carried the model.
+        model_digests: K digests of the object models perception built (``""`` where it
+            refused); None likewise.
     """
 
     rest_pose: np.ndarray
     object_poses: np.ndarray
     clouds: list[np.ndarray]
+    model_clouds: list[np.ndarray] | None = None
+    model_digests: list[str] | None = None
 
     def __len__(self) -> int:
         return len(self.clouds)
@@ -49,13 +58,21 @@ def read_pose_clouds(path: str | Path) -> PoseClouds:
             f"{path.parent} --camera-clouds K` (or generate with --camera-clouds K)")
     t = pq.read_table(path)
     order = np.argsort(t.column("cloud_index").to_numpy())
-    col = t.column("point_cloud").combine_chunks()
-    offsets = col.offsets.to_numpy()
-    pts = col.flatten().flatten().to_numpy(zero_copy_only=False).reshape(-1, 3).astype(np.float64)
-    clouds = [pts[offsets[i]:offsets[i + 1]] for i in order]
     poses = np.array(t.column("object_pose").to_pylist(), float).reshape(-1, 7)[order]
     rest = np.array(t.column("rest_pose").to_pylist()[0], float) if t.num_rows else np.zeros(7)
-    return PoseClouds(rest, poses, clouds)
+    if "model_cloud" not in t.column_names:  # written before the clouds carried the model
+        return PoseClouds(rest, poses, _clouds(t, "point_cloud", order))
+    digests = t.column("model_digest").to_pylist()
+    return PoseClouds(rest, poses, _clouds(t, "point_cloud", order), _clouds(t, "model_cloud", order),
+                      [str(digests[i]) for i in order])
+
+
+def _clouds(t: pa.Table, column: str, order: np.ndarray) -> list[np.ndarray]:
+    """The (n_i, 3) float64 clouds of a list-of-points column, in ``order``."""
+    col = t.column(column).combine_chunks()
+    offsets = col.offsets.to_numpy()
+    pts = col.flatten().flatten().to_numpy(zero_copy_only=False).reshape(-1, 3).astype(np.float64)
+    return [pts[offsets[i]:offsets[i + 1]] for i in order]
 
 
 def settings_path(out_dir: Path) -> Path:
@@ -75,6 +92,12 @@ def write_settings(out_dir: Path, settings: dict[str, Any]) -> None:
     old = read_settings(out_dir)
     if old is not None:
         diff = sorted(k for k in set(old) | set(settings) if old.get(k) != settings.get(k))
+        if "perception" in diff and "perception" not in old:
+            raise InvalidArgumentError(
+                f"{out_dir} holds camera clouds rendered before the clouds carried the planners' "
+                f"perceived model (its meta/{SETTINGS_FILE} has no 'perception'); they still read, "
+                f"but to add clouds delete its clouds-*.parquet files and meta/{SETTINGS_FILE} "
+                "(they are rendered again, with the model) or use a copy of the folder")
         if diff:
             changes = ", ".join(f"{k}: {old.get(k)!r} -> {settings.get(k)!r}" for k in diff)
             raise InvalidArgumentError(

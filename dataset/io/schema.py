@@ -7,6 +7,8 @@ from typing import Final
 import numpy as np
 import pyarrow as pa
 
+from dexgrasp_env.errors import InvalidArgumentError
+
 SCHEMA_VERSION: Final = 3
 Q_SIZE: Final = 22
 """Length of a stored hand configuration ``q``: the 6 wrist entries and 16 finger joints of both
@@ -77,6 +79,8 @@ CLOUDS_SCHEMA: Final = pa.schema(
         ("shift", pa.list_(pa.float64(), 2)),
         ("reset_seed", pa.int64()),
         ("point_cloud", pa.list_(pa.list_(pa.float32(), 3))),
+        ("model_cloud", pa.list_(pa.list_(pa.float32(), 3))),
+        ("model_digest", pa.string()),
     ]
 )
 """Camera clouds (``clouds-<object>-<pose>.parquet``, one row per cloud): object name; rest pose
@@ -84,22 +88,27 @@ index; cloud index 0..K-1; the dataset's rest pose (7,) the shard's records are 
 (position m, quaternion w x y z, world); ``object_pose`` (7,) the object pose the cloud was
 rendered at: the rest pose turned by ``yaw`` (rad) about the vertical through its position and
 shifted by ``shift`` (2,) m in x, y; the env ``reset`` seed of the cloud's resampling; the fused
-camera cloud (n, 3) (world frame, m). A record's point ``x`` (rest-pose frame) is at
+camera cloud (n, 3) (world frame, m); what the planners' perception
+(:func:`dexgrasp_env.perception.perceive`) made of it: ``model_cloud`` (m, 3), the segmented,
+denoised object points the planner's CVAE receives (world frame, m), and ``model_digest``, the
+:attr:`~dexgrasp_env.perception.ObjectModel.digest` of the object model (empty cloud and digest
+where perception refused the cloud). Files written before the model columns lack them. A record's point ``x`` (rest-pose frame) is at
 ``R_o R_r^T (x - p_r) + p_o`` in the cloud's scene (``_r``: rest pose, ``_o``: object pose)."""
 
 
 def clouds_table(object_name: str, rest_pose_index: int, rest_pose: np.ndarray,
                  object_poses: np.ndarray, yaws: np.ndarray, shifts: np.ndarray,
-                 reset_seeds: np.ndarray, clouds: list[np.ndarray]) -> pa.Table:
+                 reset_seeds: np.ndarray, clouds: list[np.ndarray], model_clouds: list[np.ndarray],
+                 model_digests: list[str]) -> pa.Table:
     """The camera-cloud table of one (object, rest pose): ``K`` rows (see :data:`CLOUDS_SCHEMA`).
 
     Shapes: rest_pose (7,), object_poses (K, 7), yaws (K,) rad, shifts (K, 2) m, reset_seeds
-    (K,), clouds K arrays (n_k, 3) m (world frame)."""
+    (K,), clouds and model_clouds K arrays (n_k, 3) and (m_k, 3) m (world frame), model_digests
+    K strings."""
     k = len(clouds)
-    offsets = pa.array(np.cumsum([0] + [len(c) for c in clouds]).astype(np.int32))
-    pts = np.concatenate([np.asarray(c, np.float32).reshape(-1, 3) for c in clouds]) if k else \
-        np.zeros((0, 3), np.float32)
-    cloud_rows = pa.ListArray.from_arrays(offsets, _fixed(pts, 3, pa.float32()))
+    if not len(model_clouds) == len(model_digests) == k:
+        raise InvalidArgumentError(f"need one model cloud and digest per cloud ({k}), got "
+                                   f"{len(model_clouds)} and {len(model_digests)}")
     columns = [
         pa.array([object_name] * k, pa.string()),
         pa.array(np.full(k, rest_pose_index, np.int32)),
@@ -109,9 +118,20 @@ def clouds_table(object_name: str, rest_pose_index: int, rest_pose: np.ndarray,
         pa.array(np.asarray(yaws, float)),
         _fixed(np.asarray(shifts, float).reshape(k, 2), 2, pa.float64()),
         pa.array(np.asarray(reset_seeds, np.int64)),
-        cloud_rows.cast(CLOUDS_SCHEMA.field("point_cloud").type),
+        _cloud_rows(clouds),
+        _cloud_rows(model_clouds),
+        pa.array([str(d) for d in model_digests], pa.string()),
     ]
     return pa.Table.from_arrays(columns, schema=CLOUDS_SCHEMA)
+
+
+def _cloud_rows(clouds: list[np.ndarray]) -> pa.Array:
+    """One list of (x, y, z) float32 rows per cloud (K arrays (n_k, 3))."""
+    offsets = pa.array(np.cumsum([0] + [len(c) for c in clouds]).astype(np.int32))
+    pts = np.concatenate([np.asarray(c, np.float32).reshape(-1, 3) for c in clouds]) if clouds else \
+        np.zeros((0, 3), np.float32)
+    rows = pa.ListArray.from_arrays(offsets, _fixed(pts, 3, pa.float32()))
+    return rows.cast(CLOUDS_SCHEMA.field("point_cloud").type)
 
 
 def _fixed(values: np.ndarray, width: int, dtype: pa.DataType) -> pa.FixedSizeListArray:

@@ -11,10 +11,18 @@ through its position (uniform in +-``yaw_range``) and shifted by a seeded table 
 (stored at the rest pose) move into the cloud's scene by
 :func:`dexgrasp_dataset.io.augment.move_to_pose`.
 
+Each rendered cloud also goes through the planners' one perception pipeline,
+:func:`dexgrasp_env.perception.perceive` with ``settings.perception`` (the planners' default,
+``SceneOptions().perception``: the convex hull, the table fitted), and is stored beside the raw
+cloud as what it made of it: the segmented, denoised object points the planner's CVAE receives
+(``model_cloud``) and the model's digest (``model_digest``), so a CVAE can be trained on what it
+will see and a plan's logged digest traced to a stored cloud.
+
 Randomness: cloud k of a task draws (yaw, shift x, shift y, reset seed) in that order from the
-task's own stream ``stream_rng(seed, object, pose, "camera_clouds")``, k = 0, 1, ...; so the
-clouds depend only on (run seed, object, pose, k) (the first K of a larger K are the same), never
-on the worker or the order of the tasks. The env's ``reset(seed=reset_seed)`` seeds its
+task's own stream ``stream_rng(seed, object, pose, "camera_clouds")``, k = 0, 1, ...; its
+perception (the table fit) draws from ``stream_rng(seed, object, pose, "camera_clouds",
+"perceive", k)``; so the clouds depend only on (run seed, object, pose, k) (the first K of a
+larger K are the same), never on the worker or the order of the tasks. The env's ``reset(seed=reset_seed)`` seeds its
 resampling of the fused pixels to 1,024 points.
 
 Files: ``clouds-<object>-<pose>.parquet`` next to ``shard-<object>-<pose>.parquet``, published
@@ -40,9 +48,11 @@ from dexgrasp_dataset.io.camera_clouds import write_settings
 from dexgrasp_dataset.io.schema import clouds_table
 from dexgrasp_dataset.io.shards import (clouds_path, publish_shard, remove_stale_temporaries,
                                         safe_name, shard_path)
+from dexgrasp_dataset.run.cloud_perception import perceived, perception_json
 from dexgrasp_dataset.seeding import stream_rng
 from dexgrasp_env.hand import DEFAULT_HAND
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.perception import PerceptionConfig
 from dexgrasp_env.sim.arena import CAMERA_SIZE
 from dexgrasp_env.objects.loader import MESH_DENSITY
 
@@ -65,6 +75,8 @@ class CloudSettings:
         n_points, camera_size, point_noise: the env's observation settings (DexGrasp-v0's
             defaults: 1,024 points, 320 x 240 px depth images, no noise).
         hand, physics, mesh_density: the dataset's scene (from ``meta/info.json``).
+        perception: how each cloud becomes the planners' model (default: the planners' own,
+            ``PerceptionConfig()`` = ``SceneOptions().perception``).
     """
 
     k: int
@@ -77,6 +89,7 @@ class CloudSettings:
     hand: str = DEFAULT_HAND
     physics: str = "default"
     mesh_density: float = MESH_DENSITY
+    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
 
     def __post_init__(self) -> None:
         if int(self.k) < 1:
@@ -94,7 +107,8 @@ class CloudSettings:
                 "camera_size": [int(v) for v in self.camera_size],
                 "point_noise": float(self.point_noise), "hand": self.hand,
                 "physics": self.physics, "mesh_density": float(self.mesh_density),
-                "cameras": list(DEFAULT_CAMERAS), "stream": STREAM}
+                "cameras": list(DEFAULT_CAMERAS), "stream": STREAM,
+                "perception": perception_json(self.perception)}
 
     @classmethod
     def of_dataset(cls, out_dir: Path, k: int) -> CloudSettings:
@@ -182,13 +196,17 @@ def render_pose_clouds(spec: str, pose_index: int, rest_pose: np.ndarray,
         res.name = name
         poses, yaws, shifts, seeds = object_poses(rest_pose, settings, name, pose_index)
         env = _env(spec, settings)
-        clouds, rendered = [], []
-        for pose, seed in zip(poses, seeds):
+        clouds, rendered, models, digests = [], [], [], []
+        for k, (pose, seed) in enumerate(zip(poses, seeds)):
             obs, info = env.reset(seed=int(seed), options={"object_pose": pose})
             clouds.append(np.asarray(obs["point_cloud"], np.float32))
             rendered.append(np.asarray(info["object_pose"], float))
+            rng = stream_rng(settings.seed, name, pose_index, STREAM, "perceive", k)
+            points, digest = perceived(clouds[-1], settings.perception, rng)
+            models.append(points)
+            digests.append(digest)
         res.table = clouds_table(name, pose_index, rest_pose, np.array(rendered), yaws, shifts,
-                                 seeds, clouds)
+                                 seeds, clouds, models, digests)
     except Exception:  # noqa: BLE001 - reported per task, the run continues
         res.error = traceback.format_exc()
     res.seconds = time.perf_counter() - t0

@@ -110,3 +110,28 @@ def test_camera_clouds_need_the_files(data: Path, tmp_path: Path) -> None:
         f.unlink()
     with pytest.raises(InvalidArgumentError, match="add-camera-clouds"):
         train(TEST_CFG, train_config(bare, tmp_path / "run", epochs=1, camera_clouds=True))
+
+
+def test_each_camera_cloud_carries_what_the_planner_perceives(data: Path) -> None:
+    """The dataset's camera clouds go through the planners' perception: the stored model cloud
+    is the cloud a planner's CVAE receives for that observation (``PlanningScene.cloud``) and
+    the stored digest names the model it plans on (same settings, same rng)."""
+    from dexgrasp_agents.planners.context import SceneOptions, observation_model
+    from dexgrasp_dataset.io.camera_clouds import read_pose_clouds
+    from dexgrasp_dataset.run.camera_clouds import STREAM, CloudSettings
+    from dexgrasp_dataset.seeding import stream_rng
+
+    assert CloudSettings(k=1, seed=0).perception == SceneOptions().perception
+    seed = int(load(data).info["parameters"]["seed"])
+    files = list_clouds(data)
+    assert files
+    for f in files:
+        pc = read_pose_clouds(f)
+        name, pose = f.stem.split("-")[1], int(f.stem.split("-")[2])
+        assert pc.model_clouds is not None and len(pc.model_digests) == len(pc.clouds) == K
+        for k, raw in enumerate(pc.clouds):
+            rng = stream_rng(seed, name, pose, STREAM, "perceive", k)
+            model, cloud = observation_model({"point_cloud": raw}, SceneOptions(), rng)
+            assert pc.model_digests[k] == model.digest
+            np.testing.assert_allclose(pc.model_clouds[k], cloud, atol=1e-6)
+            assert 16 <= len(cloud) <= len(raw)  # segmented: the env's cloud minus outliers

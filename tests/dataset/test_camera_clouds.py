@@ -219,3 +219,29 @@ def test_a_pose_without_clouds_is_named(cam_dataset: Path, tmp_path: Path) -> No
     missing.unlink()
     with pytest.raises(InvalidArgumentError, match=rf"{missing.name}.*add-camera-clouds"):
         list(load(out).batches(8, camera_clouds=True, rng=np.random.default_rng(0), shards=[shard]))
+
+
+def test_clouds_written_before_the_perceived_model_still_read(cam_dataset: Path, tmp_path: Path) -> None:
+    """A folder whose clouds files lack ``model_cloud`` / ``model_digest`` (written before
+    they were stored) reads as before; adding clouds to it is refused with what to do."""
+    import json
+
+    from dexgrasp_dataset.io.camera_clouds import read_pose_clouds
+
+    out = tmp_path / "grasps"
+    shutil.copytree(cam_dataset, out)
+    for f in list_clouds(out):
+        new = read_pose_clouds(f)
+        assert new.model_clouds is not None and all(len(d) == 16 for d in new.model_digests)
+        pq.write_table(pq.read_table(f).drop(["model_cloud", "model_digest"]), f)
+        old = read_pose_clouds(f)
+        assert old.model_clouds is None and old.model_digests is None
+        assert all(np.array_equal(a, b) for a, b in zip(old.clouds, new.clouds))
+    settings = json.loads((out / "meta" / "camera_clouds.json").read_text())
+    settings.pop("perception")
+    (out / "meta" / "camera_clouds.json").write_text(json.dumps(settings))
+    b = next(load(out).batches(8, camera_clouds=True, rng=np.random.default_rng(0)))
+    assert "cloud_index" in b  # training on the raw clouds works as before
+    with pytest.raises(InvalidArgumentError, match="rendered before the clouds carried the planners' "
+                                                   "perceived model.*delete its clouds-"):
+        add_camera_clouds(out, K, progress=False)

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dexgrasp_agents.perception import convex_hull_model
-from dexgrasp_agents.perception.denoise import smooth_cloud
+from dexgrasp_env.perception import convex_hull_model
+from dexgrasp_env.perception.denoise import smooth_cloud
 from dexgrasp_env.errors import InvalidArgumentError
 
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import dexgrasp_env  # noqa: F401 - registers DexGrasp-v0
-from dexgrasp_agents.perception import (build_model, convex_hull_model, fit_table_plane,
-                                        privileged_model, segment_object)
+from dexgrasp_env.perception import (build_model, convex_hull_model, fit_table_plane,
+                                     privileged_model, segment_object)
 from dexgrasp_env.errors import InvalidArgumentError, UnknownNameError
 
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from dexgrasp_agents.perception import convex_hull_model
-from dexgrasp_agents.perception.complete import complete_underside
+from dexgrasp_env.perception import convex_hull_model
+from dexgrasp_env.perception.complete import complete_underside
 from dexgrasp_env.errors import InvalidArgumentError
 
 

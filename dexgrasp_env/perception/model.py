@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
-from dexgrasp_agents.perception.complete import underside_completions
-from dexgrasp_agents.perception.rest import RestMotion, rest_motion
+from dexgrasp_env.perception.complete import underside_completions
+from dexgrasp_env.perception.rest import RestMotion, rest_motion
 from dexgrasp_env.grasp.mesh_distance import MeshDistance
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.objects import ObjectAsset, load_object
@@ -56,7 +56,7 @@ class ObjectModel:
         cloud: (M, 3) the points it was built from (world, m; empty for the privileged model).
         mass_source: one of :data:`MASS_SOURCES`.
         completion: how the unseen underside was completed: ``"none"`` or a rule of
-            :data:`~dexgrasp_agents.perception.complete.COMPLETIONS`.
+            :data:`~dexgrasp_env.perception.complete.COMPLETIONS`.
     """
 
     mesh: trimesh.Trimesh
@@ -100,8 +100,8 @@ def convex_hull_model(cloud: np.ndarray, *, mass: float | None = None, name: str
                       table_height: float | None = 0.0) -> ObjectModel:
     """The convex hull model of a segmented object cloud (M, 3) world (m), its unseen underside
     completed down to the table: by the first rule of
-    :func:`~dexgrasp_agents.perception.complete.underside_completions` under which the model
-    rests where it was seen (:func:`~dexgrasp_agents.perception.rest.rest_motion`), else by the
+    :func:`~dexgrasp_env.perception.complete.underside_completions` under which the model
+    rests where it was seen (:func:`~dexgrasp_env.perception.rest.rest_motion`), else by the
     one under which it moves least.
 
     Args:

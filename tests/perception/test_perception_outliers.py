@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dexgrasp_agents.perception import remove_outliers, segment_object
+from dexgrasp_env.perception import remove_outliers, segment_object
 from dexgrasp_env.errors import InvalidArgumentError
 
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from dexgrasp_agents.perception import convex_hull_model
-from dexgrasp_agents.perception import model as perception_model
-from dexgrasp_agents.perception.complete import underside_completions
-from dexgrasp_agents.perception.rest import rest_motion
+from dexgrasp_env.perception import convex_hull_model
+from dexgrasp_env.perception import model as perception_model
+from dexgrasp_env.perception.complete import underside_completions
+from dexgrasp_env.perception.rest import rest_motion
 
 
 def _pear() -> trimesh.Trimesh:

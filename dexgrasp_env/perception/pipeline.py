@@ -7,17 +7,17 @@ and the dataset's camera-cloud records. Steps, all in the cloud's frame (world o
 m):
 
 1. the table plane: ``config.table_height`` when known, else a seeded RANSAC fit
-   (:func:`~dexgrasp_agents.perception.segment.fit_table_plane`); a cloud without a table (an
+   (:func:`~dexgrasp_env.perception.segment.fit_table_plane`); a cloud without a table (an
    already segmented one, as ``DexGrasp-v0`` observes) has none and the model is completed down
    to ``config.default_table_height``;
-2. segmentation (:func:`~dexgrasp_agents.perception.segment.segment_object`): table points, the
+2. segmentation (:func:`~dexgrasp_env.perception.segment.segment_object`): table points, the
    crop box and outliers removed;
-3. denoising (:func:`~dexgrasp_agents.perception.denoise.smooth_cloud`, ``smoothing_neighbours``;
+3. denoising (:func:`~dexgrasp_env.perception.denoise.smooth_cloud`, ``smoothing_neighbours``;
    1 = off);
-4. the model (:func:`~dexgrasp_agents.perception.model.build_model`): the convex hull, its unseen
+4. the model (:func:`~dexgrasp_env.perception.model.build_model`): the convex hull, its unseen
    underside completed down to the table, or the privileged truth for studies.
 
-The model's :attr:`~dexgrasp_agents.perception.model.ObjectModel.digest` names it in logs.
+The model's :attr:`~dexgrasp_env.perception.model.ObjectModel.digest` names it in logs.
 """
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dexgrasp_agents.perception.denoise import smooth_cloud
-from dexgrasp_agents.perception.model import MODEL_SOURCES, ObjectModel, build_model
-from dexgrasp_agents.perception.segment import TablePlane, fit_table_plane, segment_object
+from dexgrasp_env.perception.denoise import smooth_cloud
+from dexgrasp_env.perception.model import MODEL_SOURCES, ObjectModel, build_model
+from dexgrasp_env.perception.segment import TablePlane, fit_table_plane, segment_object
 from dexgrasp_env.errors import InvalidArgumentError, unknown_name
 from dexgrasp_env.validation import check_positive
 
@@ -40,7 +40,7 @@ class PerceptionConfig:
     """How an observed cloud becomes an object model (module docstring).
 
     Attributes:
-        model_source: one of :data:`~dexgrasp_agents.perception.model.MODEL_SOURCES`.
+        model_source: one of :data:`~dexgrasp_env.perception.model.MODEL_SOURCES`.
         table_height: the table's height (m, the cloud's frame); None: fit it.
         default_table_height: m, the height the model is completed down to when the cloud shows no
             table and none is known (``DexGrasp-v0``'s table top is z = 0).

@@ -18,7 +18,7 @@ by ``gap`` when it is simulated, and every pad planned on it misses.
 
 Each rule is a guess about what the cameras did not see; :func:`underside_completions` returns
 both, the one the gap suggests first, and the model keeps the first under which it rests on the
-table as the object was seen resting (:mod:`dexgrasp_agents.perception.rest`): a mirrored
+table as the object was seen resting (:mod:`dexgrasp_env.perception.rest`): a mirrored
 underside can be narrower than the real one (a pear's round bottom is wider than its top), and a
 model that rolls over in simulation makes every grasp formed on it fail.
 
