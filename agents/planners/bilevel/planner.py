@@ -33,10 +33,10 @@ from dexgrasp_agents.planners.bilevel.attempts import (Attempts, Pending, best_s
 from dexgrasp_agents.planners.bilevel.config import RefineConfig, planner_refine_config
 from dexgrasp_agents.planners.bilevel.load_level import LoadCases
 from dexgrasp_agents.planners.bilevel.refine import refine_batch
-from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
-                                              scene_options, single_threaded)
 from dexgrasp_agents.planners.bilevel.settings import (CONFIG_FIELDS, LOAD_ROW, STUDY_FIELDS,
                                                        BilevelConfig, BilevelStudy)
+from dexgrasp_agents.planners.context import (Models, PlanningScene, SceneOptions, StageClock,
+                                              scene_options, single_threaded)
 from dexgrasp_agents.planners.sampling import exhausted, latent_batches
 from dexgrasp_agents.planners.seeding import SeedConfig
 from dexgrasp_agents.planners.warm_up import WARM_UP_BUDGET, warm_up_observation, warm_up_planner
