@@ -48,6 +48,13 @@ def build_parser() -> ArgumentParser:
     g.add_argument("--out", default="data/grasps", help="dataset folder (created; a rerun resumes)")
     g.add_argument("--max-grasps-per-pose", type=int, default=None,
                    help="cap on records per rest pose (a seeded subsample); default: all")
+    g.add_argument("--max-ik-attempts", type=_attempts, default=d.max_ik_attempts, metavar="N",
+                   help="per-task budget of IK attempts (one assignment from one wrist seed); "
+                        "'none': no budget (a task then ends at its cap or its candidates)")
+    g.add_argument("--max-payload-kg", type=_payload, default=GenerateConfig.max_payload_kg,
+                   metavar="KG", help="records are certified to hold the object's true mass, at "
+                                      "most this many kg (x the certificate's margin); 'none': "
+                                      "always the true mass")
     g.add_argument("--mu", type=float, default=d.mu,
                    help="friction coefficient of the wrench-closure test and the force QP")
     g.add_argument("--hand", default=d.hand, choices=hand_choices(),
@@ -66,6 +73,9 @@ def build_parser() -> ArgumentParser:
                         "(clouds-<object>-<pose>.parquet); 0: none")
     g.add_argument("--backend", choices=BACKENDS, default="process",
                    help="worker pool: process (multiprocessing) or ray")
+    g.add_argument("--address", default=None, metavar="HOST:PORT",
+                   help="with --backend ray: the Ray cluster's head (as 'ray start --head' "
+                        "prints it); default: RAY_ADDRESS, else a local Ray instance")
     add_no_progress(g)
     c = sub.add_parser("add-camera-clouds",
                        help="add K camera clouds per rest pose to an existing dataset folder "
@@ -86,6 +96,22 @@ def build_parser() -> ArgumentParser:
     s.add_argument("--png", default=None, help="figure path; default: <dir>/stats.png")
     s.add_argument("--no-render", action="store_true",
                    help="skip the rendered example grasps in the figure")
+    u = sub.add_parser("subset", help="write a seeded subset of a dataset's records as a new "
+                                      "dataset (data-size ablations, a random split of records)",
+                       description="Write a seeded subset of a dataset's records as a new dataset "
+                                   "folder (and, with --rest, the other records as another).")
+    u.add_argument("dir", help="source dataset folder")
+    u.add_argument("out", help="the subset's folder (new)")
+    size = u.add_mutually_exclusive_group(required=True)
+    size.add_argument("--records", type=int, default=None,
+                      help="keep this many records in all, every shard in proportion (one of "
+                           "--records / --fraction is required; no default)")
+    size.add_argument("--fraction", type=float, default=None,
+                      help="keep this fraction (0, 1] of every shard's records (no default: "
+                           "one of the two)")
+    u.add_argument("--rest", default=None, help="also write the records not kept to this "
+                                                "folder; default: they are not written")
+    u.add_argument("--seed", type=int, default=0, help="the selection's seed")
     e = sub.add_parser("export-dexgraspbench", help="write DexGraspBench per-grasp .npy files",
                        description="Write DexGraspBench per-grasp .npy files.")
     e.add_argument("dir", help="dataset folder")
@@ -149,14 +175,37 @@ def _check(a: argparse.Namespace) -> int:
     return EXIT_DONE if report.intact else EXIT_BAD_INPUT
 
 
+def _attempts(text: str) -> int | None:
+    """``--max-ik-attempts``: an integer >= 1, or ``none``."""
+    if text.strip().lower() == "none":
+        return None
+    if not text.strip().isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected an attempt count >= 1 or 'none', got {text!r}")
+    return int(text)
+
+
+def _payload(text: str) -> float | None:
+    """``--max-payload-kg``: kg > 0, or ``none``."""
+    if text.strip().lower() == "none":
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a payload > 0 kg or 'none', got {text!r}")
+    return value
+
+
 def _generate(a: argparse.Namespace) -> int:
     from dexgrasp_dataset.run.generation import generate
 
     cfg = GenerateConfig(rest_poses=a.rest_poses, points=a.points, seed=a.seed, mu=a.mu, hand=a.hand,
                          max_grasps_per_pose=a.max_grasps_per_pose, certify=not a.no_certify,
-                         certificates=not a.no_certificates,
+                         certificates=not a.no_certificates, max_payload_kg=a.max_payload_kg,
+                         max_ik_attempts=a.max_ik_attempts,
                          camera_clouds=a.camera_clouds)
-    s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend,
+    s = generate(a.objects, a.out, cfg, workers=a.workers, backend=a.backend, address=a.address,
                  progress=not a.no_progress)
     for name, why in sorted(s.repaired.items()):
         print(f"regenerated broken shard {name}: {why}", file=sys.stderr)
@@ -166,6 +215,10 @@ def _generate(a: argparse.Namespace) -> int:
         print(f"camera clouds: wrote {len(s.clouds_written)} files, skipped "
               f"{len(s.clouds_skipped)} finished ({a.camera_clouds} per rest pose)")
     print(f"dataset: {Path(a.out).resolve()}  (meta/info.json, shard-*.parquet)")
+    if s.written or s.skipped:
+        from dexgrasp_dataset.run.coverage import format_coverage, pose_coverage
+
+        print(format_coverage(pose_coverage(a.out)))
     for f in s.failures:
         print(f"FAILED {f['object']} pose {f['pose_index']}: {f['error'].strip().splitlines()[-1]}",
               file=sys.stderr)
@@ -186,14 +239,25 @@ def _add_clouds(a: argparse.Namespace) -> int:
 
 
 def _stats(a: argparse.Namespace) -> int:
+    from dexgrasp_dataset.run.coverage import format_coverage, pose_coverage
     from dexgrasp_dataset.run.stats import counts, failures_text, format_counts, stats_png
 
     print(format_counts(counts(a.dir)))
+    print(format_coverage(pose_coverage(a.dir)))
     fails = failures_text(a.dir)
     if fails:
         print(fails)
     png = stats_png(a.dir, a.png or Path(a.dir) / "stats.png", render=not a.no_render)
     print(f"figure: {Path(png).resolve()}")
+    return 0
+
+
+def _subset(a: argparse.Namespace) -> int:
+    from dexgrasp_dataset.run.subset import subset
+
+    s = subset(a.dir, a.out, records=a.records, fraction=a.fraction, rest=a.rest, seed=a.seed)
+    print(f"kept {sum(s.kept.values())} records in {Path(s.out).resolve()}"
+          + (f"; the other {sum(s.rest.values())} in {Path(s.rest_out).resolve()}" if s.rest_out else ""))
     return 0
 
 
@@ -211,7 +275,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``dexgrasp-dataset`` console script; returns the exit status
     (docs/cli.md: 0 done, 1 ran and failed (a task failed), 2 bad input or bad data)."""
     commands = {"generate": _generate, "stats": _stats, "export-dexgraspbench": _export,
-                "validate": _validate, "add-camera-clouds": _add_clouds, "check": _check}
+                "validate": _validate, "add-camera-clouds": _add_clouds, "check": _check,
+                "subset": _subset}
 
     def command() -> int:
         a = build_parser().parse_args(argv)

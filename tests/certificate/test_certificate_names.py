@@ -3,7 +3,8 @@
 ``pyramid_mu``. Data stored before the rename (``f_min``, ``f_max``, ``pad_depth``, the check
 ``pad_depth``, a certificate's ``mu`` and ``pad_depths``) still reads, and an old dataset still
 resumes. ``fixtures/info_before_issue21.json`` is the ``meta/info.json`` that the code before
-the rename wrote for ``GenerateConfig()`` (sugar box)."""
+the rename wrote for ``GenerateConfig()`` (sugar box); parameters added since are filled in at
+their defaults."""
 
 from __future__ import annotations
 
@@ -16,13 +17,30 @@ import pytest
 from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.io.meta import read_info, write_info
 from dexgrasp_env.certificate import CertificateConfig, current_parameters
+from dexgrasp_env.certificate.config import LEGACY_FIELDS
 from dexgrasp_env.errors import InvalidArgumentError
 
-OLD_INFO = json.loads((Path(__file__).with_name("fixtures") / "info_before_issue21.json").read_text())
+
+
+def _brought_up_to_date(old: dict) -> dict:
+    """``old`` (the fixture's parameters) with the parameters added since it was written, at
+    today's defaults; the keys renamed by issue 21 keep their old names. So it differs from a
+    new ``meta/info.json`` by the rename only."""
+    new = GenerateConfig().parameters()
+    out = {**{k: v for k, v in new.items() if k not in old}, **old}
+    renamed = set(LEGACY_FIELDS.values())
+    out["certificate"] = {**{k: v for k, v in new["certificate"].items()
+                             if k not in old["certificate"] and k not in renamed}, **old["certificate"]}
+    return out
+
+
+_FILE = json.loads((Path(__file__).with_name("fixtures") / "info_before_issue21.json").read_text())
+OLD_INFO = {**_FILE, "parameters": _brought_up_to_date(_FILE["parameters"])}
 OLD_CERT = OLD_INFO["parameters"]["certificate"]
 
 
 def test_the_fixture_is_old_style():
+    assert {"f_min", "f_max", "pad_depth"} <= set(_FILE["parameters"]["certificate"])
     assert {"f_min", "f_max", "pad_depth"} <= set(OLD_CERT)
     assert not {"squeeze_min", "squeeze_max", "pad_penetration"} & set(OLD_CERT)
     # the two f_min of the old file: the squeeze's 3 N beside the internal-force QP's 1 N
