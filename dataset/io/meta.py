@@ -54,7 +54,7 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
     path = meta_dir(out_dir) / "info.json"
     if path.exists():
         old = _canonical({**_BEFORE_FIELDS, **read_info(out_dir)["parameters"]})
-        new = _canonical(info.get("parameters", {}))
+        new = _canonical({**_BEFORE_FIELDS, **info.get("parameters", {})})
         diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         if diff:
             changes = ", ".join(f"{k}: {old.get(k)!r} -> {new.get(k)!r}" for k in diff)
@@ -71,7 +71,7 @@ def write_info(out_dir: Path, info: dict[str, Any]) -> None:
 
 _BEFORE_FIELDS = {"parts_per_pose": 1}
 """Parameters added later, with the value every dataset written before them was made with (so
-that such a dataset resumes)."""
+that such a dataset resumes; a parameter missing on either side of the comparison has it)."""
 
 
 def _canonical(params: dict[str, Any]) -> dict[str, Any]:
