@@ -77,10 +77,10 @@ def merge_parts(results: list[Any]) -> Any:
 
 
 def _join(values: list) -> object:
-    if all(isinstance(v, list) for v in values):
+    """One certificate column from the parts that have rows (a part without rows has none)."""
+    if isinstance(values[0], list):  # ``failed``: the failed checks' names, one string per row
         return [x for v in values for x in v]
-    return np.concatenate([np.asarray(v) for v in values if len(v)]) if any(len(v) for v in values) \
-        else np.asarray(values[0])
+    return np.concatenate(values)
 
 
 def _sum(dicts: list[dict[str, float]]) -> dict[str, float]:
