@@ -33,10 +33,12 @@ no mass is stated (:meth:`dexgrasp_env.certificate.Certifier.design_mass`)."""
 CHECKS = ("limits", "pad_penetration", "pad_offset", "clearance", "support", "wrench", "load", "approach")
 """The certificate's analytic checks (each may gate, :attr:`CertificateConfig.gates`)."""
 CAPACITY_SEARCHES = ("bisect", "required")
-"""How a capacity is searched: ``bisect`` the payload ladder (the capacity to a ladder level:
-calibration, and the planners, which prefer the stronger grasp); ``required`` tests only the
-required payload of a stated mass (one simulation per protocol: the dataset, whose records only
-need the verdict)."""
+"""How a capacity is searched when a mass is stated: ``bisect`` the payload ladder (the capacity
+to a ladder level); ``required`` tests only the required payload (one simulation per protocol:
+the verdict is the bisection's, and the planners return the first plan that holds a stated mass,
+as the dataset keeps every record that does). With the mass unknown the ladder is always
+bisected (the planners prefer the stronger grasp), and so is an exhaustive certification (the
+calibration data)."""
 LEGACY_FIELDS = {"f_min": "squeeze_min", "f_max": "squeeze_max", "pad_depth": "pad_penetration"}
 """Field names of stored certificate dicts written before issue 21 -> today's names (``f_min`` /
 ``f_max`` were the squeeze's bounds, ``pad_depth`` the penetration band; docs/conventions.md)."""
@@ -90,12 +92,13 @@ class CertificateConfig:
         payload_levels: the payload ladder (kg) capacities are searched on.
         payload_margin: a stated mass m must be held at ``payload_margin x m`` (the simulator's
             outcome flips for a few percent of grasps between nearby conditions).
-        capacity_search: how many payloads a capacity simulates (see :data:`CAPACITY_SEARCHES`):
-            ``bisect`` the ladder (and the required payload) by bisection; ``required`` only
-            the required payload when a mass is stated (the verdict is the same, the capacity
-            is then the required payload or 0; an exhaustive certification, the calibration
-            data, always bisects). A capacity is always the largest tested
-            payload that held: a lower bound of what the grasp holds.
+        capacity_search: how many payloads a capacity simulates when a mass is stated (see
+            :data:`CAPACITY_SEARCHES`): ``required`` (the default) only the required payload
+            (the verdict is the bisection's; the capacity is then the required payload or 0);
+            ``bisect`` the ladder and the required payload by bisection. With the mass unknown,
+            and in an exhaustive certification (the calibration data), the ladder is always
+            bisected. A capacity is always the largest tested payload that held: a lower bound
+            of what the grasp holds. Not a threshold: a speed setting (docs/certificate.md).
         formation_mass: the model's mass (kg) while the capacity simulation forms the grasp.
         load: the squeeze QP's analytic load cases (see :data:`LOAD_CASES`), tried in full, then
             without ``lift`` and ``push``, then with none (the squeeze alone).
@@ -128,7 +131,7 @@ class CertificateConfig:
     capacity: tuple[str, ...] = ("lift",)
     payload_levels: tuple[float, ...] = DEFAULT_PAYLOADS
     payload_margin: float = 1.2
-    capacity_search: str = "bisect"
+    capacity_search: str = "required"
     formation_mass: float = 0.1
     load: tuple[str, ...] = ("lift", "dexgraspbench")
     gates: tuple[str, ...] = ("limits", "support")

@@ -17,7 +17,7 @@ from dexgrasp_dataset.config import GenerateConfig
 from dexgrasp_dataset.io.shards import list_shards
 from dexgrasp_dataset.run.generation import generate
 from dexgrasp_env import GraspPlan
-from dexgrasp_env.certificate import Certifier
+from dexgrasp_env.certificate import CertificateConfig, Certifier
 from dexgrasp_env.certificate.capacity import CapacityProbe, bisect_capacity
 from dexgrasp_env.objects import load_object
 
@@ -176,3 +176,19 @@ def test_required_search_gives_the_bisection_verdict_with_one_simulation(sugar_p
             assert max(len(r) for r in tested) > 1, tested
     assert verdicts["bisect"] == verdicts["required"], verdicts
     assert 0 < sum(verdicts["required"]) < len(plans), verdicts
+
+
+def test_the_planners_certificate_simulates_one_payload_for_a_stated_mass(sugar_plans):
+    """The planners' certificate (``CertificateConfig()``): with a mass stated, the first plan
+    that holds it is returned, so each certification simulates only the required payload; with
+    the mass unknown it bisects the ladder, because the planner prefers the stronger grasp."""
+    asset, pose, plans = sugar_plans
+    for mass in (0.1, None):
+        cert = Certifier(asset, pose, CertificateConfig(), mass=mass)
+        for p in plans:
+            cert.certify(p)
+        tested = [results for _, results in cert.capacity_probe()._memory.values()]
+        if mass is not None:
+            assert all(list(r) == [cert.required_payload] for r in tested), tested
+        else:
+            assert max(len(r) for r in tested) > 1, tested
