@@ -30,12 +30,25 @@ def friction_tangents(normals: ArrayLike) -> np.ndarray:
     """
     n = check_normals("normals", as_array("normals", normals, (3,)))
     axis = np.argmin(np.abs(n), axis=-1)  # first index among ties
-    e = np.zeros_like(n)
-    np.put_along_axis(e, axis[..., None], 1.0, axis=-1)
-    t1 = e - np.sum(e * n, axis=-1, keepdims=True) * n
-    t1 /= np.linalg.norm(t1, axis=-1, keepdims=True)
-    t2 = np.cross(n, t1)
-    return np.stack([t1, t2], axis=-2)
+    e = _AXES[axis]
+    t1 = e - np.take_along_axis(n, axis[..., None], axis=-1) * n  # e - (e . n) n
+    t1 /= np.sqrt(np.add.reduce(t1 * t1, axis=-1, keepdims=True))
+    out = np.empty(n.shape[:-1] + (2, 3))
+    out[..., 0, :] = t1
+    _cross(n, t1, out[..., 1, :])
+    return out
+
+
+_AXES = np.eye(3)
+
+
+def _cross(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    """``np.cross(a, b)`` of (..., 3) arrays into ``out``, component by component (the same
+    products and differences, without ``np.cross``'s per-call overhead: the load QP calls this
+    thousands of times per plan)."""
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
 def resolve_tangents(normals: np.ndarray, tangents: ArrayLike | None) -> np.ndarray:
