@@ -89,6 +89,19 @@ def test_table5_reads_the_planner_timings():
                          "14.40 (5.67, 34.71)", "-"]
 
 
+def test_table5_shows_when_the_first_plan_certified():
+    result = _result()
+    for i, t in enumerate(result.trials):
+        t.plan["metadata"].update(first_certified_seconds=0.5 * i, first_certified_latents=i)
+    t = table5(result)
+    assert t.header[-3:] == ["first certified plan (s)", "first certified latents",
+                             "plan() wall time (s, measured)"]
+    novel = t.rows[0]
+    assert novel[-3] == "1.75 (0.88, 2.62)" and novel[-2] == "3.5 (1.8, 5.2)"
+    paper = [r for r in t.rows if r[0].startswith("Ours (paper")][0]
+    assert paper[-3:] == ["-", "-", "-"] and len(paper) == len(t.header)
+
+
 def test_clusters_are_complete_linkage_at_2cm():
     base = np.array([[0.0, 0.03, 0.0], [0.02, -0.03, 0.0], [-0.02, -0.03, 0.0]])
     shift = np.array([0.0, 0.0, 1.0])

@@ -45,6 +45,9 @@ def table5(result: BenchmarkResult) -> Table:
     header = ["Method", "Set"]
     for s in stages:
         header += [f"{s} time (s)"] + ([f"{s} repeats"] if s in repeated else [])
+    first = any("first_certified_seconds" in t.metadata for t in result.trials)
+    if first:
+        header += ["first certified plan (s)", "first certified latents"]
     header.append("plan() wall time (s, measured)")
     rows = []
     for p in result.planners():
@@ -52,17 +55,23 @@ def table5(result: BenchmarkResult) -> Table:
             trials = [t for t in result.select(p, category=None if cat == "overall" else cat)
                       if t.plan_time is not None]
             stage = lambda key, s: spread((t.metadata.get(key) or {}).get(s) for t in trials)  # noqa: E731
+            firsts = [fmt_spread(spread(t.metadata.get("first_certified_seconds") for t in trials)),
+                      fmt_spread(spread(t.metadata.get("first_certified_latents") for t in trials), 1)
+                      ] if first else []
             rows.append([f"{p} (sim)", cat, *_cells(stages, repeated,
                                                     lambda s: stage("timings", s),
                                                     lambda s: stage("repeats", s)),
-                         fmt_spread(spread(t.plan_time for t in trials), 3)])
+                         *firsts, fmt_spread(spread(t.plan_time for t in trials), 3)])
             if p == "bilevel" and cat in PAPER_TIMING:
                 paper = PAPER_TIMING[cat]
                 rows.append(["Ours (paper, hardware PC)", cat,
                              *_cells(stages, repeated, paper.get,
-                                     lambda s: paper.get(f"{s}_repeats")), "-"])
+                                     lambda s: paper.get(f"{s}_repeats")),
+                             *(["-", "-"] if first else []), "-"])
     note = ("Stage times and repeats from plan.metadata['timings'] / ['repeats'] (the planner's "
-            "own clock; the paper's BO is 'refine'); the last column is the benchmark's clock "
+            "own clock; the paper's BO is 'refine'; 'first certified': when the first plan "
+            "certified, after which, with the mass unknown, a stronger one is sought); the last "
+            "column is the benchmark's clock "
             "around planner.plan, in the worker processes of this run "
             f"({result.settings.get('workers', 1)} worker(s) on a shared machine: compare ratios "
             "within a run). Failed plans count where they ran.")

@@ -54,7 +54,9 @@ class Attempts:
     ``plan`` is set once a certified plan ends the search; ``best`` is the certified plan of the
     largest capacity met so far while the search goes on for a stronger one (mass unknown), and
     ``deadline`` the planning time (s) at which that search ends; ``history`` holds every
-    certified plan with the planning time (s) it was certified at."""
+    certified plan with the planning time (s) it was certified at, and ``first_latents`` the
+    latents drawn by the first certified plan (the proposals' quality, apart from the search
+    for a stronger grasp that follows it when the mass is unknown)."""
 
     plan: GraspPlan | None = None
     rejected: list[GraspPlan] = field(default_factory=list)
@@ -66,13 +68,18 @@ class Attempts:
     deadline: float = float("inf")
     certified: int = 0
     history: list[tuple[float, GraspPlan]] = field(default_factory=list)
+    first_latents: int | None = None
 
-    def offer(self, plan: GraspPlan, goal: float | None, now: float, patience: float) -> bool:
+    def offer(self, plan: GraspPlan, goal: float | None, now: float, patience: float,
+              latents: int | None = None) -> bool:
         """Take a certified ``plan``: True (the search ends) when ``goal`` is None (a stated
         mass: any certified plan holds it) or its capacity reaches ``goal`` kg; otherwise keep
-        the strongest so far, the search ending ``patience`` s after the first."""
+        the strongest so far, the search ending ``patience`` s after the first. ``latents``:
+        the latents drawn when it was certified (kept for the first certified plan)."""
         self.certified += 1
         self.history.append((now, plan))
+        if self.first_latents is None:
+            self.first_latents = latents
         capacity = plan.certificate.capacity_kg
         if goal is None or capacity >= goal:
             self.plan = plan
@@ -97,7 +104,9 @@ class Attempts:
                                          "refine": self.refined}
         self.plan.metadata.update(latents_tried=self.latents, ik_seeds_tried=self.seeds,
                                   refinements=self.refined, certified_plans=self.certified,
-                                  capacity_kg=self.plan.certificate.capacity_kg)
+                                  capacity_kg=self.plan.certificate.capacity_kg,
+                                  first_certified_seconds=self.history[0][0] if self.history else None,
+                                  first_certified_latents=self.first_latents)
 
 
 def unrefined(q: np.ndarray, batch, b: int) -> RefineResult:

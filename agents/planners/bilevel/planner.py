@@ -260,8 +260,8 @@ class BilevelPlanner:
                 out.reasons["weaker"] += 1
                 continue
             if plan.certificate.certified:
-                if out.offer(plan, self._goal, clock.elapsed(),
-                             self.config.capacity_patience):
+                drawn = out.latents + (0 if final else b + 1)  # a quick batch counts its latents at its end
+                if out.offer(plan, self._goal, clock.elapsed(), self.config.capacity_patience, drawn):
                     return True, left
                 continue
             out.reasons["refine" if not res.success else "certificate"] += 1

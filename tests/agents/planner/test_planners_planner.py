@@ -92,6 +92,19 @@ def test_a_stated_mass_is_the_certificates_mass(bilevel, bilevel_plan, observati
             bilevel.plan({**observation, "object_mass": bad}, np.random.default_rng(0))
 
 
+def test_the_first_certified_plan_is_recorded(bilevel, bilevel_plan, observation):
+    """With a stated mass the first certified plan ends the search, so the latents it drew are
+    all the latents tried; with the mass unknown the search for a stronger grasp follows it."""
+    light = bilevel.plan({**observation, "object_mass": 0.2}, np.random.default_rng([0, 1]))
+    meta = light.metadata
+    assert meta["certified_plans"] == 1
+    assert meta["first_certified_latents"] == meta["latents_tried"] >= 1
+    assert 0 < meta["first_certified_seconds"] <= meta["timings"]["total"]
+    meta = bilevel_plan.metadata
+    assert 1 <= meta["first_certified_latents"] <= meta["latents_tried"]
+    assert meta["first_certified_seconds"] <= meta["timings"]["total"]
+
+
 def test_bilevel_is_deterministic_given_its_rng(bilevel, bilevel_plan, observation):
     again = bilevel.plan(observation, np.random.default_rng([0, 0]))
     assert np.array_equal(again.q, bilevel_plan.q)
