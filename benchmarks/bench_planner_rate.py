@@ -11,10 +11,14 @@ Run: ``python benchmarks/bench_planner_rate.py [--objects seen,familiar,novel] [
   goes first (the keywords' ``"seeds"`` and ``"refine"`` entries replace fields of the
   planner's IK seeding and refinement settings, e.g. ``--off-kw '{"quick_sqp_iters": 1,
   "refine": {"lm_iters": 20}, "seeds": {"ik_iters": 30}}'``); ``--object-mass known`` states
-  the simulator's mass in each observation. Printed:
+  the simulator's mass in each observation. ``--variants '{"name": {...}, ...}'`` compares any
+  number of named variants instead (the first is the baseline of the ratios; the order rotates
+  from trial to trial; a variant's ``"budget"`` and ``"certificate"`` entries replace fields of the
+  run's ``LatentBudget`` and of ``CertificateConfig()``), and ``--execute`` runs each certified
+  plan in ``DexGrasp-v0`` (lift) on the same observation and counts the lifts. Printed:
   certified counts, time to the certified plan (s, median / p25 / p75 over each variant's
-  certified objects, and the per-object ratio on the objects both certified), latents drawn and
-  the placements the screen rejected. ``--clock cpu``: the planners' stage times and their
+  certified objects, and the per-object ratio on the objects both certified), latents drawn (in
+  all, and up to the first certified plan) and the placements the screen rejected. ``--clock cpu``: the planners' stage times and their
   ``max_seconds`` budget in the planning thread's CPU seconds (``BilevelPlanner(timer=...)``), so that a
   machine shared with other jobs does not change which latents fit the budget.
 - ``--mode rate``: per object, ``--rate-latents`` latents in batches of ``--latents-per-batch``,
@@ -59,8 +63,10 @@ def compare(args, names: list[str]) -> list[dict]:
     budget = LatentBudget(args.latents_per_batch, args.max_latents, args.max_seconds)
     # the planners' clocks read this timer (BilevelPlanner(timer=...): each plan's StageClock)
     timer = time.thread_time if args.clock == "cpu" else time.perf_counter
-    planners = {v: make_planner("bilevel", budget=budget, timer=timer, **_variant(json.loads(kw)))
-                for v, kw in (("off", args.off_kw), ("on", args.on_kw))}
+    variants = json.loads(args.variants) if args.variants else {"off": json.loads(args.off_kw),
+                                                                 "on": json.loads(args.on_kw)}
+    planners = {v: make_planner("bilevel", timer=timer, **_variant(kw, budget)) for v, kw in variants.items()}
+    names_v = list(planners)
     select = PlacementScreen.select
     stats = {"sampled": 0, "rejected": 0}
 
@@ -79,35 +85,43 @@ def compare(args, names: list[str]) -> list[dict]:
             obs = _observe(env, name, seed)
             if args.object_mass == "known":
                 obs = with_known_mass(obs, env)
-            for variant in (("off", "on") if i % 2 == 0 else ("on", "off")):
+            for variant in names_v[i % len(names_v):] + names_v[:i % len(names_v)]:  # rotate who goes first
                 stats.update(sampled=0, rejected=0)
                 t0 = time.perf_counter()
                 out, clock = planners[variant].attempt(obs, np.random.default_rng([seed, 0]))
                 wall = time.perf_counter() - t0
                 plan = out.plan
+                lifted = None
+                if args.execute and plan is not None:  # the same observation's episode, executed
+                    _observe(env, name, seed)
+                    lifted = bool(env.step(plan.action())[4]["is_success"])
                 rec = {"object": name, "seed": seed, "variant": variant, "certified": plan is not None,
                        "seconds": plan.metadata["timings"]["total"] if plan is not None else None,
                        "wall": wall, "timings": plan.metadata["timings"] if plan is not None else clock.report(),
                        "latents_yielded": out.latents, "refined": out.refined,
                        "screen_sampled": stats["sampled"], "screen_rejected": stats["rejected"],
-                       "reasons": dict(out.reasons)}
+                       "reasons": dict(out.reasons), "lifted": lifted,
+                       "first_latents": plan.metadata.get("first_certified_latents") if plan is not None else None,
+                       "capacity_kg": plan.certificate.capacity_kg if plan is not None else None}
                 records.append(rec)
                 print(json.dumps({k: rec[k] for k in ("object", "seed", "variant", "certified", "seconds",
                                                       "latents_yielded", "screen_sampled",
-                                                      "screen_rejected")}), flush=True)
+                                                      "screen_rejected", "lifted")}), flush=True)
                 if args.json:
                     write_records(records, args.json)
     env.close()
-    print_compare(records)
+    print_compare(records, names_v)
     return records
 
 
-def _variant(kw: dict) -> dict:
+def _variant(kw: dict, budget) -> dict:
     """``make_planner("bilevel", ...)`` keywords from JSON (flat ``BilevelConfig`` /
     ``BilevelStudy`` / ``SceneOptions`` fields): ``"screen": {...}`` (or null) becomes a
     ScreenConfig, ``"seeds": {...}`` the planner's IK seeding (``BILEVEL_SEEDS``) with these
     fields replaced, ``"refine": {...}`` its refinement settings (``planner_refine_config``)
-    likewise (``"refine": false`` is the method's switch, as in ``BilevelConfig``)."""
+    likewise (``"refine": false`` is the method's switch, as in ``BilevelConfig``),
+    ``"budget": {...}`` the run's ``budget`` (a LatentBudget) with these fields replaced,
+    ``"certificate": {...}`` the planner's ``CertificateConfig()`` likewise."""
     from dataclasses import replace
 
     from dexgrasp_agents.planners.bilevel.config import planner_refine_config
@@ -119,6 +133,9 @@ def _variant(kw: dict) -> dict:
         kw = {**kw, "screen": ScreenConfig(**kw["screen"])}
     if isinstance(kw.get("seeds"), dict):
         kw = {**kw, "seeds": replace(BILEVEL_SEEDS, **kw["seeds"])}
+    kw = {**kw, "budget": replace(budget, **kw.get("budget", {}))}
+    if isinstance(kw.get("certificate"), dict):
+        kw = {**kw, "certificate": replace(CertificateConfig(), **kw["certificate"])}
     if isinstance(kw.get("refine"), dict):
         kw = {**{k: v for k, v in kw.items() if k != "refine"},
               "refine_config": replace(planner_refine_config(CertificateConfig()), **kw["refine"])}
@@ -237,11 +254,16 @@ def main() -> None:
     p.add_argument("--off-kw", default='{"screen": null}',
                    help="compare: JSON of the 'off' variant's BilevelPlanner keywords")
     p.add_argument("--on-kw", default="{}", help="compare: JSON of the 'on' variant's keywords")
+    p.add_argument("--variants", default=None,
+                   help="compare: JSON {name: keywords} of any number of variants instead of "
+                        "--off-kw / --on-kw; the first is the baseline of the ratios")
     p.add_argument("--object-mass", default="assumed", choices=("assumed", "known"),
                    help="compare: known states the simulator's mass in each observation")
     p.add_argument("--clock", default="wall", choices=("wall", "cpu"),
                    help="the planners' stage times and time budget in wall seconds, or in "
                         "the planning thread's CPU seconds (a loaded machine)")
+    p.add_argument("--execute", action="store_true",
+                   help="compare: also execute each certified plan in DexGrasp-v0 (lift) and count the lifts")
     p.add_argument("--json", default=None, help="write every record here")
     args = p.parse_args()
     from dexgrasp_agents.benchmark.objects import resolve_objects

@@ -17,27 +17,35 @@ def spread(values) -> str:
     return f"{med:.3g} (p25 {p25:.3g}, p75 {p75:.3g}; n={len(v)})"
 
 
-def print_compare(records: list[dict]) -> None:
-    by = {v: {(r["object"], r.get("seed")): r for r in records if r["variant"] == v}
-          for v in ("off", "on")}
+def print_compare(records: list[dict], variants: list[str] | None = None) -> None:
+    """Per variant: certified trials and time to the certified plan; against the first variant
+    (the baseline), the per-trial time ratio on the trials both certified and what only one
+    certified. With the default variants ("off", "on"), the screen's counts of "on"."""
+    variants = variants or ["off", "on"]
+    by = {v: {(r["object"], r.get("seed")): r for r in records if r["variant"] == v} for v in variants}
+    base = variants[0]
     print("\nbilevel, time to the first certified plan (s; timings['total'])")
-    for v in ("off", "on"):
+    for v in variants:
         rows = by[v].values()
-        print(f"  variant {v:3s}: certified {sum(r['certified'] for r in rows)}/{len(rows)}, "
-              f"seconds {spread(r['seconds'] for r in rows if r['certified'])}")
-    both = [o for o in by["off"] if o in by["on"] and by["off"][o]["certified"] and by["on"][o]["certified"]]
-    if both:
-        ratio = [by["on"][o]["seconds"] / by["off"][o]["seconds"] for o in both]
-        print(f"  on / off on the {len(both)} trials both certified: {spread(ratio)}")
-        for v in ("off", "on"):
-            print(f"    variant {v}: {spread(by[v][o]['seconds'] for o in both)}")
-    on = list(by["on"].values())
-    print(f"  variant on: placements screened {sum(r['screen_sampled'] for r in on)}, rejected "
-          f"{sum(r['screen_rejected'] for r in on)}; wall s over all trials: off "
-          f"{sum(r['wall'] for r in by['off'].values()):.1f}, on {sum(r['wall'] for r in on):.1f}")
-    lost = [o for o in by["off"] if by["off"][o]["certified"] and not by["on"].get(o, {}).get("certified")]
-    gained = [o for o in by["on"] if by["on"][o]["certified"] and not by["off"].get(o, {}).get("certified")]
-    print(f"  certified only by variant off: {lost}; only by on: {gained}")
+        executed = any(r.get("lifted") is not None for r in rows)
+        lifted = f"lifted {sum(bool(r.get('lifted')) for r in rows)}, " if executed else ""
+        print(f"  variant {v:8s}: certified {sum(r['certified'] for r in rows)}/{len(rows)}, {lifted}"
+              f"seconds {spread(r['seconds'] for r in rows if r['certified'])}, latents "
+              f"{spread(r['latents_yielded'] for r in rows if r['certified'])}, latents to the first "
+              f"certified plan {spread(r.get('first_latents') for r in rows if r['certified'])}, "
+              f"wall s over all trials {sum(r['wall'] for r in rows):.1f}")
+    for v in variants[1:]:
+        both = [o for o in by[base] if o in by[v] and by[base][o]["certified"] and by[v][o]["certified"]]
+        if both:
+            ratio = [by[v][o]["seconds"] / by[base][o]["seconds"] for o in both]
+            print(f"  {v} / {base} on the {len(both)} trials both certified: {spread(ratio)}")
+        lost = [o for o in by[base] if by[base][o]["certified"] and not by[v].get(o, {}).get("certified")]
+        gained = [o for o in by[v] if by[v][o]["certified"] and not by[base].get(o, {}).get("certified")]
+        print(f"  certified only by {base} (not {v}): {lost}; only by {v}: {gained}")
+    if "on" in by and variants == ["off", "on"]:
+        on = list(by["on"].values())
+        print(f"  variant on: placements screened {sum(r['screen_sampled'] for r in on)}, rejected "
+              f"{sum(r['screen_rejected'] for r in on)}")
 
 
 def print_rate(records: list[dict], per_batch: int) -> None:
