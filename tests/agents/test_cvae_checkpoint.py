@@ -71,10 +71,12 @@ def test_the_shipped_checkpoint_loads_by_default_and_is_small() -> None:
     assert "optimizer" not in read_checkpoint(DEFAULT_CHECKPOINT)
     s = model.sample(box_cloud(1024), 64, generator=torch.Generator().manual_seed(0))
     assert s.points.shape == (64, 3, 3) and torch.isfinite(s.points).all()
-    # trained on every populated rest pose of the certified training set (MODEL_CARD.md: the
-    # held-out figures come from the same recipe with one pose per object held out); the
-    # mustard bottle certifies no grasp, so it has no rows
+    # trained on every populated rest pose of issue 22's certified training set (MODEL_CARD.md:
+    # the held-out figures come from the same recipe with one pose per object held out): 15 of
+    # the 16 poses, every training object (cracker box pose 0 is out of the hand's reach)
     split = model.checkpoint_info["split"]
-    assert split["test"] == [] and len(split["train"]) == 12
-    assert {o for o, _ in split["train"]} == {"cracker_box", "gelatin_box", "potted_meat_can",
-                                               "sugar_box", "tomato_soup_can"}
+    assert split["test"] == [] and len(split["train"]) == 15
+    assert {o for o, _ in split["train"]} == {"cracker_box", "gelatin_box", "mustard_bottle",
+                                               "potted_meat_can", "sugar_box", "tomato_soup_can"}
+    assert ["cracker_box", 0] not in [list(p) for p in split["train"]]
+    assert model.checkpoint_info["train"]["train_records"] == 7427
