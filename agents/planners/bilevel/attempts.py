@@ -105,7 +105,7 @@ class Attempts:
         self.plan.metadata.update(latents_tried=self.latents, ik_seeds_tried=self.seeds,
                                   refinements=self.refined, certified_plans=self.certified,
                                   capacity_kg=self.plan.certificate.capacity_kg,
-                                  first_certified_seconds=self.history[0][0] if self.history else None,
+                                  first_certified_seconds=self.history[0][0],  # a plan is always one offered
                                   first_certified_latents=self.first_latents)
 
 

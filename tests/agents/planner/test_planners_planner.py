@@ -3,6 +3,9 @@ scratch, seeded determinism, the budget, and a run through the benchmark machine
 
 from __future__ import annotations
 
+import time
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -92,7 +95,7 @@ def test_a_stated_mass_is_the_certificates_mass(bilevel, bilevel_plan, observati
             bilevel.plan({**observation, "object_mass": bad}, np.random.default_rng(0))
 
 
-def test_the_first_certified_plan_is_recorded(bilevel, bilevel_plan, observation):
+def test_the_first_certified_plan_is_recorded(bilevel, observation):
     """With a stated mass the first certified plan ends the search, so the latents it drew are
     all the latents tried; with the mass unknown the search for a stronger grasp follows it."""
     light = bilevel.plan({**observation, "object_mass": 0.2}, np.random.default_rng([0, 1]))
@@ -100,9 +103,18 @@ def test_the_first_certified_plan_is_recorded(bilevel, bilevel_plan, observation
     assert meta["certified_plans"] == 1
     assert meta["first_certified_latents"] == meta["latents_tried"] >= 1
     assert 0 < meta["first_certified_seconds"] <= meta["timings"]["total"]
-    meta = bilevel_plan.metadata
-    assert 1 <= meta["first_certified_latents"] <= meta["latents_tried"]
+    # mass unknown, an rng whose search certifies three plans over 13 latents (measured): the
+    # first is recorded, not a later one, and a search without patience, which stops at its
+    # first certified plan, drew exactly that many latents (the same rng, the same latents)
+    # (CPU-time clocks, so that a loaded machine does not shorten the 3 s patience)
+    rng = [0, 2]
+    patient = BilevelPlanner(config=bilevel.config, timer=time.thread_time)
+    meta = patient.plan(observation, np.random.default_rng(rng)).metadata
+    assert meta["certified_plans"] > 1 and meta["latents_tried"] > meta["first_certified_latents"]
     assert meta["first_certified_seconds"] <= meta["timings"]["total"]
+    hasty = BilevelPlanner(config=replace(bilevel.config, capacity_patience=0.0), timer=time.thread_time)
+    first = hasty.plan(observation, np.random.default_rng(rng)).metadata
+    assert first["latents_tried"] == first["first_certified_latents"] == meta["first_certified_latents"]
 
 
 def test_bilevel_is_deterministic_given_its_rng(bilevel, bilevel_plan, observation):
