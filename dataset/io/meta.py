@@ -24,6 +24,11 @@ def write_json(path: Path, payload: dict[str, Any]) -> None:
     atomic_write_bytes(path, (json.dumps(payload, indent=2, sort_keys=True) + "\n").encode())
 
 
+def json_default(value: Any) -> Any:
+    """``json.dumps`` default for a task's counts: numpy scalars as plain numbers, else text."""
+    return value.item() if hasattr(value, "item") else str(value)
+
+
 def read_json(path: Path) -> dict[str, Any]:
     """Read a JSON document written by :func:`write_json` (a JSON object).
 
@@ -167,6 +172,7 @@ def list_failures(out_dir: Path) -> list[dict[str, Any]]:
 
 __all__ = [
     "failure_path",
+    "json_default",
     "list_failures",
     "meta_dir",
     "object_meta_path",

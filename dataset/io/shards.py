@@ -68,7 +68,7 @@ def publish_shard(table: pa.Table, path: Path) -> None:
 def remove_stale_temporaries(out_dir: Path) -> list[Path]:
     """Delete temporaries left by a killed run (``.*.tmp-<pid>``); returns what was removed."""
     removed = []
-    for root in (Path(out_dir), Path(out_dir) / "meta"):
+    for root in (Path(out_dir), Path(out_dir) / "meta", Path(out_dir) / "meta" / "parts"):
         for tmp in root.glob(".*.tmp-*") if root.is_dir() else []:
             tmp.unlink(missing_ok=True)
             removed.append(tmp)

@@ -7,7 +7,9 @@
    ``object_models``, so that the records can be replayed faithfully.
 3. Every (object, rest pose) without an intact published shard becomes one task (or
    ``config.parts_per_pose`` tasks, merged into its one shard: :mod:`dexgrasp_dataset.run.parts`;
-   a pose's parts are published together, so resume works per pose): a shard on disk
+   a pose's parts are published together; each finished part waits in ``meta/parts/`` until
+   then, so a resumed run runs only the parts still missing:
+   :mod:`dexgrasp_dataset.run.part_store`): a shard on disk
    is skipped only if its footer reads and its row count and content hash are those of
    ``meta/manifest.json`` (:mod:`dexgrasp_dataset.io.manifest`); a broken one is deleted and
    regenerated (``RunSummary.repaired``), an unlisted readable one adopted. Its records come back
@@ -22,7 +24,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +33,7 @@ from tqdm import tqdm
 from dexgrasp_dataset.io import meta
 from dexgrasp_dataset.caches import expand_objects, is_mesh_path
 from dexgrasp_dataset.config import GenerateConfig
+from dexgrasp_dataset.run.part_store import clear_parts, load_parts, save_part
 from dexgrasp_dataset.run.parts import merge_parts
 from dexgrasp_dataset.run.pool import make_pool
 from dexgrasp_dataset.io.manifest import read_manifest, record_shard, shard_problem
@@ -142,15 +145,20 @@ def generate(objects: str | list[str], out_dir: str | Path, config: GenerateConf
     pool = make_pool(backend, workers, address)
     try:
         plans = _plans(pool, specs, config, out, summary)
-        jobs = _pose_jobs(plans, config, out, summary)
+        jobs, parts = _pose_jobs(plans, config, out, summary)
+        stored = sum(len(v) for v in parts.values())
+        for key in [k for k, v in parts.items() if len(v) == config.parts_per_pose]:
+            _publish_pose(parts.pop(key), out, summary)  # killed after its last part was kept
         unit = "pose" if config.parts_per_pose == 1 else "part"
-        bar = tqdm(total=len(jobs), desc="rest poses", unit=unit, disable=not progress)
-        parts: dict[tuple[str, int], list[PoseResult]] = {}
+        bar = tqdm(total=len(jobs) + stored, initial=stored, desc="rest poses", unit=unit,
+                   disable=not progress)
         for res in pool.imap_unordered(_pose_task, jobs):
             done = parts.setdefault((res.spec, res.pose_index), [])
             done.append(res)
             if len(done) == config.parts_per_pose:  # the pose's last part: one shard
-                _publish(merge_parts(parts.pop((res.spec, res.pose_index))), out, summary)
+                _publish_pose(parts.pop((res.spec, res.pose_index)), out, summary)
+            else:
+                save_part(out, res, config.parts_per_pose)
             bar.update(1)
             bar.set_postfix(records=summary.records)
         bar.close()
@@ -180,10 +188,12 @@ def _camera_clouds(pool: Any, out: Path, config: GenerateConfig, summary: RunSum
     summary.failures += s.failures
 
 
-def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path,
-               summary: RunSummary) -> list[tuple[str, int, dict, GenerateConfig, int]]:
-    """One job per part of every pose without an intact shard."""
-    jobs = []
+def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path, summary: RunSummary
+               ) -> tuple[list[tuple[str, int, dict, GenerateConfig, int]],
+                          dict[tuple[str, int], list[PoseResult]]]:
+    """One job per part of every pose without an intact shard, except the parts a killed run
+    finished and kept (returned too, by (spec, pose index))."""
+    jobs, stored = [], {}
     listed = read_manifest(out)
     for plan in plans:
         for k, pose in enumerate(plan.poses):
@@ -191,9 +201,26 @@ def _pose_jobs(plans: list[ObjectPlan], config: GenerateConfig, out: Path,
             path = shard_path(out, plan.name, i)
             if path.exists() and _intact(out, path, listed.get(path.name), summary):
                 summary.skipped.append(path)
-            else:
-                jobs += [(plan.spec, i, pose, config, part) for part in range(config.parts_per_pose)]
-    return jobs
+                clear_parts(out, plan.name, i)
+                continue
+            kept = load_parts(out, plan.name, i, config.parts_per_pose) if config.parts_per_pose > 1 else {}
+            if kept:
+                stored[(plan.spec, i)] = [replace(r, spec=plan.spec) for r in kept.values()]
+            jobs += [(plan.spec, i, pose, config, part) for part in range(config.parts_per_pose)
+                     if part not in kept]
+    return jobs, stored
+
+
+def _publish_pose(results: list[PoseResult], out: Path, summary: RunSummary) -> None:
+    """Merge a pose's parts into its shard, then drop the parts kept for it; when a part failed,
+    the pose's other parts are kept for the rerun."""
+    merged = merge_parts(results)
+    _publish(merged, out, summary)
+    if merged.error is None and merged.columns is not None:
+        clear_parts(out, merged.name, merged.pose_index)
+    else:
+        for res in results:
+            save_part(out, res, len(results))
 
 
 def _intact(out: Path, path: Path, entry: dict | None, summary: RunSummary) -> bool:
@@ -224,7 +251,7 @@ def _publish(res: PoseResult, out: Path, summary: RunSummary) -> None:
               "counts": res.counts}
     # the report first: a run killed between the two regenerates the shard and rewrites it
     meta.write_json(meta.task_report_path(out, res.name, res.pose_index),
-                    json.loads(json.dumps(report, default=_plain)))
+                    json.loads(json.dumps(report, default=meta.json_default)))
     publish_shard(table, path)
     record_shard(out, path)
     meta.failure_path(out, key, res.pose_index).unlink(missing_ok=True)
@@ -232,10 +259,5 @@ def _publish(res: PoseResult, out: Path, summary: RunSummary) -> None:
     summary.records += table.num_rows
     report["times"]["write"] = time.perf_counter() - t0
     summary.tasks.append(report)
-
-def _plain(value: Any) -> Any:
-    """numpy scalars (the task's counts) as plain JSON numbers."""
-    return value.item() if hasattr(value, "item") else str(value)
-
 
 __all__ = ["RunSummary", "generate", "safe_name"]

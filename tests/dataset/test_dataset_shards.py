@@ -49,6 +49,11 @@ def test_atomic_publish_and_stale_cleanup(tmp_path: Path) -> None:
     ds = pads.dataset(str(tmp_path), format="parquet", ignore_prefixes=[".", "_", "meta"])
     assert ds.count_rows() == 4  # readers skip it
     assert remove_stale_temporaries(tmp_path) == [stale] and not stale.exists()
+    parts = tmp_path / "meta" / "parts"  # a finished part being written when the run was killed
+    parts.mkdir(parents=True)
+    half = parts / ".part-sugar_box-03-0of4.npz.tmp-99999"
+    half.write_bytes(b"PK half a part")
+    assert remove_stale_temporaries(tmp_path) == [half] and not half.exists()
 
 
 def test_info_resume_requires_same_parameters(tmp_path: Path) -> None:
