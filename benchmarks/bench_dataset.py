@@ -168,9 +168,12 @@ def prune_audit(objects: str, base: GenerateConfig, n: int, root: Path) -> str:
 
 
 def _same_records(a: Path, b: Path) -> bool:
+    """The two runs wrote the same shards, byte for byte (``Table.equals`` would not do: it
+    takes the NaN of a term that does not apply, e.g. a pad's support gap, as unequal to
+    itself)."""
     sa, sb = sorted(a.glob("shard-*.parquet")), sorted(b.glob("shard-*.parquet"))
     return [p.name for p in sa] == [p.name for p in sb] and all(
-        pq.read_table(x).equals(pq.read_table(y)) for x, y in zip(sa, sb))
+        x.read_bytes() == y.read_bytes() for x, y in zip(sa, sb))
 
 
 def main(argv: list[str] | None = None) -> int:
