@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from dexgrasp_dataset.io.meta import json_default, meta_dir
+from dexgrasp_dataset.io.meta import json_default
 from dexgrasp_dataset.io.shards import atomic_write_bytes, safe_name
 from dexgrasp_dataset.run.task import PoseResult
 
@@ -29,10 +29,9 @@ _COL, _CERT, _HEADER = "col:", "cert:", "header"
 
 
 def part_dir(out_dir: Path) -> Path:
-    """``<out>/meta/parts`` (created)."""
-    path = meta_dir(out_dir) / "parts"
-    path.mkdir(exist_ok=True)
-    return path
+    """``<out>/meta/parts`` (created by the first :func:`save_part` only, so that a resumed
+    dataset without parts gains no folder)."""
+    return Path(out_dir) / "meta" / "parts"
 
 
 def part_path(out_dir: Path, name: str, pose_index: int, part: int, parts: int) -> Path:
@@ -62,6 +61,7 @@ def save_part(out_dir: Path, res: PoseResult, parts: int) -> Path | None:
     buffer = io.BytesIO()
     np.savez(buffer, **arrays)
     path = part_path(out_dir, res.name, res.pose_index, res.part, parts)
+    path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_bytes(path, buffer.getvalue())
     return path
 
@@ -83,7 +83,8 @@ def load_parts(out_dir: Path, name: str, pose_index: int, parts: int) -> dict[in
 
 def clear_parts(out_dir: Path, name: str, pose_index: int) -> None:
     """Delete every stored part of (object ``name``, pose), whatever its part count."""
-    for path in part_dir(out_dir).glob(f"part-{safe_name(name)}-{pose_index:02d}-*of*.npz"):
+    folder = part_dir(out_dir)
+    for path in (folder.glob(f"part-{safe_name(name)}-{pose_index:02d}-*of*.npz") if folder.is_dir() else ()):
         path.unlink(missing_ok=True)
 
 

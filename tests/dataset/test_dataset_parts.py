@@ -109,5 +109,6 @@ def test_a_part_file_that_does_not_read_is_deleted_and_run_again(tmp_path: Path)
     from dexgrasp_dataset.run.part_store import load_parts, part_path
 
     path = part_path(tmp_path, "sugar_box", 1, 0, 3)
+    path.parent.mkdir(parents=True)
     path.write_bytes(b"not an npz file")
     assert load_parts(tmp_path, "sugar_box", 1, 3) == {} and not path.exists()
