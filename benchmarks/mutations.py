@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 REFINE_NOOP = '''
 
 def _noop_results(q0s, surface, kinematics, config, table_height, spheres):
-    q0s = _check_q(np.atleast_2d(q0s), "q0s")
+    q0s = _check_q(np.atleast_2d(q0s), "q0s", kinematics.hand.nq)
     _, judge = row_models(surface, kinematics, config, table_height, spheres)
     return [result_of(q, SolveOutcome(q, 0, "no-op", 0), judge, config, 0.0) for q in q0s]
 
