@@ -79,4 +79,4 @@ def test_the_shipped_checkpoint_loads_by_default_and_is_small() -> None:
     assert {o for o, _ in split["train"]} == {"cracker_box", "gelatin_box", "mustard_bottle",
                                                "potted_meat_can", "sugar_box", "tomato_soup_can"}
     assert ["cracker_box", 0] not in [list(p) for p in split["train"]]
-    assert model.checkpoint_info["train"]["train_records"] == 7427
+    assert model.checkpoint_info["train"]["train_records"] == 20468

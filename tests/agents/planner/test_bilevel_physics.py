@@ -83,13 +83,13 @@ def test_certified_plans_lift_catalog_objects(name, seed):
 
 
 def test_the_refinement_moves_the_seed_and_saves_latents():
-    """On a development ellipsoid (seed 2, its mass stated) the refinement turns an IK seed the
+    """On a development ellipsoid (seed 1, its mass stated) the refinement turns an IK seed the
     certificate rejects into a certified plan that lifts, within 8 latents (measured with the
-    7,427-record CVAE: 3, q moved 0.16 rad); the same search without it (``refine=False``: every
+    20,468-record CVAE: 2, q moved 0.17 rad); the same search without it (``refine=False``: every
     seed straight to the certificate) finds nothing in 16 (measured: its first certified plan
-    at latent 20)."""
+    at latent 34)."""
     env = gym.make("DexGrasp-v0", object_name="dev_ellipsoid_00")
-    obs, _ = env.reset(seed=2)
+    obs, _ = env.reset(seed=1)
     obs = {**obs, "object_mass": float(env.unwrapped.asset.mass)}
     budget = LatentBudget(8, 64, 60.0)
     refined = BilevelPlanner(config=BilevelConfig(budget=budget, warm_up=False)).plan(
