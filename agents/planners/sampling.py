@@ -29,7 +29,7 @@ class LatentBudget:
     """
 
     latents_per_batch: int = 8
-    max_latents: int = 64
+    max_latents: int = 128
     max_seconds: float = 30.0
 
     def __post_init__(self) -> None:
