@@ -26,6 +26,9 @@ class LatentBudget:
         latents_per_batch: latents sampled (and solved) together.
         max_latents: latents tried at most. max_seconds: wall time (s) after which no new batch
             starts.
+
+    The defaults (8, 128, 30 s) were chosen on the development set (docs/planners.md, the
+    ``budget`` row; docs/history.md, "The budget limits and refinement iterations re-checked").
     """
 
     latents_per_batch: int = 8

@@ -83,8 +83,8 @@ def load_parts(out_dir: Path, name: str, pose_index: int, parts: int) -> dict[in
 
 def clear_parts(out_dir: Path, name: str, pose_index: int) -> None:
     """Delete every stored part of (object ``name``, pose), whatever its part count."""
-    folder = part_dir(out_dir)
-    for path in (folder.glob(f"part-{safe_name(name)}-{pose_index:02d}-*of*.npz") if folder.is_dir() else ()):
+    # a missing folder globs to nothing
+    for path in part_dir(out_dir).glob(f"part-{safe_name(name)}-{pose_index:02d}-*of*.npz"):
         path.unlink(missing_ok=True)
 
 
