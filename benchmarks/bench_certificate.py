@@ -57,7 +57,7 @@ def _generate(set_name: str, out: Path, records: int, workers: int, seed: int) -
     return root
 
 
-def _row_key(t: dict, k: int) -> dict:
+def row_key(t: dict, k: int) -> dict:
     return {"object": t["object"][k], "pose": int(t["rest_pose_index"][k]), "row": k}
 
 
@@ -77,28 +77,38 @@ def _dataset_rows(t: dict, envs, k: int) -> dict:
 
     pose = np.asarray(t["rest_pose"][k], float)
     action = record_action(t, k)  # the record as stored, as `validate` replays it
-    row = {**_row_key(t, k), "mode": "dataset", "certified": bool(t["certified"][k]),
+    row = {**row_key(t, k), "mode": "dataset", "certified": bool(t["certified"][k]),
            "failed": t["failed"][k], **{n: float(t[n][k]) for n in TERMS},
            "support_max": float("nan")}
     return {**row, **_outcomes(*envs, pose, action, k)}
 
 
-def _planner_row(t: dict, envs, k: int, config) -> dict:
+def observed_certifier(t: dict, env, k: int, config):
+    """What a planner sees of record ``k`` of shard columns ``t``: ``env``'s fused camera cloud of
+    the object at the record's rest pose (``reset(seed=k)``), the observed model (segmented,
+    convex hull, underside completed), its ``Certifier`` under ``config`` (mass unknown) and the
+    record as an unprepared ``GraspPlan``. Returns ``(certifier, plan)``."""
     from dexgrasp_env.perception import build_model, segment_object
     from dexgrasp_agents.planners.context import observed_cloud
     from dexgrasp_env.certificate import Certifier
     from dexgrasp_env.plan import GraspPlan
 
     pose = np.asarray(t["rest_pose"][k], float)
-    obs, _ = envs[0].reset(seed=k, options={"object_pose": pose})
+    obs, _ = env.reset(seed=k, options={"object_pose": pose})
     cloud = segment_object(observed_cloud(obs), rng=np.random.default_rng(k))
     model = build_model("convex_hull", cloud)
     cert = Certifier(model.asset, model.pose, config, cloud=model.cloud)
     plan = GraspPlan(q=np.asarray(t["q"][k], float), contacts=np.asarray(t["contacts"][k]).reshape(3, 3),
                      normals=np.asarray(t["normals"][k]).reshape(3, 3))
+    return cert, plan
+
+
+def _planner_row(t: dict, envs, k: int, config) -> dict:
+    pose = np.asarray(t["rest_pose"][k], float)
+    cert, plan = observed_certifier(t, envs[0], k, config)
     plan = cert.prepare(plan, exhaustive=True)
     c = plan.certificate
-    row = {**_row_key(t, k), "mode": "planner", "certified": bool(c.certified),
+    row = {**row_key(t, k), "mode": "planner", "certified": bool(c.certified),
            "failed": ",".join(c.failed), **{n: float(getattr(c, n)) for n in TERMS},
            "support_max": float(np.max(c.support_gaps))}
     return {**row, **_outcomes(*envs, pose, plan.action(), k)}

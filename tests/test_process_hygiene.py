@@ -46,7 +46,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # The console scripts (pyproject's [project.scripts]) and the benchmark scripts that render.
 ENTRY_POINTS = ["dexgrasp_agents.benchmark.cli", "dexgrasp_dataset.run.cli", "dexgrasp_agents.deploy.cli",
                 "dexgrasp_agents.training.cli"]
-SCRIPTS = ["bench_certificate", "bench_cvae", "bench_env", "bench_perception", "bench_planner",
+SCRIPTS = ["bench_certificate", "certificate_probes", "bench_cvae", "bench_env", "bench_perception", "bench_planner",
            "bench_planner_rate"]
 GL_AT_MUJOCO_IMPORT = textwrap.dedent("""
     import importlib.abc, os, runpy, sys
