@@ -151,18 +151,25 @@ HEADER = ["| rule | predicted | precision | precision LB | recall | predicted, d
           "|---|---|---|---|---|---|"]
 
 
+def _pairs(out: Path, set_name: str, rows: list[dict]) -> tuple[list[tuple[dict, dict]], dict, np.ndarray]:
+    """The probe's ``rows`` of one set joined with its judged planner-mode rows: ``(judged,
+    probe)`` pairs, each object's real mass (kg) and whether each record lifted."""
+    from dexgrasp_env.objects import load_object
+
+    judged = _judged(out / set_name)
+    pairs = [(judged[(r["object"], r["pose"], r["row"])], r) for r in rows
+             if (r["object"], r["pose"], r["row"]) in judged]
+    mass = {n: load_object(n).mass for n in {j["object"] for j, _ in pairs}}
+    return pairs, mass, np.array([j["lift"] for j, _ in pairs], bool)
+
+
 def ladder_report(out: Path, found: dict[str, list[dict]], ratio: float) -> list[str]:
     from dexgrasp_env.certificate.config import DEFAULT_PAYLOADS
-    from dexgrasp_env.objects import load_object
 
     lines = []
     for set_name, rows in found.items():
-        judged = _judged(out / set_name)
-        pairs = [(judged[(r["object"], r["pose"], r["row"])], r) for r in rows
-                 if (r["object"], r["pose"], r["row"]) in judged]
-        mass = {n: load_object(n).mass for n in {j["object"] for j, _ in pairs}}
+        pairs, mass, held = _pairs(out, set_name, rows)
         same = sum(abs(_floor(r["fine_kg"], DEFAULT_PAYLOADS) - (j["capacity_kg"] or 0.0)) < 1e-6 for j, r in pairs)
-        held = np.array([j["lift"] for j, _ in pairs], bool)
         lines += ["", f"## {set_name}: {len(pairs)} planner-mode records, {int(held.sum())} lifted; the fine "
                   f"capacity floored to the default ladder reproduces the stored one for {same}", ""] + HEADER
         ladders = {**LADDERS, f"x{ratio} (the fine one)": fine_ladder(ratio)}
@@ -192,15 +199,9 @@ def _gap(cloud: np.ndarray, c: np.ndarray, n: np.ndarray, lateral: float, neares
 
 
 def support_report(out: Path, found: dict[str, list[dict]]) -> list[str]:
-    from dexgrasp_env.objects import load_object
-
     lines = []
     for set_name, rows in found.items():
-        judged = _judged(out / set_name)
-        pairs = [(judged[(r["object"], r["pose"], r["row"])], r) for r in rows
-                 if (r["object"], r["pose"], r["row"]) in judged]
-        mass = {n: load_object(n).mass for n in {j["object"] for j, _ in pairs}}
-        held = np.array([j["lift"] for j, _ in pairs], bool)
+        pairs, mass, held = _pairs(out, set_name, rows)
         strong = [not ({f for f in j["failed"].split(",") if f} & {"limits"}) and
                   (j["capacity_kg"] or 0.0) >= 1.2 * mass[j["object"]] - 1e-9 for j, _ in pairs]
         lines += ["", f"## {set_name}: {len(pairs)} planner-mode records, {int(held.sum())} lifted "
