@@ -230,7 +230,7 @@ def table(res: dict) -> str:
     lines.append(f"{'distinct placements of 64, upright sugar box (2 cm)':<58}"
                  f"{res['diversity_sugar_box_upright']:>10d}{'>= 10':>10}")
     lines.append(f"{'inference, 64 samples, 1024-point cloud, CPU (ms)':<58}"
-                 f"{res['inference_ms_cpu']:>10.1f}{'<= 50':>10}")
+                 f"{res['inference_ms_cpu']:>10.1f}{'<= 20':>10}")
     if "inference_ms_cuda" in res:
         lines.append(f"{'inference, 64 samples, CUDA (ms)':<58}{res['inference_ms_cuda']:>10.1f}")
     return "\n".join(lines)
