@@ -87,7 +87,7 @@ def observed_certifier(t: dict, env, k: int, config):
     """What a planner sees of record ``k`` of shard columns ``t``: ``env``'s fused camera cloud of
     the object at the record's rest pose (``reset(seed=k)``), the observed model (segmented,
     convex hull, underside completed), its ``Certifier`` under ``config`` (mass unknown) and the
-    record as an unprepared ``GraspPlan``. Returns ``(certifier, plan)``."""
+    record as an unprepared ``GraspPlan``. Returns ``(certifier, plan, model)``."""
     from dexgrasp_env.perception import build_model, segment_object
     from dexgrasp_agents.planners.context import observed_cloud
     from dexgrasp_env.certificate import Certifier
@@ -100,12 +100,12 @@ def observed_certifier(t: dict, env, k: int, config):
     cert = Certifier(model.asset, model.pose, config, cloud=model.cloud)
     plan = GraspPlan(q=np.asarray(t["q"][k], float), contacts=np.asarray(t["contacts"][k]).reshape(3, 3),
                      normals=np.asarray(t["normals"][k]).reshape(3, 3))
-    return cert, plan
+    return cert, plan, model
 
 
 def _planner_row(t: dict, envs, k: int, config) -> dict:
     pose = np.asarray(t["rest_pose"][k], float)
-    cert, plan = observed_certifier(t, envs[0], k, config)
+    cert, plan, _ = observed_certifier(t, envs[0], k, config)
     plan = cert.prepare(plan, exhaustive=True)
     c = plan.certificate
     row = {**row_key(t, k), "mode": "planner", "certified": bool(c.certified),

@@ -10,7 +10,7 @@ observation, never executed again; the simulator's stored outcomes are the refer
   how often the fine capacity, floored to the default ladder, reproduces the stored one, and
   precision / recall against ``lift`` of "the gates pass and the capacity reaches margin x the
   real mass" on the default ladder, on the fine one, and on any coarser ladder (the fine
-  capacity floored to it; ``--ladders`` names them), at each margin.
+  capacity floored to it; :data:`LADDERS` names them), at each margin.
 - ``support``: the pads' contact points and model normals, the observed cloud and the pads'
   signed distances to the object's true surface (the simulator's mesh at its true pose). Printed
   per set: precision / recall of the stored capacity prediction (margin 1.2) gated by other
@@ -76,7 +76,7 @@ def _ladder_task(args: tuple[str, float]) -> list[dict]:
     shard, ratio = args
     config = replace(CertificateConfig(), payload_levels=fine_ladder(ratio), capacity=("lift",))
 
-    def measure(t, k, cert, plan):
+    def measure(t, k, cert, plan, model):
         c = cert.prepare(plan, exhaustive=True).certificate
         return {"fine_kg": float(c.capacity_kg), "fine_failed": ",".join(c.failed)}
 
@@ -87,11 +87,12 @@ def _support_task(args: tuple[str, float]) -> list[dict]:
     from dexgrasp_env.certificate import CertificateConfig
     from dexgrasp_env.perception import privileged_model
 
-    def measure(t, k, cert, plan):
+    def measure(t, k, cert, plan, model):
         plan = cert.prepare(plan, simulate=False)
-        points, normals = cert._pad_frames(cert.probe.probe(plan.q))
+        pads = cert.probe.probe(plan.q).pads  # the pad frames the certificate's checks use
+        points, normals = np.stack([p.point for p in pads]), np.stack([p.normal for p in pads])
         truth = privileged_model(t["object"][k], np.asarray(t["rest_pose"][k], float))
-        return {"points": points.tolist(), "normals": normals.tolist(), "cloud": cert._cloud.tolist(),
+        return {"points": points.tolist(), "normals": normals.tolist(), "cloud": model.cloud.tolist(),
                 "true_mm": (1e3 * truth.signed_distance(points)).tolist(),
                 "gaps_mm": (1e3 * np.asarray(plan.certificate.support_gaps)).tolist()}
 
