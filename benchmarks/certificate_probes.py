@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -68,12 +69,11 @@ def _each_record(shard: str, config, measure) -> list[dict]:
         env.close()
 
 
-def _ladder_task(args: tuple[str, float]) -> list[dict]:
+def _ladder_task(shard: str, ratio: float) -> list[dict]:
     from dataclasses import replace
 
     from dexgrasp_env.certificate import CertificateConfig
 
-    shard, ratio = args
     config = replace(CertificateConfig(), payload_levels=fine_ladder(ratio), capacity=("lift",))
 
     def measure(t, k, cert, plan, model):
@@ -83,7 +83,7 @@ def _ladder_task(args: tuple[str, float]) -> list[dict]:
     return _each_record(shard, config, measure)
 
 
-def _support_task(args: tuple[str, float]) -> list[dict]:
+def _support_task(shard: str) -> list[dict]:
     from dexgrasp_env.certificate import CertificateConfig
     from dexgrasp_env.perception import privileged_model
 
@@ -96,11 +96,12 @@ def _support_task(args: tuple[str, float]) -> list[dict]:
                 "true_mm": (1e3 * truth.signed_distance(points)).tolist(),
                 "gaps_mm": (1e3 * np.asarray(plan.certificate.support_gaps)).tolist()}
 
-    return _each_record(args[0], CertificateConfig(), measure)
+    return _each_record(shard, CertificateConfig(), measure)
 
 
-def _run(task, out: Path, name: str, ratio: float, workers: int) -> dict[str, list[dict]]:
-    """Per set folder of ``out``: the task's rows (cached in ``OUT/SET/probe-NAME.json``)."""
+def _run(task, out: Path, name: str, workers: int) -> dict[str, list[dict]]:
+    """Per set folder of ``out``: ``task(shard)``'s rows over its record shards (cached in
+    ``OUT/SET/probe-NAME.json``)."""
     from tqdm import tqdm
 
     from dexgrasp_dataset.io.shards import atomic_write_bytes, list_shards
@@ -110,7 +111,7 @@ def _run(task, out: Path, name: str, ratio: float, workers: int) -> dict[str, li
     for set_dir in sorted(p for p in out.iterdir() if (p / "judged").is_dir()):
         cache = set_dir / f"probe-{name}.json"
         if not cache.exists():
-            jobs = [(str(s), ratio) for s in list_shards(set_dir / "records")]
+            jobs = [str(s) for s in list_shards(set_dir / "records")]
             pool, rows = make_pool("process", max(1, workers)), []
             try:
                 for part in tqdm(pool.imap_unordered(task, jobs), total=len(jobs), desc=f"{set_dir.name} {name}"):
@@ -129,10 +130,16 @@ def _judged(set_dir: Path) -> dict[tuple, dict]:
     return {(r["object"], r["pose"], r["row"]): r for r in rows}
 
 
-def _gated(failed: str) -> bool:
+def _gates() -> frozenset[str]:
+    """The checks that gate the planner's certificate before its capacity."""
     from dexgrasp_env.certificate import CertificateConfig
 
-    return not ({f for f in failed.split(",") if f} & set(CertificateConfig().gates))
+    return frozenset(CertificateConfig().gates)
+
+
+def _gated(failed: str, gates: frozenset[str]) -> bool:
+    """None of ``gates`` is among the comma-separated ``failed`` checks."""
+    return not ({f for f in failed.split(",") if f} & gates)
 
 
 def _floor(kg: float, levels) -> float:
@@ -173,11 +180,11 @@ def ladder_report(out: Path, found: dict[str, list[dict]], ratio: float) -> list
         same = sum(abs(_floor(r["fine_kg"], DEFAULT_PAYLOADS) - (j["capacity_kg"] or 0.0)) < 1e-6 for j, r in pairs)
         lines += ["", f"## {set_name}: {len(pairs)} planner-mode records, {int(held.sum())} lifted; the fine "
                   f"capacity floored to the default ladder reproduces the stored one for {same}", ""] + HEADER
-        ladders = {**LADDERS, f"x{ratio} (the fine one)": fine_ladder(ratio)}
+        ladders, gates = {**LADDERS, f"x{ratio} (the fine one)": fine_ladder(ratio)}, _gates()
         for name, levels in ladders.items():
             for margin in MARGINS:
                 kg = [(j["capacity_kg"] or 0.0) if levels is None else _floor(r["fine_kg"], levels) for j, r in pairs]
-                pred = np.array([_gated(j["failed"] if levels is None else r["fine_failed"]) and
+                pred = np.array([_gated(j["failed"] if levels is None else r["fine_failed"], gates) and
                                  c >= margin * mass[j["object"]] - 1e-9 for (j, r), c in zip(pairs, kg)], bool)
                 lines.append(_line(f"{name}, margin {margin}", pred, held))
     return lines
@@ -200,10 +207,10 @@ def _gap(cloud: np.ndarray, c: np.ndarray, n: np.ndarray, lateral: float, neares
 
 
 def support_report(out: Path, found: dict[str, list[dict]]) -> list[str]:
-    lines = []
+    lines, others = [], _gates() - {"support"}  # the gates but the one each rule replaces
     for set_name, rows in found.items():
         pairs, mass, held = _pairs(out, set_name, rows)
-        strong = [not ({f for f in j["failed"].split(",") if f} & {"limits"}) and
+        strong = [_gated(j["failed"], others) and
                   (j["capacity_kg"] or 0.0) >= 1.2 * mass[j["object"]] - 1e-9 for j, _ in pairs]
         lines += ["", f"## {set_name}: {len(pairs)} planner-mode records, {int(held.sum())} lifted "
                   "(the stored capacity at margin 1.2, gated by each support rule)", ""] + HEADER
@@ -235,10 +242,10 @@ def main() -> None:
     if not out.is_dir():
         raise SystemExit(f"--out {out} is not a folder; run bench_certificate.py --out {out} first")
     if args.probe == "ladder":
-        lines = ladder_report(out, _run(_ladder_task, out, f"ladder-{args.ratio}", args.ratio, args.workers),
-                              args.ratio)
+        task = partial(_ladder_task, ratio=args.ratio)
+        lines = ladder_report(out, _run(task, out, f"ladder-{args.ratio}", args.workers), args.ratio)
     else:
-        lines = support_report(out, _run(_support_task, out, "support", 0.0, args.workers))
+        lines = support_report(out, _run(_support_task, out, "support", args.workers))
     text = "\n".join(lines)
     print(text)
     (out / f"probe-{args.probe}.md").write_text(text + "\n")
