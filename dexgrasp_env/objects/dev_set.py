@@ -6,7 +6,8 @@ a fixed seed (:data:`DEV_SEED`): :data:`DEV_SIZE` objects drawn round-robin from
 :data:`FAMILIES` (boxes, rounded boxes, cylinders, cups, bottles with a neck, waisted vases,
 capsules, ellipsoids, regular prisms, pyramids, wedges, L / T brackets, dumbbells, bumpy balls,
 studded bricks), each with sampled dimensions, a density of 150-1000 kg/m^3 (mass kept within
-0.03-0.8 kg, the range of the evaluation set) and a resting pose, standing or lying (``down``).
+0.03-0.8 kg, the range of the evaluation set) and a resting pose, standing or lying (``down``;
+capsules always lie: they cannot stand on a round end).
 
 A draw is rejected, and drawn again, when no horizontal cross-section fits the hand's grasp
 (every side of its table footprint above ``MAX_GRASP_WIDTH``) or when it copies a paper object:
@@ -97,7 +98,10 @@ def _capsule(rng):
     bottom = [(r * np.sin(t), r - r * np.cos(t)) for t in ang]  # up to (r, r)
     top = [(r * np.cos(t), r + h + r * np.sin(t)) for t in np.r_[0.0, ang[:-1]]]
     profile = [(0.0, 0.0)] + bottom + top + [(0.0, 2 * r + h)]
-    return "revolve", {"profile": [(float(x), float(z)) for x, z in profile]}, _pose(rng, 0.6)
+    rng.random()  # the standing-or-lying draw of the first version, kept so later draws stay the same
+    # A capsule always lies: standing on its round end is an unstable equilibrium (its centre of
+    # mass lies above the end's centre of curvature); dev_capsule_01 stood and toppled on its own.
+    return "revolve", {"profile": [(float(x), float(z)) for x, z in profile]}, _LYING
 
 
 def _ellipsoid(rng):

@@ -5,8 +5,14 @@
 machines, unlike Python's ``hash``), so the env's ``reset(options={"rest_pose": k})`` and the
 dataset's pose ``k`` are the same pose. The catalog evaluation pose (``asset.eval_quat``) is
 always one of them: when no drop ends in it (the mustard bottle never ends upright), it is
-checked to be stable by settling it on the table in simulation and appended with frequency 0
-(yaw canonicalised like the others). :func:`eval_rest_index` says which index it is.
+checked to be stable in simulation and appended with frequency 0 (yaw canonicalised like the
+others). :func:`eval_rest_index` says which index it is.
+
+Stable means that it settles in that pose alone *and* returns to it when released tilted by
+:data:`TILT` about each horizontal axis. Settling alone is not enough: a capsule standing on its
+round end is an equilibrium, unstable (its centre of mass lies above the end's centre of
+curvature), and by symmetry it can stand still in the drop model through the whole settle, then
+topple a second after the env placed it (``dev_capsule_01`` did, before the tilt test).
 """
 
 from __future__ import annotations
@@ -28,10 +34,14 @@ from dexgrasp_env.objects.rest import (
     find_rest_poses,
 )
 from dexgrasp_env.objects.rest_cluster import ANGLE_TOL, SHAPE_TOL, height_radius, same_pose
-from dexgrasp_env.rotations import canonical_yaw, mat_to_quat, quat_to_mat
+from dexgrasp_env.rotations import canonical_yaw, mat_to_quat, quat_about_axis, quat_to_mat
 
 DEFAULT_DROPS = 24
 """Drops per object (the env's and the dataset's default)."""
+TILT = np.deg2rad(3.0)
+"""rad: the tilt about +-x and +-y from which a stable evaluation pose must settle back (within
+``ANGLE_TOL``). Small beside the tipping angle of any object the hand can grasp standing (a
+standing can 4 cm wide with its centre 8.5 cm up tips at 13 degrees)."""
 
 
 def rest_pose_seed(name: str) -> int:
@@ -65,8 +75,7 @@ def eval_rest_index(asset: ObjectAsset, n_drops: int = DEFAULT_DROPS,
 
 
 def _describe(samples: np.ndarray, quat: np.ndarray) -> dict:
-    down = quat_to_mat(quat).T @ np.array([0.0, 0.0, -1.0])
-    return {"down": down, "tree": cKDTree(height_radius(samples, quat))}
+    return {"down": _down(quat), "tree": cKDTree(height_radius(samples, quat))}
 
 
 def _match(asset: ObjectAsset, poses: list[RestPose]) -> int | None:
@@ -82,19 +91,28 @@ def _match(asset: ObjectAsset, poses: list[RestPose]) -> int | None:
 
 
 def _settled_eval_pose(asset: ObjectAsset) -> RestPose:
-    """The evaluation pose after settling it alone on the table (frequency 0); it must keep its
-    down direction within ANGLE_TOL."""
+    """The evaluation pose after settling it alone on the table (frequency 0). It must keep its
+    down direction within ANGLE_TOL, and so must each of four copies released from it tilted by
+    :data:`TILT` about +-x and +-y (module docstring)."""
     quat0 = np.asarray(asset.eval_quat, float)
-    final, settled = simulate_drops(asset, quat0[None], DROP_HEIGHT, MAX_TIME)
-    down0 = quat_to_mat(quat0).T @ np.array([0.0, 0.0, -1.0])
-    down1 = quat_to_mat(final[0]).T @ np.array([0.0, 0.0, -1.0])
-    angle = float(np.arccos(np.clip(down0 @ down1, -1.0, 1.0)))
-    if not settled[0] or angle > ANGLE_TOL:
-        raise SimulationError(f"the evaluation pose of {asset.name!r} is not stable: settled "
-                              f"alone it tilted {np.degrees(angle):.1f} deg (settled="
-                              f"{bool(settled[0])})")
+    tilts = [mat_to_quat(quat_to_mat(quat_about_axis(np.asarray(axis, float), TILT)) @ quat_to_mat(quat0))
+             for axis in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
+    final, settled = simulate_drops(asset, np.array([quat0, *tilts]), DROP_HEIGHT, MAX_TIME)
+    down0 = _down(quat0)
+    angles = [float(np.arccos(np.clip(down0 @ _down(q), -1.0, 1.0))) for q in final]
+    if not settled.all() or max(angles) > ANGLE_TOL:
+        raise SimulationError(
+            f"the evaluation pose of {asset.name!r} is not stable: settled alone it tilted "
+            f"{np.degrees(angles[0]):.1f} deg, released {np.degrees(TILT):.0f} deg off it up to "
+            f"{np.degrees(max(angles[1:])):.1f} deg (within {np.degrees(ANGLE_TOL):.0f} deg "
+            f"expected; settled={settled.tolist()})")
     quat = mat_to_quat(canonical_yaw(quat_to_mat(final[0])))
     return RestPose(quat=quat, position=asset.rest_position(quat), frequency=0.0)
 
 
-__all__ = ["DEFAULT_DROPS", "eval_rest_index", "rest_pose_seed", "rest_poses"]
+def _down(quat: np.ndarray) -> np.ndarray:
+    """The world's down direction (3,) in the object frame of orientation ``quat`` (w, x, y, z)."""
+    return quat_to_mat(quat).T @ np.array([0.0, 0.0, -1.0])
+
+
+__all__ = ["DEFAULT_DROPS", "TILT", "eval_rest_index", "rest_pose_seed", "rest_poses"]

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
 from dexgrasp_env.errors import UnknownNameError
-from dexgrasp_env.objects import list_objects, load_object
+from dexgrasp_env.objects import eval_rest_index, list_objects, load_object, rest_poses
 from dexgrasp_env.objects.catalog import catalog_entry
 from dexgrasp_env.objects.catalog_data import CATALOG
 from dexgrasp_env.objects.dev_set import DEV_SEED, MASS_RANGE, MAX_GRASP_WIDTH, dev_catalog, is_copy
@@ -59,3 +60,19 @@ def test_dev_objects_load_rest_and_fit_the_hand(name):
     world = asset.mesh.vertices @ quat_to_mat(asset.eval_quat).T + asset.rest_position(asset.eval_quat)
     assert world[:, 2].min() == pytest.approx(0.0, abs=1e-6)
     np.testing.assert_allclose(asset.mesh.center_mass, 0.0, atol=1e-6)
+
+
+@pytest.mark.parametrize("name", DEV)
+def test_dev_objects_stay_put_in_the_pose_the_env_places(name, table_model):
+    """After the settle that ``reset`` gives it (0.5 s), the evaluation rest pose holds still for
+    2 s: a standing capsule, balanced on its round end, toppled about a second in."""
+    asset = load_object(name)
+    pose = rest_poses(asset)[eval_rest_index(asset)]
+    _, _, model = table_model(asset)
+    data = mujoco.MjData(model)
+    data.qpos[:7] = np.concatenate([pose.position, pose.quat])
+    mujoco.mj_step(model, data, nstep=round(0.5 / model.opt.timestep))
+    start = data.qpos[:7].copy()
+    mujoco.mj_step(model, data, nstep=round(2.0 / model.opt.timestep))
+    assert np.linalg.norm(data.qpos[:3] - start[:3]) < 1e-3  # m
+    assert 2 * np.arccos(min(1.0, abs(float(data.qpos[3:7] @ start[3:7])))) < np.deg2rad(1.0)

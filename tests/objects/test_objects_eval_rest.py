@@ -62,3 +62,19 @@ def test_an_unstable_evaluation_pose_is_an_error(monkeypatch):
     monkeypatch.setattr(module, "find_rest_poses", lambda *a, **k: [])
     with pytest.raises(SimulationError, match="evaluation pose of 'sugar_box' is not stable"):
         rest_poses(tilted)
+
+
+def test_a_capsule_standing_on_its_round_end_is_not_a_stable_evaluation_pose(monkeypatch):
+    """An unstable equilibrium: settled alone it stands still (symmetry), released 3 degrees off
+    it falls over; the eval pose check must release it tilted to see that."""
+    asset = dataclasses.replace(load_object("dev_capsule_00"), eval_quat=np.array([1.0, 0.0, 0.0, 0.0]))
+    monkeypatch.setattr(module, "find_rest_poses", lambda *a, **k: [])
+    with pytest.raises(SimulationError, match=r"released 3 deg off it up to (8|9)\d\.\d deg"):
+        rest_poses(asset)
+
+
+def test_a_standing_can_is_a_stable_evaluation_pose_when_released_tilted(monkeypatch):
+    asset = load_object("tomato_soup_can")
+    monkeypatch.setattr(module, "find_rest_poses", lambda *a, **k: [])
+    pose = rest_poses(asset)[0]
+    assert _down(pose.quat) @ _down(asset.eval_quat) > np.cos(np.radians(1.0))
