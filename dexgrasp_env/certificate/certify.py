@@ -1,7 +1,8 @@
 """``Certifier``: the grasp certificate of a plan against one object model at one pose.
 
 ``prepare(plan)`` completes a plan (the squeeze forces from the squeeze QP at the pads' real
-contacts, and a pre-grasp whose approach path is clear) and certifies it; ``certify(plan)``
+contacts, or ``config.fallback_squeeze`` where the QP has no solution, and a pre-grasp whose
+approach path is clear) and certifies it; ``certify(plan)``
 re-checks a plan exactly as given. Checks, cheapest first; a failed check is named in
 ``Certificate.failed`` when it is one of ``config.gates`` (it rejects the plan), in
 ``Certificate.warnings`` otherwise:
@@ -43,6 +44,8 @@ from dexgrasp_env.certificate.loads import LoadModel
 from dexgrasp_env.certificate.probe import ProbeResult, SceneProbe
 from dexgrasp_env.certificate.support import support_gaps
 from dexgrasp_env.errors import InvalidArgumentError
+from dexgrasp_env.execution.config import ExecutionConfig
+from dexgrasp_env.execution.squeeze import default_forces
 from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, resolve_hand
 from dexgrasp_env.hand.approach import pregrasp_configuration
 from dexgrasp_env.objects import ObjectAsset
@@ -108,7 +111,9 @@ class Certifier:
         return self.config.min_payload if self.mass is None else self.design_mass
 
     def prepare(self, plan: GraspPlan, *, simulate: bool = True, exhaustive: bool = False) -> GraspPlan:
-        """``plan`` with the squeeze QP's ``forces``, a clear pre-grasp and its certificate
+        """``plan`` with the squeeze QP's ``forces`` (where it is infeasible: none, or with
+        ``config.fallback_squeeze == "scaled"`` the executor's default squeeze direction at the
+        pads' contacts), a clear pre-grasp and its certificate
         (``certified`` False, with the failed checks, when anything fails); ``simulate`` and
         ``exhaustive`` as :meth:`certify`."""
         probe = self.probe.probe(plan.q)
@@ -116,7 +121,10 @@ class Certifier:
         forces = np.zeros((3, 3))
         if np.isfinite(points).all():
             squeeze = self.loads.squeeze(plan.q, points, normals, self.design_mass)
-            forces = squeeze.forces if squeeze.feasible else forces
+            if squeeze.feasible:
+                forces = squeeze.forces
+            elif self.config.fallback_squeeze == "scaled":
+                forces = default_forces(points, ExecutionConfig().default_force)
         frame = normals if np.isfinite(normals).all() else np.asarray(plan.normals, float)
         pre = None
         if np.isfinite(frame).all():

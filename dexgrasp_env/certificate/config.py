@@ -32,6 +32,11 @@ The design payload is the stated mass x ``payload_margin``, or the top of ``payl
 no mass is stated (:meth:`dexgrasp_env.certificate.Certifier.design_mass`)."""
 CHECKS = ("limits", "pad_penetration", "pad_offset", "clearance", "support", "wrench", "load", "approach")
 """The certificate's analytic checks (each may gate, :attr:`CertificateConfig.gates`)."""
+FALLBACK_SQUEEZES = ("executor", "scaled")
+"""What a plan commands when no balanced squeeze exists inside the pyramids (the squeeze QP is
+infeasible): ``executor``, no forces (the executor's fixed default squeeze,
+``ExecutionConfig.default_force``); ``scaled``, that default squeeze's direction as the plan's
+forces, which the executor scales up to the finger actuators' range like any plan's."""
 CAPACITY_SEARCHES = ("bisect", "required")
 """How a capacity is searched when a mass is stated: ``bisect`` the payload ladder (the capacity
 to a ladder level); ``required`` tests only the required payload (one simulation per protocol:
@@ -72,6 +77,7 @@ class CertificateConfig:
             simulated capacity, which decides.
         squeeze_min, squeeze_max: normal force bounds (N, pushing into the object) of the
             commanded squeeze (the hand's :attr:`~dexgrasp_env.hand.HandSpec.squeeze_force`).
+        fallback_squeeze: one of :data:`FALLBACK_SQUEEZES`.
         torque_margin: fraction of each finger actuator's force range that the squeeze QP's
             joint torques ``J^T f`` may use (the executor scales the squeeze up to the range).
         pad_penetration: accepted penetration [min, max] (m, positive inside) of each grasping
@@ -121,6 +127,7 @@ class CertificateConfig:
     closure_margin: float = 1.0
     squeeze_min: float = 3.0
     squeeze_max: float = 15.0
+    fallback_squeeze: str = "scaled"
     torque_margin: float = 1.0
     pad_penetration: tuple[float, float] = (-PAD_BAND[1], -PAD_BAND[0])
     max_pad_offset: float = 0.012
@@ -163,6 +170,7 @@ class CertificateConfig:
         _choices("capacity protocol", self.capacity, CAPACITY_PROTOCOLS)
         _choices("gating check", self.gates, CHECKS)
         _choices("capacity search", (self.capacity_search,), CAPACITY_SEARCHES)
+        _choices("fallback squeeze", (self.fallback_squeeze,), FALLBACK_SQUEEZES)
         levels = [float(x) for x in self.payload_levels]
         if not levels or levels != sorted(set(levels)) or levels[0] <= 0:
             raise InvalidArgumentError(f"payload_levels must be distinct masses > 0 kg in ascending "
@@ -269,4 +277,4 @@ def _choices(kind: str, values: tuple[str, ...], valid: tuple[str, ...]) -> None
 
 
 __all__ = ["CAPACITY_SEARCHES", "CHECKS", "DEFAULT_PAYLOADS", "LEGACY_CHECKS", "LEGACY_FIELDS",
-           "LEGACY_TERMS", "LOAD_CASES", "CertificateConfig", "current_parameters", "current_terms"]
+           "FALLBACK_SQUEEZES", "LEGACY_TERMS", "LOAD_CASES", "CertificateConfig", "current_parameters", "current_terms"]

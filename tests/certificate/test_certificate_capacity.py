@@ -7,6 +7,9 @@ be certified.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+import mujoco
 import numpy as np
 import pytest
 import trimesh
@@ -152,8 +155,6 @@ def test_required_search_gives_the_bisection_verdict_with_one_simulation(sugar_p
     """The dataset's ``capacity_search="required"`` simulates only the required payload per
     protocol, and certifies exactly the plans the full bisection certifies (the verdict is
     capacity >= required either way); its capacities are the required payload or 0."""
-    from dataclasses import replace
-
     from dexgrasp_dataset.config import dataset_certificate
 
     asset, pose, plans = sugar_plans
@@ -192,3 +193,47 @@ def test_the_planners_certificate_simulates_one_payload_for_a_stated_mass(sugar_
             assert all(list(r) == [cert.required_payload] for r in tested), tested
         else:
             assert max(len(r) for r in tested) > 1, tested
+
+
+def _pad_normal_force(probe: CapacityProbe) -> float:
+    """N: the summed normal forces of the grasping pads' contacts with the object, now."""
+    ph = probe.physics
+    obj, tips = ph.index.masks["object"], {ph.model.geom(g).id for g in ph.hand.tip_geoms}
+    total, wrench = 0.0, np.zeros(6)
+    for i in range(ph.data.ncon):
+        c = ph.data.contact[i]
+        if (c.geom1 in tips and obj[c.geom2]) or (c.geom2 in tips and obj[c.geom1]):
+            mujoco.mj_contactForce(ph.model, ph.data, i, wrench)
+            total += float(wrench[0])
+    return total
+
+
+def test_a_grasp_without_a_balanced_squeeze_still_squeezes_with_the_fingers_full_range(tmp_path):
+    """Where the squeeze QP has no solution, the default squeeze's direction becomes the plan's
+    forces (``fallback_squeeze="scaled"``), so the executor scales it to the finger actuators'
+    range: after forming, the pads press harder than under the executor's fixed 8 N default
+    (``"executor"``). Sugar-box records 8, 16, 19 and 26 of this generation have no balanced
+    squeeze; measured: 15.7 / 15.5 / 11.9 / 14.9 N against 15.1 / 12.5 / 12.0 / 13.1 N (record
+    19 is torque-limited either way)."""
+    generate("sugar_box", tmp_path, GenerateConfig(rest_poses=1, points=96, max_grasps_per_pose=30,
+                                                   seed=0, certify=False, certificates=False),
+             workers=1, progress=False)
+    rows = pq.read_table(list_shards(tmp_path)[0]).to_pydict()
+    asset, pose = load_object("sugar_box"), np.asarray(rows["rest_pose"][0], float)
+    pressed = {"executor": [], "scaled": []}
+    for k in range(len(rows["q"])):
+        plan = GraspPlan(q=np.asarray(rows["q"][k], float), contacts=np.asarray(rows["contacts"][k]).reshape(3, 3),
+                         normals=np.asarray(rows["normals"][k]).reshape(3, 3))
+        prepared = {fb: Certifier(asset, pose, replace(CertificateConfig(), fallback_squeeze=fb)) for fb in pressed}
+        plans = {fb: cert.prepare(plan, simulate=False) for fb, cert in prepared.items()}
+        if np.any(plans["executor"].forces) or plans["executor"].certificate.failed != ("capacity",):
+            continue  # a balanced squeeze exists (both fallbacks agree) or a gate fails
+        assert np.any(plans["scaled"].forces)
+        for fb, cert in prepared.items():
+            probe = cert.capacity_probe()
+            assert probe._form_lift(plans[fb].q, plans[fb].forces, plans[fb].pregrasp) is not None
+            pressed[fb].append(_pad_normal_force(probe))
+    executor, scaled = np.array(pressed["executor"]), np.array(pressed["scaled"])
+    assert len(executor) >= 3, pressed
+    assert scaled.sum() > 1.05 * executor.sum(), pressed
+    assert np.all(scaled > 0.97 * executor), pressed
