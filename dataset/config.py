@@ -12,17 +12,28 @@ from dexgrasp_env.hand import DEFAULT_HAND, HandSpec, hand_name, resolve_hand
 from dexgrasp_env.objects.loader import MESH_DENSITY
 
 
+DATASET_CLOSURE_MARGIN = 4.0
+"""The dataset certificate's ``closure_margin``: its ``wrench`` gate asks for force closure at
+4 x ``pyramid_mu``. Chosen on the dev records of ``bench_certificate.py`` (2026-12-24,
+docs/certificate.md): since a plan without a balanced squeeze squeezes with the fingers' range
+(``fallback_squeeze="scaled"``), closure at the whole pyramid (1.0) rejected 143 of 330 dev
+records, and 58 of them lifted. At 4.0, dev dataset-mode precision is 1.000 (lift) and 0.993
+(six_direction), against 1.000 and 0.990 at 1.0, and recall 0.766 and 0.777 against 0.503 and
+0.559."""
+
+
 def dataset_certificate(hand: str | HandSpec | None = None) -> CertificateConfig:
     """The certificate dataset records must pass: the record's true mass held, with the payload
     margin, through the simulated ``lift`` and the ``six_direction`` pushes (a record is replayed
-    under every protocol, so it must hold under each); force closure gates too (the pushes come
-    from every direction: docs/certificate.md). ``hand`` (default: the default hand) gives the
+    under every protocol, so it must hold under each); force closure gates too, at
+    :data:`DATASET_CLOSURE_MARGIN` x ``pyramid_mu`` (docs/certificate.md). ``hand`` (default: the default hand) gives the
     pad band and the squeeze force bounds (:meth:`CertificateConfig.for_hand`). Each protocol
     simulates only the required payload (``capacity_search="required"``: a record needs the
     verdict, and one simulation per protocol is a third of the bisection's); a ``--no-certify``
     run, the calibration data, still bisects every capacity."""
     return CertificateConfig.for_hand(hand, capacity=("lift", "six_direction"),
                                       gates=("limits", "support", "wrench"),
+                                      closure_margin=DATASET_CLOSURE_MARGIN,
                                       capacity_search="required")
 
 
@@ -222,4 +233,4 @@ class GenerateConfig:
         return out
 
 
-__all__ = ["GenerateConfig", "dataset_certificate"]
+__all__ = ["DATASET_CLOSURE_MARGIN", "GenerateConfig", "dataset_certificate"]

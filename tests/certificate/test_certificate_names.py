@@ -14,23 +14,29 @@ from pathlib import Path
 
 import pytest
 
-from dexgrasp_dataset.config import GenerateConfig
+from dexgrasp_dataset.config import DATASET_CLOSURE_MARGIN, GenerateConfig
 from dexgrasp_dataset.io.meta import read_info, write_info
 from dexgrasp_env.certificate import CertificateConfig, current_parameters
 from dexgrasp_env.certificate.config import LEGACY_FIELDS
 from dexgrasp_env.errors import InvalidArgumentError
 
 
+CHANGED_SINCE = {"closure_margin": DATASET_CLOSURE_MARGIN}
+"""Certificate values whose default changed after the fixture was written (the dataset
+certificate's closure margin, 1.0 -> 4.0 on 2026-12-24): a dataset made with the old value does
+not resume, as a changed value must not."""
+
 
 def _brought_up_to_date(old: dict) -> dict:
-    """``old`` (the fixture's parameters) with the parameters added since it was written, at
-    today's defaults; the keys renamed by issue 21 keep their old names. So it differs from a
-    new ``meta/info.json`` by the rename only."""
+    """``old`` (the fixture's parameters) with the parameters added since it was written at
+    today's defaults, and :data:`CHANGED_SINCE` at today's values; the keys renamed by issue 21
+    keep their old names. So it differs from a new ``meta/info.json`` by the rename only."""
     new = GenerateConfig().parameters()
     out = {**{k: v for k, v in new.items() if k not in old}, **old}
     renamed = set(LEGACY_FIELDS.values())
     out["certificate"] = {**{k: v for k, v in new["certificate"].items()
-                             if k not in old["certificate"] and k not in renamed}, **old["certificate"]}
+                             if k not in old["certificate"] and k not in renamed}, **old["certificate"],
+                          **CHANGED_SINCE}
     return out
 
 
