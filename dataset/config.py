@@ -26,8 +26,9 @@ def dataset_certificate(hand: str | HandSpec | None = None) -> CertificateConfig
     """The certificate dataset records must pass: the record's true mass held, with the payload
     margin, through the simulated ``lift`` and the ``six_direction`` pushes (a record is replayed
     under every protocol, so it must hold under each); force closure gates too, at
-    :data:`DATASET_CLOSURE_MARGIN` x ``pyramid_mu`` (docs/certificate.md). ``hand`` (default: the default hand) gives the
-    pad band and the squeeze force bounds (:meth:`CertificateConfig.for_hand`). Each protocol
+    :data:`DATASET_CLOSURE_MARGIN` x ``pyramid_mu`` (docs/certificate.md). ``hand`` (default:
+    the default hand) gives the pad band and the squeeze force bounds
+    (:meth:`CertificateConfig.for_hand`). Each protocol
     simulates only the required payload (``capacity_search="required"``: a record needs the
     verdict, and one simulation per protocol is a third of the bisection's); a ``--no-certify``
     run, the calibration data, still bisects every capacity."""

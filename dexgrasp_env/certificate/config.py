@@ -276,5 +276,6 @@ def _choices(kind: str, values: tuple[str, ...], valid: tuple[str, ...]) -> None
         raise InvalidArgumentError(f"unknown {kind} {bad[0]!r}; valid choices: {', '.join(valid)}")
 
 
-__all__ = ["CAPACITY_SEARCHES", "CHECKS", "DEFAULT_PAYLOADS", "LEGACY_CHECKS", "LEGACY_FIELDS",
-           "FALLBACK_SQUEEZES", "LEGACY_TERMS", "LOAD_CASES", "CertificateConfig", "current_parameters", "current_terms"]
+__all__ = ["CAPACITY_SEARCHES", "CHECKS", "DEFAULT_PAYLOADS", "FALLBACK_SQUEEZES", "LEGACY_CHECKS",
+           "LEGACY_FIELDS", "LEGACY_TERMS", "LOAD_CASES", "CertificateConfig", "current_parameters",
+           "current_terms"]

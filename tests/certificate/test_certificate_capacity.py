@@ -222,9 +222,11 @@ def test_a_grasp_without_a_balanced_squeeze_still_squeezes_with_the_fingers_full
     asset, pose = load_object("sugar_box"), np.asarray(rows["rest_pose"][0], float)
     pressed = {"executor": [], "scaled": []}
     for k in range(len(rows["q"])):
-        plan = GraspPlan(q=np.asarray(rows["q"][k], float), contacts=np.asarray(rows["contacts"][k]).reshape(3, 3),
+        plan = GraspPlan(q=np.asarray(rows["q"][k], float),
+                         contacts=np.asarray(rows["contacts"][k]).reshape(3, 3),
                          normals=np.asarray(rows["normals"][k]).reshape(3, 3))
-        prepared = {fb: Certifier(asset, pose, replace(CertificateConfig(), fallback_squeeze=fb)) for fb in pressed}
+        prepared = {fb: Certifier(asset, pose, replace(CertificateConfig(), fallback_squeeze=fb))
+                    for fb in pressed}
         plans = {fb: cert.prepare(plan, simulate=False) for fb, cert in prepared.items()}
         if np.any(plans["executor"].forces) or plans["executor"].certificate.failed != ("capacity",):
             continue  # a balanced squeeze exists (both fallbacks agree) or a gate fails
