@@ -21,7 +21,6 @@ import os
 import zlib
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from dexgrasp_env.errors import SimulationError
 from dexgrasp_env.objects.asset import ObjectAsset
@@ -33,7 +32,7 @@ from dexgrasp_env.objects.rest import (
     _surface_samples,
     find_rest_poses,
 )
-from dexgrasp_env.objects.rest_cluster import ANGLE_TOL, SHAPE_TOL, height_radius, same_pose
+from dexgrasp_env.objects.rest_cluster import ANGLE_TOL, SHAPE_TOL, describe_pose, down_direction, same_pose
 from dexgrasp_env.rotations import canonical_yaw, mat_to_quat, quat_about_axis, quat_to_mat
 
 DEFAULT_DROPS = 24
@@ -74,18 +73,14 @@ def eval_rest_index(asset: ObjectAsset, n_drops: int = DEFAULT_DROPS,
     return index
 
 
-def _describe(samples: np.ndarray, quat: np.ndarray) -> dict:
-    return {"down": _down(quat), "tree": cKDTree(height_radius(samples, quat))}
-
-
 def _match(asset: ObjectAsset, poses: list[RestPose]) -> int | None:
     """Index of the first pose that is the evaluation pose (same test as the drop clustering:
     the same down direction within ANGLE_TOL, or the same look up to a turn about z)."""
     samples = _surface_samples(asset, rest_pose_seed(asset.name))
-    target = _describe(samples, np.asarray(asset.eval_quat, float))
+    target = describe_pose(samples, np.asarray(asset.eval_quat, float))
     tol = SHAPE_TOL * float(np.linalg.norm(asset.extents))
     for i, pose in enumerate(poses):
-        if same_pose(_describe(samples, pose.quat), target, tol):
+        if same_pose(describe_pose(samples, pose.quat), target, tol):
             return i
     return None
 
@@ -98,8 +93,8 @@ def _settled_eval_pose(asset: ObjectAsset) -> RestPose:
     tilts = [mat_to_quat(quat_to_mat(quat_about_axis(np.asarray(axis, float), TILT)) @ quat_to_mat(quat0))
              for axis in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
     final, settled = simulate_drops(asset, np.array([quat0, *tilts]), DROP_HEIGHT, MAX_TIME)
-    down0 = _down(quat0)
-    angles = [float(np.arccos(np.clip(down0 @ _down(q), -1.0, 1.0))) for q in final]
+    down0 = down_direction(quat0)
+    angles = [float(np.arccos(np.clip(down0 @ down_direction(q), -1.0, 1.0))) for q in final]
     if not settled.all() or max(angles) > ANGLE_TOL:
         raise SimulationError(
             f"the evaluation pose of {asset.name!r} is not stable: settled alone it tilted "
@@ -108,11 +103,6 @@ def _settled_eval_pose(asset: ObjectAsset) -> RestPose:
             f"expected; settled={settled.tolist()})")
     quat = mat_to_quat(canonical_yaw(quat_to_mat(final[0])))
     return RestPose(quat=quat, position=asset.rest_position(quat), frequency=0.0)
-
-
-def _down(quat: np.ndarray) -> np.ndarray:
-    """The world's down direction (3,) in the object frame of orientation ``quat`` (w, x, y, z)."""
-    return quat_to_mat(quat).T @ np.array([0.0, 0.0, -1.0])
 
 
 __all__ = ["DEFAULT_DROPS", "TILT", "eval_rest_index", "rest_pose_seed", "rest_poses"]

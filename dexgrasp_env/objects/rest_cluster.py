@@ -27,6 +27,17 @@ def height_radius(points: np.ndarray, quat: np.ndarray) -> np.ndarray:
     return np.stack([z, np.linalg.norm(world[:, :2], axis=1)], axis=1)
 
 
+def down_direction(quat: np.ndarray) -> np.ndarray:
+    """The world's down direction (3,) in the object frame of orientation ``quat`` (w, x, y, z)."""
+    return quat_to_mat(quat).T @ np.array([0.0, 0.0, -1.0])
+
+
+def describe_pose(samples: np.ndarray, quat: np.ndarray) -> dict:
+    """What :func:`same_pose` compares of one orientation ``quat`` (4,): its down direction and a
+    tree of the (height, radius) of ``samples`` (m, 3) object-frame surface points."""
+    return {"down": down_direction(quat), "tree": cKDTree(height_radius(samples, quat))}
+
+
 def same_pose(a: dict, b: dict, tol: float) -> bool:
     """Whether two described drops (dicts with 'down' (3,) and 'tree' of height_radius) match."""
     if np.arccos(np.clip(a["down"] @ b["down"], -1.0, 1.0)) < ANGLE_TOL:
@@ -40,10 +51,7 @@ def cluster_poses(quats: np.ndarray, samples: np.ndarray, size: float) -> list[l
     """Group drops by final orientation ``quats`` (n, 4); ``samples`` (m, 3) object-frame surface
     points; ``size`` m the bounding-box diagonal. Returns the member indices of each group, each
     led by its first member (greedy, in drop order)."""
-    described = []
-    for quat in quats:
-        down = quat_to_mat(quat).T @ np.array([0.0, 0.0, -1.0])
-        described.append({"down": down, "tree": cKDTree(height_radius(samples, quat))})
+    described = [describe_pose(samples, quat) for quat in quats]
     groups: list[list[int]] = []
     for i, item in enumerate(described):
         for group in groups:

@@ -142,6 +142,26 @@ class Physics:
         obj = self.index.masks["object"]
         return {f: self._touching(mask, obj) for f, mask in self.index.finger_masks.items()}
 
+    def pad_forces(self) -> np.ndarray:
+        """(n_grasp, 3) N: the force each grasping finger's tip geom applies on the object now
+        (:attr:`HandSpec.grasp_fingers` order: th, ff, mf for the Allegro), world frame, summed
+        over its contacts with the object (``mj_contactForce`` gives geom1's force on geom2 in the
+        contact frame, whose rows are the frame's axes in the world)."""
+        m, d, hand = self.model, self.data, self.hand
+        obj = self.index.masks["object"]
+        out = np.zeros((len(hand.grasp_fingers), 3))
+        local = np.zeros(6)
+        for row, finger in enumerate(hand.grasp_fingers):
+            pad = m.geom(hand.tip_geoms[hand.fingers.index(finger)]).id
+            for i in range(d.ncon):
+                g1, g2 = d.contact.geom1[i], d.contact.geom2[i]
+                if not ((g1 == pad and obj[g2]) or (g2 == pad and obj[g1])):
+                    continue
+                mujoco.mj_contactForce(m, d, i, local)
+                world = d.contact.frame[i].reshape(3, 3).T @ local[:3]
+                out[row] += world if g1 == pad else -world
+        return out
+
     def hand_object_penetration(self) -> float:
         """Largest penetration depth (m, >= 0) over current hand-object contacts."""
         g1, g2, sel = self._pairs(self.index.masks["hand"], self.index.masks["object"])

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import mujoco
 import numpy as np
 import pytest
 import trimesh
@@ -195,25 +194,12 @@ def test_the_planners_certificate_simulates_one_payload_for_a_stated_mass(sugar_
             assert max(len(r) for r in tested) > 1, tested
 
 
-def _pad_normal_force(probe: CapacityProbe) -> float:
-    """N: the summed normal forces of the grasping pads' contacts with the object, now."""
-    ph = probe.physics
-    obj, tips = ph.index.masks["object"], {ph.model.geom(g).id for g in ph.hand.tip_geoms}
-    total, wrench = 0.0, np.zeros(6)
-    for i in range(ph.data.ncon):
-        c = ph.data.contact[i]
-        if (c.geom1 in tips and obj[c.geom2]) or (c.geom2 in tips and obj[c.geom1]):
-            mujoco.mj_contactForce(ph.model, ph.data, i, wrench)
-            total += float(wrench[0])
-    return total
-
-
 def test_a_grasp_without_a_balanced_squeeze_still_squeezes_with_the_fingers_full_range(tmp_path):
     """Where the squeeze QP has no solution, the default squeeze's direction becomes the plan's
     forces (``fallback_squeeze="scaled"``), so the executor scales it to the finger actuators'
-    range: after forming, the pads press harder than under the executor's fixed 8 N default
-    (``"executor"``). Sugar-box records 8, 16, 19 and 26 of this generation have no balanced
-    squeeze; measured: 15.7 / 15.5 / 11.9 / 14.9 N against 15.1 / 12.5 / 12.0 / 13.1 N (record
+    range: after forming, the pads press harder (the summed magnitudes of their forces on the
+    object, ``Physics.pad_forces``) than under the executor's fixed 8 N default (``"executor"``). Sugar-box records 8, 16, 19 and 26 of this generation have no balanced
+    squeeze; measured: 19.1 / 19.9 / 15.8 / 18.3 N against 18.3 / 16.1 / 15.8 / 16.1 N (record
     19 is torque-limited either way)."""
     generate("sugar_box", tmp_path, GenerateConfig(rest_poses=1, points=96, max_grasps_per_pose=30,
                                                    seed=0, certify=False, certificates=False),
@@ -234,7 +220,7 @@ def test_a_grasp_without_a_balanced_squeeze_still_squeezes_with_the_fingers_full
         for fb, cert in prepared.items():
             probe = cert.capacity_probe()
             assert probe._form_lift(plans[fb].q, plans[fb].forces, plans[fb].pregrasp) is not None
-            pressed[fb].append(_pad_normal_force(probe))
+            pressed[fb].append(float(np.linalg.norm(probe.physics.pad_forces(), axis=1).sum()))
     executor, scaled = np.array(pressed["executor"]), np.array(pressed["scaled"])
     assert len(executor) >= 3, pressed
     assert scaled.sum() > 1.05 * executor.sum(), pressed

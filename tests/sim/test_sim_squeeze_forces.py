@@ -26,7 +26,6 @@ against what it commands (``GraspRecord.squeeze_forces``). The former default ga
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
 import pytest
 from sim_support import place
@@ -47,32 +46,12 @@ GRIP_TOLERANCE = 0.20  # the grip-scaled squeeze's face totals, commanded at the
 EXACT = ExecutionConfig(squeeze_torque_fraction=0.0)
 
 
-def pad_forces(phys) -> np.ndarray:
-    """(3, 3) N: the force each grasp pad (th, ff, mf) applies on the object, world frame, summed
-    over its contacts with the object (``mj_contactForce`` gives geom1's force on geom2 in the
-    contact frame, whose rows are the frame's axes in the world)."""
-    m, d = phys.model, phys.data
-    obj = phys.index.masks["object"]
-    out = np.zeros((3, 3))
-    for row, finger in enumerate(GRASP_FINGERS):
-        pad = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{finger}_tip")
-        for i in range(d.ncon):
-            g1, g2 = d.contact.geom1[i], d.contact.geom2[i]
-            if not ((g1 == pad and obj[g2]) or (g2 == pad and obj[g1])):
-                continue
-            local = np.zeros(6)
-            mujoco.mj_contactForce(m, d, i, local)
-            world = d.contact.frame[i].reshape(3, 3).T @ local[:3]
-            out[row] += world if g1 == pad else -world
-    return out
-
-
 def squeeze_and_measure(phys, q, forces, config, record=None):
     config = config.for_preset(model_preset(phys.model))
     record = GraspRecord() if record is None else record
     with floating_object(phys, None, table=False):
         form_grasp(phys, q, forces, config, PhaseRunner(phys, config.control_period), record)
-        return pad_forces(phys)
+        return phys.pad_forces()
 
 
 def _pinch(make_physics, box_pinch, preset):
@@ -138,7 +117,7 @@ def test_the_grip_scales_the_squeeze_to_the_actuator_range_and_delivers_it(make_
         config = ExecutionConfig().for_preset(model_preset(phys.model))
         runner = PhaseRunner(phys, config.control_period)
         form_grasp(phys, q, planned, config, runner, record)
-        measured = pad_forces(phys)
+        measured = phys.pad_forces()
         jac = contact_jacobians(phys)
     commanded = record.squeeze_forces
     scale = np.linalg.norm(commanded) / np.linalg.norm(planned)
