@@ -14,10 +14,10 @@ observation, never executed again; the simulator's stored outcomes are the refer
 - ``support``: the pads' contact points and model normals, the observed cloud and the pads'
   signed distances to the object's true surface (the simulator's mesh at its true pose). Printed
   per set: precision / recall of the stored capacity prediction (margin 1.2) gated by other
-  support rules (the lateral radius; the gap of the few points nearest the normal line; a
-  quantile of the gaps instead of the least), and, for every record predicted to hold that
-  dropped, its pads' support gaps and true-surface distances (mm): whether any support rule
-  could have seen it.
+  support rules (the wide radius alone, as before 2026-12-24; the lateral radius; the gap of the
+  few points nearest the normal line; a quantile of the gaps instead of the least), and, for
+  every record predicted to hold that dropped, its pads' support gaps and true-surface
+  distances (mm): whether any support rule could have seen it.
 """
 
 from __future__ import annotations
@@ -36,10 +36,12 @@ LADDERS = {"coarse (default)": None,
            "x1.2 (18 levels)": (0.05, 0.06, 0.07, 0.085, 0.1, 0.12, 0.14, 0.17, 0.2, 0.24, 0.29, 0.35,
                                 0.42, 0.5, 0.6, 0.7, 0.85, 1.0)}
 MARGINS = (1.0, 1.1, 1.2, 1.35)
-SUPPORT_RULES = {"least gap, 15 mm (default)": None, "least gap, 10 mm": dict(lateral=0.010),
-                 "least gap, 8 mm": dict(lateral=0.008), "3 nearest the line, 15 mm": dict(lateral=0.015, nearest=3),
+SUPPORT_RULES = {"under the pad (5 mm), else 15 mm (default)": None,
+                 "least gap, 15 mm (before 2026-12-24)": dict(lateral=0.015),
+                 "least gap, 10 mm": dict(lateral=0.010), "least gap, 8 mm": dict(lateral=0.008),
+                 "3 nearest the line, 15 mm": dict(lateral=0.015, nearest=3),
                  "25% quantile, 15 mm": dict(lateral=0.015, quantile=0.25)}
-SUPPORT_GAPS = (0.003, 0.005, 0.008)
+SUPPORT_GAPS = (0.003, 0.0035, 0.005, 0.008)
 
 
 def fine_ladder(ratio: float) -> tuple[float, ...]:
@@ -192,7 +194,15 @@ def ladder_report(out: Path, found: dict[str, list[dict]], ratio: float) -> list
 
 def _gap(cloud: np.ndarray, c: np.ndarray, n: np.ndarray, lateral: float, nearest: int | None = None,
          quantile: float | None = None) -> float:
-    from dexgrasp_env.certificate.support import REACH
+    """One contact's gap (m) under a support rule: the certificate's own least gap over
+    ``lateral`` alone, or the deepest of the ``nearest`` points nearest the normal line, or a
+    ``quantile`` of the depths."""
+    from scipy.spatial import cKDTree
+
+    from dexgrasp_env.certificate.support import REACH, support_gaps
+
+    if nearest is None and quantile is None:
+        return float(support_gaps(cKDTree(cloud), cloud, c[None], n[None], lateral)[0])
 
     rel = cloud - c
     along = rel @ n
@@ -207,6 +217,8 @@ def _gap(cloud: np.ndarray, c: np.ndarray, n: np.ndarray, lateral: float, neares
 
 
 def support_report(out: Path, found: dict[str, list[dict]]) -> list[str]:
+    from dexgrasp_env.certificate import CertificateConfig
+
     lines, others = [], _gates() - {"support"}  # the gates but the one each rule replaces
     for set_name, rows in found.items():
         pairs, mass, held = _pairs(out, set_name, rows)
@@ -220,11 +232,11 @@ def support_report(out: Path, found: dict[str, list[dict]]) -> list[str]:
                         for c, n in zip(r["points"], r["normals"])) for _, r in pairs]
             for limit in SUPPORT_GAPS:
                 pred = np.array([s and g <= limit for s, g in zip(strong, gaps)], bool)
-                lines.append(_line(f"{name}, gap <= {1e3 * limit:.0f} mm", pred, held))
+                lines.append(_line(f"{name}, gap <= {1e3 * limit:g} mm", pred, held))
         lines += ["", "| predicted to hold (default support), dropped | pads' support gaps (mm) | "
                   "pads' distance to the true surface (mm) |", "|---|---|---|"]
         for (j, r), s in zip(pairs, strong):
-            if s and max(r["gaps_mm"]) <= 5.0 and not j["lift"]:
+            if s and max(r["gaps_mm"]) <= 1e3 * CertificateConfig().support_gap and not j["lift"]:
                 lines.append(f"| {j['object']} pose {j['pose']} row {j['row']} | "
                              f"{', '.join(f'{g:.1f}' for g in r['gaps_mm'])} | "
                              f"{', '.join(f'{d:.1f}' for d in r['true_mm'])} |")

@@ -256,7 +256,8 @@ class Certifier:
         or without a cloud."""
         if self._support is None:
             return np.full(3, np.nan)
-        return support_gaps(self._support, self._cloud, points, normals, self.config.support_lateral)
+        return support_gaps(self._support, self._cloud, points, normals, self.config.support_lateral,
+                            self.config.support_near)
 
     def _geometry_failures(self, plan: GraspPlan, probe: ProbeResult) -> list[str]:
         cfg, failed = self.config, []

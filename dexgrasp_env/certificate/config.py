@@ -89,10 +89,12 @@ class CertificateConfig:
             table, and the pads from the table, at the grasp.
         approach_clearance: the same along the approach path (pads exempt from the object only
             on the close segment).
-        support_lateral, support_gap: on an observed model, the observed points within
-            ``support_lateral`` (m) of each pad's contact normal must include one no deeper than
-            ``support_gap`` (m) below the contact (``support``: the cloud shows surface there;
-            :mod:`dexgrasp_env.certificate.support`).
+        support_lateral, support_near, support_gap: on an observed model, the observed points
+            within ``support_near`` (m) of each pad's contact normal (or, where there are none,
+            within ``support_lateral`` m) must include one no deeper than ``support_gap`` (m)
+            below the contact (``support``: the cloud shows surface there;
+            :mod:`dexgrasp_env.certificate.support`). 0 <= ``support_near`` <= ``support_lateral``;
+            ``support_near`` = 0: the wide radius alone.
         capacity: the protocols whose payload capacity is simulated (``lift``,
             ``six_direction``); a certified plan holds the required payload through each.
         payload_levels: the payload ladder (kg) capacities are searched on.
@@ -134,7 +136,8 @@ class CertificateConfig:
     clearance: float = 0.0
     approach_clearance: float = 0.002
     support_lateral: float = 0.015
-    support_gap: float = 0.005
+    support_near: float = 0.005
+    support_gap: float = 0.0035
     capacity: tuple[str, ...] = ("lift",)
     payload_levels: tuple[float, ...] = DEFAULT_PAYLOADS
     payload_margin: float = 1.2
@@ -158,6 +161,10 @@ class CertificateConfig:
                      "load_factor", "push_accel", "dexgraspbench_mass"):
             check_positive(name, getattr(self, name))
         check_positive("lift_accel", self.lift_accel, allow_zero=True)
+        check_positive("support_near", self.support_near, allow_zero=True)
+        if self.support_near > self.support_lateral:
+            raise InvalidArgumentError(f"support_near {self.support_near} m must not exceed support_lateral "
+                                       f"{self.support_lateral} m (the wide radius is the fallback)")
         check_positive("path_samples", self.path_samples, integer=True)
         if self.squeeze_min >= self.squeeze_max:
             raise InvalidArgumentError(f"squeeze_min {self.squeeze_min} N must be below squeeze_max "

@@ -140,14 +140,52 @@ def test_the_hull_over_a_concavity_is_not_supported():
     bridge = np.array([[-0.01, 0.0, 0.06]])  # the middle of the hull face over the inner corner
     normal = hull.face_normals[hull.nearest.on_surface(bridge)[2]]
     assert abs(hull.nearest.signed_distance(bridge)[0]) < 0.002 and not shape.mesh.contains(bridge)[0]
-    lateral, gap = CONFIG.certificate.support_lateral, CONFIG.certificate.support_gap
-    assert support_gaps(tree, cloud, bridge, normal, lateral)[0] > 0.01
+    cfg = CONFIG.certificate
+    lateral, near, gap = cfg.support_lateral, cfg.support_near, cfg.support_gap
+    assert support_gaps(tree, cloud, bridge, normal, lateral, near)[0] > 0.01
     # real faces: the hull's own faces there, sampled anywhere (contacts 2 mm inside, as MuJoCo's)
     pts, faces = trimesh.sample.sample_surface(hull, 400, seed=2)
     real = np.abs(shape.mesh.nearest.signed_distance(pts)) < 1e-4
     normals = hull.face_normals[faces[real]]
-    gaps = support_gaps(tree, cloud, pts[real] - 0.002 * normals, normals, lateral)
+    gaps = support_gaps(tree, cloud, pts[real] - 0.002 * normals, normals, lateral, near)
     assert np.mean(gaps <= gap) > 0.97, np.quantile(gaps, [0.5, 0.9, 0.99])
+
+
+def test_a_near_radius_beyond_the_wide_one_is_refused():
+    from dexgrasp_env.errors import InvalidArgumentError
+
+    with pytest.raises(InvalidArgumentError, match="support_near 0.02 m must not exceed support_lateral 0.015"):
+        CertificateConfig(support_near=0.02)
+    with pytest.raises(InvalidArgumentError, match="support_near"):
+        CertificateConfig(support_near=-0.001)
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_the_hull_over_a_bottle_shoulder_is_not_supported_near_its_rim(seed):
+    """A bottle's hull bridges the concave corner below its neck with a cone whose rims lie on
+    the real surface. A pad on that cone within ``support_lateral`` of a rim has rim points at
+    its own level in the wide radius, which alone passes most of the cone (the dev false
+    positives of docs/certificate.md, "Support under the pad"); the points under the pad show
+    the real surface below it. Real faces stay supported."""
+    from dexgrasp_env.certificate.support import support_gaps
+    from dexgrasp_env.objects.shapes.revolved import revolve
+    from scipy.spatial import cKDTree
+
+    shape = revolve([(0, 0), (0.04, 0), (0.04, 0.12), (0.012, 0.14), (0.012, 0.18), (0, 0.18)])
+    cloud = trimesh.sample.sample_surface_even(shape.mesh, 1024, seed=seed)[0]
+    hull, tree = trimesh.convex.convex_hull(cloud), cKDTree(cloud)
+    pts, faces = trimesh.sample.sample_surface(hull, 3000, seed=seed)
+    normals = hull.face_normals[faces]
+    inside = shape.mesh.nearest.signed_distance(pts)  # m, positive inside the real bottle
+    contacts = pts - 0.002 * normals  # MuJoCo's contact: half the pad's penetration inside
+    cfg = CONFIG.certificate
+    wide = support_gaps(tree, cloud, contacts, normals, cfg.support_lateral) <= cfg.support_gap
+    gaps = support_gaps(tree, cloud, contacts, normals, cfg.support_lateral, cfg.support_near)
+    air, real = inside < -0.006, np.abs(inside) < 1e-4  # >= 6 mm above the real surface; on it
+    assert air.sum() > 200 and real.sum() > 1500
+    assert np.mean(wide[air]) > 0.4  # the wide radius alone is fooled
+    assert np.mean(gaps[air] <= cfg.support_gap) < 0.1
+    assert np.mean(gaps[real] <= cfg.support_gap) > 0.97
 
 
 def test_required_search_gives_the_bisection_verdict_with_one_simulation(sugar_plans):

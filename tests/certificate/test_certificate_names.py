@@ -21,10 +21,10 @@ from dexgrasp_env.certificate.config import LEGACY_FIELDS
 from dexgrasp_env.errors import InvalidArgumentError
 
 
-CHANGED_SINCE = {"closure_margin": DATASET_CLOSURE_MARGIN}
+CHANGED_SINCE = {"closure_margin": DATASET_CLOSURE_MARGIN, "support_gap": CertificateConfig().support_gap}
 """Certificate values whose default changed after the fixture was written (the dataset
-certificate's closure margin, 1.0 -> 4.0 on 2026-12-24): a dataset made with the old value does
-not resume, as a changed value must not."""
+certificate's closure margin, 1.0 -> 4.0, and the support gap, 5 -> 3.5 mm, both on
+2026-12-24): a dataset made with an old value does not resume, as a changed value must not."""
 
 
 def _brought_up_to_date(old: dict) -> dict:
