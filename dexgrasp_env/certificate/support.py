@@ -16,9 +16,10 @@ the real surface below the hull face: the gap is the concavity's depth. No point
 ``lateral`` of the normal line: infinite gap (nothing observed there).
 
 Where the cloud has points within ``near`` of the normal line and at most :data:`NEAR_DEPTH`
-below the contact (under the pad itself), only those count. A hull face that bridges a concavity meets the real surface at its rim, and rim
-points within ``lateral`` sit at the contact's level: the wide test alone then finds a gap of
--2 mm over a concavity the cloud shows 5 mm deep under the pad (a bottle's shoulder below its
+below the contact (under the pad itself), only those count. A hull face that bridges a
+concavity meets the real surface at its rim, and rim points within ``lateral`` sit at the
+contact's level: the wide test alone then finds a gap of -2 mm over a concavity the cloud shows
+5 mm deep under the pad (a bottle's shoulder below its
 neck, a dumbbell's bar between its bells; docs/certificate.md, "Support under the pad"). The
 wide radius is the fallback where the cloud is too sparse to have a point that close. Deeper
 points near the line are left to it: they are as often the far wall of a part whose near side
@@ -46,9 +47,8 @@ def support_gaps(tree: cKDTree, points: np.ndarray, contacts: np.ndarray, normal
     against the observed ``points`` (N, 3) indexed by ``tree`` (module docstring): the least
     depth of the points within ``near`` m of the normal line and :data:`NEAR_DEPTH` below the
     contact where there are any (``near`` = 0: none are looked for), else of those within
-    ``lateral`` m; NaN for a contact that is not finite,
-    ``inf`` where no observed point lies within ``lateral`` m of its normal line (down to
-    :data:`REACH` below it)."""
+    ``lateral`` m; NaN for a contact that is not finite, ``inf`` where no observed point lies
+    within ``lateral`` m of its normal line (down to :data:`REACH` below it)."""
     out = np.full(len(contacts), np.nan)
     for i, (c, n) in enumerate(zip(np.asarray(contacts, float), np.asarray(normals, float))):
         if not (np.isfinite(c).all() and np.isfinite(n).all()):

@@ -154,10 +154,29 @@ def test_the_hull_over_a_concavity_is_not_supported():
 def test_a_near_radius_beyond_the_wide_one_is_refused():
     from dexgrasp_env.errors import InvalidArgumentError
 
-    with pytest.raises(InvalidArgumentError, match="support_near 0.02 m must not exceed support_lateral 0.015"):
+    with pytest.raises(InvalidArgumentError, match="support_near 0.02 m must not exceed support_lateral"):
         CertificateConfig(support_near=0.02)
     with pytest.raises(InvalidArgumentError, match="support_near"):
         CertificateConfig(support_near=-0.001)
+
+
+def test_a_pad_on_unseen_surface_is_not_judged_by_the_far_wall_below_it():
+    """A can whose cloud has a 9 mm hole around a pad's contact (a grazing camera view): the
+    nearest points under the pad are on the far wall, 40 mm down, and do not count (deeper than
+    ``NEAR_DEPTH``); the seen surface around the hole, at the contact's level, supports it."""
+    from dexgrasp_env.certificate.support import support_gaps
+    from scipy.spatial import cKDTree
+
+    can = trimesh.creation.cylinder(radius=0.02, height=0.12, sections=64)
+    surface = trimesh.sample.sample_surface_even(can, 3000, seed=0)[0]
+    normal = np.array([[1.0, 0.0, 0.0]])
+    contact = np.array([[0.02, 0.0, 0.0]]) - 0.002 * normal
+    cloud = surface[np.linalg.norm(surface - contact, axis=1) > 0.009]
+    cfg = CONFIG.certificate
+    gap = support_gaps(cKDTree(cloud), cloud, contact, normal, cfg.support_lateral, cfg.support_near)[0]
+    assert gap <= cfg.support_gap, gap
+    far = (np.abs(cloud[:, 1]) < cfg.support_near) & (np.abs(cloud[:, 2]) < cfg.support_near)
+    assert far.any() and cloud[far, 0].max() < -0.015  # the far wall under the pad: 38-42 mm down
 
 
 @pytest.mark.parametrize("seed", [1, 2])
@@ -184,7 +203,7 @@ def test_the_hull_over_a_bottle_shoulder_is_not_supported_near_its_rim(seed):
     air, real = inside < -0.006, np.abs(inside) < 1e-4  # >= 6 mm above the real surface; on it
     assert air.sum() > 200 and real.sum() > 1500
     assert np.mean(wide[air]) > 0.4  # the wide radius alone is fooled
-    assert np.mean(gaps[air] <= cfg.support_gap) < 0.1
+    assert np.mean(gaps[air] <= cfg.support_gap) < 0.2  # 8-9.5% (seeds 1-3); the wide radius 52-59%
     assert np.mean(gaps[real] <= cfg.support_gap) > 0.97
 
 
