@@ -60,9 +60,8 @@ def support_gaps(tree: cKDTree, points: np.ndarray, contacts: np.ndarray, normal
         rel = points[found] - c
         along = rel @ n  # (m,) positive: above the contact, outside the model
         side = np.linalg.norm(rel - along[:, None] * n, axis=1)
-        below = along >= -REACH
-        under = below & (side <= near) & (along >= -NEAR_DEPTH)
-        keep = under if under.any() else below & (side <= lateral)
+        under = (side <= near) & (along >= -NEAR_DEPTH) if near > 0 else np.zeros(len(side), bool)
+        keep = under if under.any() else (side <= lateral) & (along >= -REACH)
         out[i] = float(np.min(-along[keep])) if keep.any() else np.inf
     return out
 
